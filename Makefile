@@ -1,0 +1,62 @@
+# Delta6 bilateral teleoperation stack: the two commands are `make demo` and
+# `make test`. Each runs the idempotent set-up (scripts/setup) first.
+#
+#   make            build host, sim and tests into build/host (executables in build/bin)
+#   make test       set-up, then the whole suite twice: normal and ASan+UBSan builds
+#   make demo       set-up, build, run the demo (scripts/demo)
+#   make bench      set-up, optimised build, print every figure as `name: value unit`
+#   make firmware   cross-compile the sensor firmware into build/firmware
+#   make flash      flash build/firmware to the sensor MCU (see firmware/README.md)
+#   make format     clang-format the C/C++ sources
+#   make clean      remove build/
+
+JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
+BUILD   := build
+GEN     := -G Ninja
+WERROR  ?= ON
+CTEST_ARGS ?=
+
+.PHONY: all setup build test test-normal test-asan demo bench firmware flash format clean
+
+all: build
+
+setup:
+	@bash scripts/setup
+
+$(BUILD)/host/build.ninja:
+	cmake -S . -B $(BUILD)/host $(GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DD6_WERROR=$(WERROR) -DD6_BIN_DIR=$(CURDIR)/$(BUILD)/bin
+	@ln -sf $(BUILD)/host/compile_commands.json compile_commands.json
+
+build: $(BUILD)/host/build.ninja
+	cmake --build $(BUILD)/host -j $(JOBS)
+
+test: setup
+	@$(MAKE) --no-print-directory test-normal
+	@$(MAKE) --no-print-directory test-asan
+
+test-normal: build
+	@bash scripts/pre-test $(BUILD)/host
+	@echo "== tests: normal build =="
+	cd $(BUILD)/host && ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
+
+test-asan:
+	cmake -S . -B $(BUILD)/asan $(GEN) -DCMAKE_BUILD_TYPE=Debug -DD6_SANITIZE=ON -DD6_WERROR=$(WERROR) -DD6_BIN_DIR=$(CURDIR)/$(BUILD)/asan/bin
+	cmake --build $(BUILD)/asan -j $(JOBS)
+	@bash scripts/pre-test $(BUILD)/asan
+	@echo "== tests: ASan+UBSan build =="
+	cd $(BUILD)/asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
+
+demo: setup build
+	@bash scripts/demo
+
+bench: setup
+	cmake -S . -B $(BUILD)/bench $(GEN) -DCMAKE_BUILD_TYPE=Release -DD6_BIN_DIR=$(CURDIR)/$(BUILD)/bench/bin
+	cmake --build $(BUILD)/bench -j $(JOBS)
+	@bash scripts/bench $(BUILD)/bench
+
+format:
+	@find common firmware host sim tests \( -name '*.c' -o -name '*.h' -o -name '*.cpp' -o -name '*.hpp' \) -print0 | xargs -0 -r clang-format -i
+
+clean:
+	rm -rf $(BUILD) compile_commands.json
