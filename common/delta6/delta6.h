@@ -22,6 +22,13 @@ extern "C" {
 #define D6_JOINTS 6
 /// Encoder counts per turn as the SDK converts them (16383, not 16384).
 #define D6_COUNTS_PER_TURN_SDK 16383.0
+/// Default mechanism range of every joint: |θ_i| ≤ 0.6 rad (≈ 34.4°, ≈ 1564
+/// counts). At the box's faces the published ranges are reached: moments
+/// k_s·0.6 = 0.384 N·m, forces ≈ ±15 N in x and y (≈ +25/−30 N along z),
+/// TCP travel ≈ ±40 mm (x, y) and ±30 mm (z). FK, IK, the Jacobians and the
+/// wrench map are regular (no singularity, no branch switch) in the whole box
+/// (README.md, "Joint range").
+#define D6_THETA_LIMIT_RAD 0.6
 
 typedef enum {
   D6_VARIANT_ORIGINAL = 0,                 ///< k_s on every joint
@@ -78,8 +85,14 @@ d6_status_t d6_fk(const d6_params_t *p, const double theta_rad[D6_JOINTS], doubl
 /// Inverse kinematics (closed form): TCP pose → θ. D6_ERR_UNREACHABLE when a
 /// leg cannot reach the target.
 d6_status_t d6_ik(const d6_params_t *p, const double pose[6], double theta_rad[D6_JOINTS]);
-/// Jacobian J[i][j] = ∂pose_i/∂θ_j at θ (analytic).
+/// Jacobian J[i][j] = ∂pose_i/∂θ_j at θ (analytic). Block diagonal: the
+/// position depends on θ1..θ3 only, roll/pitch/yaw on θ4..θ6 only.
+/// D6_ERR_SINGULAR at a kinematic or gimbal singularity.
 d6_status_t d6_jacobian(const d6_params_t *p, const double theta_rad[D6_JOINTS], double J[6][6]);
+/// IK Jacobian Jik[i][j] = ∂θ_i/∂pose_j at the pose FK(θ) (the inverse of
+/// d6_jacobian's blocks). The force part of the wrench map is Jikᵀ·τ (virtual work).
+d6_status_t d6_ik_jacobian(const d6_params_t *p, const double theta_rad[D6_JOINTS],
+                           double Jik[6][6]);
 
 /// Forward wrench map M(τ) from spring torques τ (N·m): the SDK's
 /// calculate_end_force. Orientation from FK at θ_i = τ_i / k_i.
@@ -111,6 +124,12 @@ void d6_solver_opts_default(d6_solver_opts_t *o);
 /// opts->max_iterations (opts NULL: defaults). Status D6_OK (converged),
 /// D6_ERR_NOT_CONVERGED, D6_ERR_OUT_OF_RANGE (solution outside the joint
 /// range), D6_ERR_NONFINITE. info and pose_or_null may be NULL.
+/// A guess where the model is undefined falls back to the cold start. Each
+/// step is the full Newton step unless it leaves the model's domain or does
+/// not lower the residual (then halved, at most 12 times). On D6_OK,
+/// D6_ERR_OUT_OF_RANGE, D6_ERR_NOT_CONVERGED and D6_ERR_SINGULAR theta_rad
+/// and the pose hold the last iterate (usable as the next warm start); on
+/// D6_ERR_PARAM and D6_ERR_NONFINITE the outputs are untouched.
 d6_status_t d6_inverse_wrench(const d6_params_t *p, const double wrench_tcp[6],
                               const double theta_guess_or_null[D6_JOINTS],
                               const d6_solver_opts_t *opts_or_null,
