@@ -16,6 +16,10 @@
 #define D6_SQRT3_2 0.86602540378443864676
 /// Below this |cos| an Euler extraction is treated as gimbal-locked.
 #define D6_GIMBAL_EPS 1e-12
+/// Largest joint change of one Newton step (rad).
+#ifndef D6_NEWTON_MAX_STEP_RAD
+#define D6_NEWTON_MAX_STEP_RAD 0.25
+#endif
 
 /// Geometry in metres (converted from the parameter struct once per call).
 typedef struct {
@@ -826,6 +830,19 @@ d6_status_t d6_inverse_wrench(const d6_params_t *p, const double wrench_tcp[6],
       break;
     }
     ++it;
+    // Trust region: scale the step so no joint moves more than
+    // D6_NEWTON_MAX_STEP_RAD (keeps a cold start from a corner wrench from
+    // jumping to a far branch of the model).
+    double smax = 0.0;
+    for (int i = 0; i < D6_JOINTS; ++i) {
+      smax = fmax(smax, fabs(step[i]));
+    }
+    if (smax > D6_NEWTON_MAX_STEP_RAD) {
+      const double sc = D6_NEWTON_MAX_STEP_RAD / smax;
+      for (int i = 0; i < D6_JOINTS; ++i) {
+        step[i] *= sc;
+      }
+    }
     // Backtracking: take the full Newton step unless it leaves the model's
     // domain or increases the merit; halve it at most 12 times.
     double alpha = 1.0;
@@ -874,7 +891,15 @@ d6_status_t d6_inverse_wrench(const d6_params_t *p, const double wrench_tcp[6],
     info_or_null->residual_norm = inf;
   }
   if (conv) {
-    st = d6_check_range(p, th) == D6_OK ? D6_OK : D6_ERR_OUT_OF_RANGE;
+    // The solution is accurate to ~1e-11 rad, so a wrench produced exactly at
+    // the range boundary must not flip to out-of-range: allow D6_RANGE_SLACK_RAD.
+    st = D6_OK;
+    for (int i = 0; i < D6_JOINTS; ++i) {
+      if (th[i] < p->theta_min_rad[i] - D6_RANGE_SLACK_RAD ||
+          th[i] > p->theta_max_rad[i] + D6_RANGE_SLACK_RAD) {
+        st = D6_ERR_OUT_OF_RANGE;
+      }
+    }
   }
   return st;
 }

@@ -29,6 +29,9 @@ extern "C" {
 /// wrench map are regular (no singularity, no branch switch) in the whole box
 /// (README.md, "Joint range").
 #define D6_THETA_LIMIT_RAD 0.6
+/// d6_inverse_wrench accepts solutions this far outside the joint range (its
+/// solutions are accurate to ~1e-11 rad; a wrench made at the boundary stays valid).
+#define D6_RANGE_SLACK_RAD 1e-9
 
 typedef enum {
   D6_VARIANT_ORIGINAL = 0,                 ///< k_s on every joint
