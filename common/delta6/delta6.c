@@ -878,6 +878,34 @@ d6_status_t d6_inverse_wrench(const d6_params_t *p, const double wrench_tcp[6],
       break; // no descent: stalled (reported as not converged)
     }
   }
+  if (conv && merit > 0.0) {
+    // Polish: one more full Newton step (kept if it lowers the residual), so
+    // the solution is exact to rounding rather than to the tolerance.
+    double A[6][6], rhs[6], step[6];
+    for (int i = 0; i < 6; ++i) {
+      rhs[i] = -r[i];
+      for (int j = 0; j < 6; ++j) {
+        A[i][j] = Jw[i][j];
+      }
+    }
+    if (d6_solve6(A, rhs, step)) {
+      double tt[D6_JOINTS], Wt[6], pt[6], rt[6], inft, meritt;
+      int convt;
+      for (int i = 0; i < D6_JOINTS; ++i) {
+        tt[i] = th[i] + step[i];
+      }
+      if (d6_wrench_eval(p, &g, tt, Wt, NULL, pt) == D6_OK) {
+        d6_residual(Wt, wrench_tcp, &o, rt, &inft, &meritt, &convt);
+        if (meritt < merit && convt) {
+          for (int i = 0; i < 6; ++i) {
+            th[i] = tt[i];
+            pose[i] = pt[i];
+          }
+          inf = inft;
+        }
+      }
+    }
+  }
   for (int i = 0; i < D6_JOINTS; ++i) {
     theta_rad[i] = th[i];
   }

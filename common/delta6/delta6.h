@@ -129,10 +129,14 @@ void d6_solver_opts_default(d6_solver_opts_t *o);
 /// range), D6_ERR_NONFINITE. info and pose_or_null may be NULL.
 /// A guess where the model is undefined falls back to the cold start. Each
 /// step is the full Newton step unless it leaves the model's domain or does
-/// not lower the residual (then halved, at most 12 times). On D6_OK,
-/// D6_ERR_OUT_OF_RANGE, D6_ERR_NOT_CONVERGED and D6_ERR_SINGULAR theta_rad
-/// and the pose hold the last iterate (usable as the next warm start); on
-/// D6_ERR_PARAM and D6_ERR_NONFINITE the outputs are untouched.
+/// not lower the residual (then halved, at most 12 times), and no step moves
+/// a joint by more than 0.25 rad. Once within tolerance, one more Newton step
+/// is kept if it lowers the residual, so θ* is exact to rounding (that step is
+/// not counted in info->iterations). A solution up to D6_RANGE_SLACK_RAD
+/// outside the joint range counts as in range. On D6_OK, D6_ERR_OUT_OF_RANGE,
+/// D6_ERR_NOT_CONVERGED and D6_ERR_SINGULAR, theta_rad and the pose hold the
+/// last iterate (usable as the next warm start); on D6_ERR_PARAM and
+/// D6_ERR_NONFINITE the outputs are untouched.
 d6_status_t d6_inverse_wrench(const d6_params_t *p, const double wrench_tcp[6],
                               const double theta_guess_or_null[D6_JOINTS],
                               const d6_solver_opts_t *opts_or_null,

@@ -435,7 +435,7 @@ static void test_inverse_wrench_identity(void **state) {
                   d6_variant_name(p.variant), worst, worst_pose, worst_warm,
                   iters_cold / (double)(2000 + NGRID), max_cold,
                   iters_warm / (double)(2000 + NGRID));
-    assert_true(worst < 1e-9 && worst_pose < 1e-9 && worst_warm < 1e-9);
+    assert_true(worst < 1e-12 && worst_pose < 1e-12 && worst_warm < 1e-12);
     assert_true(iters_warm < iters_cold);
   }
 }
