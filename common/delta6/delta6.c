@@ -419,6 +419,9 @@ static void d6_rpy_from_rot(const double R[3][3], double rpy[3]) {
     rpy[0] = atan2(R[2][1], R[1][1]);
     rpy[2] = 0.0;
   }
+  for (int i = 0; i < 3; ++i) {
+    rpy[i] += 0.0; // −0 → +0 (the neutral pose prints as 0, not −0)
+  }
 }
 
 /// R = Rx(φ)·Ry(ϑ)·Rz(ψ).
