@@ -372,7 +372,7 @@ static d6_status_t d6_leg_ik(const d6_geo_t *g, const double pos[3], int i, doub
   const double rho2 = r * r + zz * zz;
   const double kappa = (rho2 + s * s + g->rf * g->rf - g->re * g->re) / (2.0 * g->rf);
   const double rho = sqrt(rho2);
-  if (!(rho > 0.0) || !(fabs(kappa) <= rho)) {
+  if (!isfinite(rho) || !isfinite(kappa) || !(rho > 0.0) || !(fabs(kappa) <= rho)) {
     return D6_ERR_UNREACHABLE;
   }
   const double alpha = atan2(zz, r);
@@ -478,7 +478,7 @@ d6_status_t d6_fk(const d6_params_t *p, const double theta_rad[D6_JOINTS], doubl
   pose[1] = s.p[1];
   pose[2] = s.p[2];
   d6_rpy_from_rot(R, pose + 3);
-  return D6_OK;
+  return d6_finite(pose, 6) ? D6_OK : D6_ERR_NONFINITE;
 }
 
 d6_status_t d6_ik(const d6_params_t *p, const double pose[6], double theta_rad[D6_JOINTS]) {
@@ -506,7 +506,7 @@ d6_status_t d6_ik(const d6_params_t *p, const double pose[6], double theta_rad[D
   theta_rad[3] = zxy[0];
   theta_rad[4] = zxy[1];
   theta_rad[5] = zxy[2];
-  return D6_OK;
+  return d6_finite(theta_rad, D6_JOINTS) ? D6_OK : D6_ERR_UNREACHABLE;
 }
 
 d6_status_t d6_jacobian(const d6_params_t *p, const double theta_rad[D6_JOINTS], double J[6][6]) {
@@ -630,6 +630,9 @@ static d6_status_t d6_wrench_eval(const d6_params_t *p, const d6_geo_t *g,
   for (int r = 0; r < 3; ++r) {
     W[r] = FT[r];
     W[3 + r] = MT[r];
+  }
+  if (!d6_finite(W, 6)) {
+    return D6_ERR_NONFINITE; // θ so large that the wrench overflows
   }
   if (pose_or_null != NULL) {
     pose_or_null[0] = s.p[0];

@@ -40,7 +40,7 @@ typedef enum {
 
 typedef enum {
   D6_OK = 0,
-  D6_ERR_NONFINITE = 1,     ///< NaN or ±inf input
+  D6_ERR_NONFINITE = 1,     ///< NaN or ±inf input (or input so large the result overflows)
   D6_ERR_UNREACHABLE = 2,   ///< no kinematic solution (FK discriminant < 0, IK leg unreachable)
   D6_ERR_OUT_OF_RANGE = 3,  ///< outside the mechanism's joint range (params.theta_*_rad)
   D6_ERR_NOT_CONVERGED = 4, ///< Newton solver hit its iteration bound

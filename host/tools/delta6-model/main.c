@@ -133,9 +133,10 @@ static void usage(FILE *f) {
           "Lines: a line with exactly 6 finite numbers is a sample. A blank line (only\n"
           "spaces/tabs) gives a blank output line, not an error. Any other line gives\n"
           "the output line `error REASON`, REASON one of: malformed (not a number),\n"
-          "count (not 6 numbers), too-long (over %d bytes), non-finite (nan/inf),\n"
-          "unreachable, out-of-range, not-converged, singular; plus a message with the\n"
-          "line number on stderr. Output lines stay aligned with input lines.\n"
+          "count (not 6 numbers), too-long (over %d bytes), non-finite (nan/inf, or a\n"
+          "result that overflows), unreachable, out-of-range, not-converged, singular;\n"
+          "plus a message with the line number on stderr. Output lines stay aligned\n"
+          "with input lines.\n"
           "\n"
           "Exit status: 0 all lines computed, 1 at least one error line, 2 bad usage.\n",
           D6_THETA_LIMIT_RAD, D6CLI_MAX_LINE - 2);

@@ -240,6 +240,13 @@ static void test_unreachable_and_nonfinite(void **state) {
   assert_int_equal(d6_jacobian(&p, inf_th, J), D6_ERR_NONFINITE);
   assert_int_equal(d6_wrench_jacobian(&p, inf_th, J), D6_ERR_NONFINITE);
   assert_int_equal(d6_ik_jacobian(&p, inf_th, J), D6_ERR_NONFINITE);
+  // Finite but absurd inputs give a status, never NaN outputs.
+  const double huge_th[6] = {1e308, 0, 0, 0, 0, 0};
+  const double huge_pose[6] = {1e200, 0, 0.1, 0, 0, 0};
+  const double huge_z[6] = {0, 0, 1e200, 0, 0, 0};
+  assert_int_equal(d6_wrench(&p, huge_th, out, NULL), D6_ERR_NONFINITE);
+  assert_int_equal(d6_ik(&p, huge_pose, out), D6_ERR_UNREACHABLE);
+  assert_int_equal(d6_ik(&p, huge_z, out), D6_ERR_UNREACHABLE);
   // Rods shorter than the elbow circle: the three spheres do not meet.
   d6_params_t q = p;
   q.re_mm = 50.0;
