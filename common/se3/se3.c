@@ -89,12 +89,13 @@ void se3_rpy_from_rot(const double R[3][3], double rpy[3]) {
     theta = atan2(R[0][2], ct);
   } else {
     phi = atan2(-R[1][2], R[2][2]);
-    const double cf = cos(phi), sf = sin(phi);
-    // Row 1 of Rx(φ)ᵀ·R is [sψ, cψ, 0]; its (2,2) entry is cϑ (≥ 0 here).
+    // cos φ, sin φ without trig: (R22, −R12) = cϑ·(cφ, sφ) with cϑ = ct > 0.
+    const double cf = R[2][2] / ct, sf = -R[1][2] / ct;
+    // Row 1 of Rx(φ)ᵀ·R is [sψ, cψ, 0], and its (2,2) entry is cϑ = ct.
     const double sp = cf * R[1][0] + sf * R[2][0];
     const double cp = cf * R[1][1] + sf * R[2][1];
     psi = atan2(sp, cp);
-    theta = atan2(R[0][2], -sf * R[1][2] + cf * R[2][2]);
+    theta = atan2(R[0][2], ct);
   }
   rpy[0] = wrap_pi(phi);
   rpy[1] = theta;
