@@ -68,6 +68,10 @@ void se3_tf_identity(se3_tf_t *out);
 void se3_tf_from_pose(const double pose[6], se3_tf_t *out);
 /// vec_XYZ(T): transform → pose. At the gimbal singularity (|cos ϑ| < 1e-12)
 /// ψ is set to 0 and φ absorbs the rotation, so the result still maps back to T.
+/// Same branch as scipy's Rotation.as_euler('XYZ'); scipy already locks (ψ = 0)
+/// for |ϑ ∓ π/2| ≲ 1e-7, where this keeps the (still valid) φ/ψ split. Outside
+/// the lock the angles map back to R to rounding, however close to it. A
+/// non-finite entry in R gives NaN angles.
 void se3_pose_from_tf(const se3_tf_t *T, double pose[6]);
 /// Rotation matrix R = Rx(φ)·Ry(ϑ)·Rz(ψ) from intrinsic XYZ angles.
 void se3_rot_from_rpy(const double rpy[3], double R[3][3]);
@@ -85,7 +89,8 @@ void se3_euler_rate_jacobian(const double rpy[3], double J[3][3]);
 /// J_XYZ⁻¹: [φ̇ ϑ̇ ψ̇]ᵀ = J⁻¹·ω. Returns SE3_ERR_SINGULAR (Jinv untouched) when
 /// |cos ϑ| < min_cos (use SE3_GIMBAL_MIN_COS), SE3_ERR_NONFINITE on NaN/inf.
 se3_status_t se3_euler_rate_jacobian_inv(const double rpy[3], double min_cos, double Jinv[3][3]);
-/// Euler rates from an angular velocity: rates = J⁻¹(rpy)·ω (same errors).
+/// Euler rates from an angular velocity: rates = J⁻¹(rpy)·ω (same errors; also
+/// SE3_ERR_NONFINITE, rates untouched, if a finite ω overflows the result).
 se3_status_t se3_euler_rates_from_omega(const double rpy[3], const double omega[3], double min_cos,
                                         double rates[3]);
 
@@ -103,7 +108,9 @@ void se3_pose_between(const double a[6], const double b[6], double out[6]);
 /// A state with the given pose and zero twist and acceleration.
 void se3_state_from_pose(const double pose[6], se3_state_t *out);
 
-/// 1 if all n values are finite, else 0.
+/// 1 if all n values are finite, else 0 (n <= 0: 1; v NULL with n > 0: 0).
+/// The void functions above do not check: NaN/inf in the input propagate to
+/// the outputs that depend on it; check at the boundary with this.
 int se3_all_finite(const double *v, int n);
 
 #ifdef __cplusplus
