@@ -14,10 +14,25 @@ static const double se3_pi = 3.14159265358979323846;
 
 /* ---- small 3-vector / 3×3 helpers (row-major R[row][col]) ---- */
 
-static void mat_vec(const double R[3][3], const double x[3], double y[3]) {
-  double t0 = R[0][0] * x[0] + R[0][1] * x[1] + R[0][2] * x[2];
-  double t1 = R[1][0] * x[0] + R[1][1] * x[1] + R[1][2] * x[2];
-  double t2 = R[2][0] * x[0] + R[2][1] * x[1] + R[2][2] * x[2];
+// Rotations are passed as the se3_tf_t that holds them: a `const double[3][3]`
+// parameter would not accept a non-const matrix without a diagnostic in
+// ISO C before C23 (-Wpedantic), which firmware builds may enable.
+
+/// y = T.R·x (y may alias x).
+static void rot_apply(const se3_tf_t *T, const double x[3], double y[3]) {
+  double t0 = T->R[0][0] * x[0] + T->R[0][1] * x[1] + T->R[0][2] * x[2];
+  double t1 = T->R[1][0] * x[0] + T->R[1][1] * x[1] + T->R[1][2] * x[2];
+  double t2 = T->R[2][0] * x[0] + T->R[2][1] * x[1] + T->R[2][2] * x[2];
+  y[0] = t0;
+  y[1] = t1;
+  y[2] = t2;
+}
+
+/// y = T.Rᵀ·x (y may alias x).
+static void rot_apply_t(const se3_tf_t *T, const double x[3], double y[3]) {
+  double t0 = T->R[0][0] * x[0] + T->R[1][0] * x[1] + T->R[2][0] * x[2];
+  double t1 = T->R[0][1] * x[0] + T->R[1][1] * x[1] + T->R[2][1] * x[2];
+  double t2 = T->R[0][2] * x[0] + T->R[1][2] * x[1] + T->R[2][2] * x[2];
   y[0] = t0;
   y[1] = t1;
   y[2] = t2;
@@ -123,7 +138,7 @@ void se3_pose_from_tf(const se3_tf_t *T, double pose[6]) {
 void se3_tf_mul(const se3_tf_t *a, const se3_tf_t *b, se3_tf_t *out) {
   se3_tf_t t;
   mat_mul(a->R, b->R, t.R);
-  mat_vec(a->R, b->p, t.p);
+  rot_apply(a, b->p, t.p);
   for (int i = 0; i < 3; ++i) t.p[i] += a->p[i];
   *out = t;
 }
@@ -133,14 +148,14 @@ void se3_tf_inv(const se3_tf_t *a, se3_tf_t *out) {
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) t.R[i][j] = a->R[j][i];
   }
-  mat_vec(t.R, a->p, t.p);
+  rot_apply_t(a, a->p, t.p);
   for (int i = 0; i < 3; ++i) t.p[i] = -t.p[i];
   *out = t;
 }
 
 void se3_tf_apply(const se3_tf_t *T, const double x[3], double y[3]) {
   double t[3];
-  mat_vec(T->R, x, t);
+  rot_apply(T, x, t);
   y[0] = t[0] + T->p[0];
   y[1] = t[1] + T->p[1];
   y[2] = t[2] + T->p[2];
@@ -194,7 +209,7 @@ se3_status_t se3_euler_rates_from_omega(const double rpy[3], const double omega[
   se3_status_t st = se3_euler_rate_jacobian_inv(rpy, min_cos, Jinv);
   if (st != SE3_OK) return st;
   double r[3];
-  mat_vec(Jinv, omega, r);
+  for (int i = 0; i < 3; ++i) r[i] = Jinv[i][0] * omega[0] + Jinv[i][1] * omega[1] + Jinv[i][2] * omega[2];
   if (!se3_all_finite(r, 3)) return SE3_ERR_NONFINITE;  // overflow of huge ω / small cos ϑ
   rates[0] = r[0];
   rates[1] = r[1];
@@ -213,11 +228,11 @@ void se3_compose(const se3_state_t *a, const se3_state_t *b, se3_state_t *out) {
   const double *va = &a->twist[0], *wa = &a->twist[3];
   const double *aa = &a->accel[0], *ala = &a->accel[3];
   double r[3], wb[3], vb[3], ab[3], alb[3], t1[3], t2[3];
-  mat_vec(Ta.R, b->pose, r);  // r = R_a·p_b
-  mat_vec(Ta.R, &b->twist[3], wb);
-  mat_vec(Ta.R, &b->twist[0], vb);
-  mat_vec(Ta.R, &b->accel[0], ab);
-  mat_vec(Ta.R, &b->accel[3], alb);
+  rot_apply(&Ta, b->pose, r);  // r = R_a·p_b
+  rot_apply(&Ta, &b->twist[3], wb);
+  rot_apply(&Ta, &b->twist[0], vb);
+  rot_apply(&Ta, &b->accel[0], ab);
+  rot_apply(&Ta, &b->accel[3], alb);
 
   se3_state_t c;
   se3_pose_from_tf(&Tc, c.pose);
@@ -252,11 +267,11 @@ void se3_difference(const se3_state_t *a, const se3_state_t *b, se3_state_t *out
   const double *va = &a->twist[0], *wa = &a->twist[3];
   const double *aa = &a->accel[0], *ala = &a->accel[3];
   double r[3], wb[3], vb[3], ab[3], alb[3], t1[3], t2[3];
-  mat_vec(Tc.R, b->pose, r);  // r = R_c·p_b
-  mat_vec(Tc.R, &b->twist[3], wb);
-  mat_vec(Tc.R, &b->twist[0], vb);
-  mat_vec(Tc.R, &b->accel[0], ab);
-  mat_vec(Tc.R, &b->accel[3], alb);
+  rot_apply(&Tc, b->pose, r);  // r = R_c·p_b
+  rot_apply(&Tc, &b->twist[3], wb);
+  rot_apply(&Tc, &b->twist[0], vb);
+  rot_apply(&Tc, &b->accel[0], ab);
+  rot_apply(&Tc, &b->accel[3], alb);
 
   se3_state_t c;
   se3_pose_from_tf(&Tc, c.pose);
