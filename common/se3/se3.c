@@ -209,7 +209,9 @@ se3_status_t se3_euler_rates_from_omega(const double rpy[3], const double omega[
   se3_status_t st = se3_euler_rate_jacobian_inv(rpy, min_cos, Jinv);
   if (st != SE3_OK) return st;
   double r[3];
-  for (int i = 0; i < 3; ++i) r[i] = Jinv[i][0] * omega[0] + Jinv[i][1] * omega[1] + Jinv[i][2] * omega[2];
+  for (int i = 0; i < 3; ++i) {
+    r[i] = Jinv[i][0] * omega[0] + Jinv[i][1] * omega[1] + Jinv[i][2] * omega[2];
+  }
   if (!se3_all_finite(r, 3)) return SE3_ERR_NONFINITE;  // overflow of huge ω / small cos ϑ
   rates[0] = r[0];
   rates[1] = r[1];

@@ -1,8 +1,7 @@
-/// Benchmark of common/se3: full frame-state ⊕ and ⊖, pose-only compose, and
-/// the XYZ decomposition. Each figure is the median over 201 batches of 2000
-/// calls on a fixed set of 64 random inputs (cycled, so branch prediction and
-/// caches see realistic variety).
-#include <math.h>
+/// Benchmark of common/se3: full frame-state ⊕ and ⊖, pose-only compose, T(X),
+/// vec_XYZ and the Euler rates from ω. Each figure is the median over 201
+/// batches of 2000 calls on a fixed set of 64 random inputs (cycled, so branch
+/// prediction and caches see realistic variety).
 #include <stdint.h>
 #include <string.h>
 
@@ -64,6 +63,14 @@ static void run_pose_from_tf(void *p) {
   d6_bench_sink(c->pose_out[5]);
 }
 
+static void run_rates_from_omega(void *p) {
+  ctx_t *c = p;
+  unsigned k = c->i++ % N_INPUTS;
+  se3_status_t st = se3_euler_rates_from_omega(&c->a[k].pose[3], &c->a[k].twist[3],
+                                               SE3_GIMBAL_MIN_COS, c->pose_out);
+  d6_bench_sink(c->pose_out[0] + (double)st);
+}
+
 static void run_tf_from_pose(void *p) {
   ctx_t *c = p;
   unsigned k = c->i++ % N_INPUTS;
@@ -89,6 +96,7 @@ int main(void) {
       {"se3_pose_compose", run_pose_compose},
       {"se3_tf_from_pose", run_tf_from_pose},
       {"se3_pose_from_tf", run_pose_from_tf},
+      {"se3_euler_rates_from_omega", run_rates_from_omega},
   };
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
     double ns = d6_bench_median_ns(cases[i].fn, &ctx, BATCH, REPEATS);

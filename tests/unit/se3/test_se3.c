@@ -578,7 +578,8 @@ static void test_jacobian_matches_fd(void **state) {
   (void)state;
   rng_t r = {41};
   for (int n = 0; n < 500; ++n) {
-    double rpy[3] = {rng_uniform(&r, -PI, PI), rng_uniform(&r, -1.5, 1.5), rng_uniform(&r, -PI, PI)};
+    double rpy[3] = {rng_uniform(&r, -PI, PI), rng_uniform(&r, -1.5, 1.5),
+                     rng_uniform(&r, -PI, PI)};
     double rates[3] = {rng_uniform(&r, -2, 2), rng_uniform(&r, -2, 2), rng_uniform(&r, -2, 2)};
     // ω_num = vee(Ṙ·Rᵀ) along rpy(t) = rpy + t·rates
     const double h = 1e-4;
@@ -597,7 +598,8 @@ static void test_jacobian_matches_fd(void **state) {
     for (int i = 0; i < 3; ++i) w[i] = J[i][0] * rates[0] + J[i][1] * rates[1] + J[i][2] * rates[2];
     assert_true(vec_dist(w, w_num, 3) < 1e-7);
     // det J = cos ϑ
-    double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) + J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
+    double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) +
+                 J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
     assert_true(fabs(det - cos(rpy[1])) < 1e-14);
     // the inverse is the inverse, and the rates come back
     double Ji[3][3], back[3];
@@ -624,7 +626,8 @@ static void test_jacobian_inverse_singular(void **state) {
     for (int i = 0; i < 9; ++i) (&Ji[0][0])[i] = sentinel;
     assert_int_equal(se3_euler_rate_jacobian_inv(rpy, SE3_GIMBAL_MIN_COS, Ji), SE3_ERR_SINGULAR);
     for (int i = 0; i < 9; ++i) assert_true((&Ji[0][0])[i] == sentinel);
-    assert_int_equal(se3_euler_rates_from_omega(rpy, w, SE3_GIMBAL_MIN_COS, rates), SE3_ERR_SINGULAR);
+    assert_int_equal(se3_euler_rates_from_omega(rpy, w, SE3_GIMBAL_MIN_COS, rates),
+                     SE3_ERR_SINGULAR);
     for (int i = 0; i < 3; ++i) assert_true(rates[i] == sentinel);
     // J itself stays defined at the singularity.
     double J[3][3];
@@ -656,10 +659,12 @@ static void test_nonfinite_inputs(void **state) {
       for (int i = 0; i < 3; ++i) rates[i] = sentinel;
       rpy[pos] = bad[k];
       assert_int_equal(se3_euler_rate_jacobian_inv(rpy, SE3_GIMBAL_MIN_COS, Ji), SE3_ERR_NONFINITE);
-      assert_int_equal(se3_euler_rates_from_omega(rpy, w, SE3_GIMBAL_MIN_COS, rates), SE3_ERR_NONFINITE);
+      assert_int_equal(se3_euler_rates_from_omega(rpy, w, SE3_GIMBAL_MIN_COS, rates),
+                       SE3_ERR_NONFINITE);
       rpy[pos] = 0.2;
       w[pos] = bad[k];
-      assert_int_equal(se3_euler_rates_from_omega(rpy, w, SE3_GIMBAL_MIN_COS, rates), SE3_ERR_NONFINITE);
+      assert_int_equal(se3_euler_rates_from_omega(rpy, w, SE3_GIMBAL_MIN_COS, rates),
+                       SE3_ERR_NONFINITE);
       for (int i = 0; i < 9; ++i) assert_true((&Ji[0][0])[i] == sentinel);
       for (int i = 0; i < 3; ++i) assert_true(rates[i] == sentinel);
     }
