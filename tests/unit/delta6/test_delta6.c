@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "delta6/delta6.h"
+#include "se3/se3.h"
 
 #define NVAR 2
 #define PI 3.14159265358979323846
@@ -403,6 +404,43 @@ static void test_moment_and_torque_form(void **state) {
   }
 }
 
+/// The FK orientation is the rotation Rz(θ6)·Rx(θ4)·Ry(θ5), in the XYZ
+/// convention of se3.h (se3_rot_from_rpy / se3_rpy_from_rot agree with it).
+static void test_orientation_matches_se3(void **state) {
+  (void)state;
+  uint64_t seed = 7;
+  d6_params_t p;
+  d6_params_default(&p);
+  double worst = 0.0;
+  for (int n = 0; n < 2000; ++n) {
+    double th[6], pose[6], R[3][3], rpy[3];
+    random_theta(&seed, n < 1000 ? 1.0 : 2.5, th);
+    assert_int_equal(d6_fk(&p, th, pose), D6_OK);
+    const double rz[3] = {0, 0, th[5]}, rx[3] = {th[3], 0, 0}, ry[3] = {0, th[4], 0};
+    double Rz[3][3], Rx[3][3], Ry[3][3], T[3][3], Rf[3][3];
+    se3_rot_from_rpy(rz, Rz);
+    se3_rot_from_rpy(rx, Rx);
+    se3_rot_from_rpy(ry, Ry);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        T[i][j] = 0;
+        for (int k = 0; k < 3; ++k) T[i][j] += Rz[i][k] * Rx[k][j];
+      }
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        Rf[i][j] = 0;
+        for (int k = 0; k < 3; ++k) Rf[i][j] += T[i][k] * Ry[k][j];
+      }
+    se3_rot_from_rpy(pose + 3, R);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) worst = fmax(worst, fabs(R[i][j] - Rf[i][j]));
+    se3_rpy_from_rot(Rf, rpy);
+    worst = fmax(worst, maxabs_diff(rpy, pose + 3, 3));
+  }
+  print_message("orientation vs se3: max diff %.3g\n", worst);
+  assert_true(worst < 1e-13);
+}
+
 /* --- inverse wrench ---------------------------------------------------------- */
 
 /// inverse(forward(θ)) = θ cold and warm; warm from a nearby guess gives the
@@ -524,6 +562,7 @@ int main(void) {
       cmocka_unit_test(test_wrench_jacobian_fd),
       cmocka_unit_test(test_force_is_virtual_work),
       cmocka_unit_test(test_moment_and_torque_form),
+      cmocka_unit_test(test_orientation_matches_se3),
       cmocka_unit_test(test_inverse_wrench_identity),
       cmocka_unit_test(test_inverse_wrench_status),
       cmocka_unit_test(test_range_matches_published),
