@@ -166,7 +166,8 @@ double d6_joint_stiffness(const d6_params_t *p, int i) {
 void d6_theta_from_counts(const d6_params_t *p, const int32_t counts[D6_JOINTS],
                           double theta_rad[D6_JOINTS]) {
   for (int i = 0; i < D6_JOINTS; ++i) {
-    theta_rad[i] = (double)p->joint_sign[i] * (((double)counts[i] / D6_COUNTS_PER_TURN_SDK) * (2.0 * D6_PI));
+    const double turns = (double)counts[i] / D6_COUNTS_PER_TURN_SDK;
+    theta_rad[i] = (double)p->joint_sign[i] * (turns * (2.0 * D6_PI));
   }
 }
 
