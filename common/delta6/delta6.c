@@ -200,8 +200,10 @@ static void d6_cross3(const double a[3], const double b[3], double out[3]) {
   out[2] = z;
 }
 
-/// Inverse of a 3x3 matrix by the adjugate; 0 if singular.
-static int d6_inv3(const double m[3][3], double inv[3][3]) {
+/// Inverse of a 3x3 matrix by the adjugate; 0 if singular. (Matrix inputs of
+/// the static helpers are not const-qualified: C99 does not convert
+/// double (*)[3] to const double (*)[3] implicitly; they are not written.)
+static int d6_inv3(double m[3][3], double inv[3][3]) {
   const double c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1];
   const double c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
   const double c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
@@ -350,7 +352,7 @@ static d6_status_t d6_trans_fk(const d6_geo_t *g, const double th[3], d6_trans_t
 }
 
 /// ∂p/∂θ (3x3) from the constraint rows: D·dp = diag(b)·dθ with D rows d_i.
-static d6_status_t d6_trans_jacobian(const d6_trans_t *s, double Jp[3][3]) {
+static d6_status_t d6_trans_jacobian(d6_trans_t *s, double Jp[3][3]) {
   double Dinv[3][3];
   if (!d6_inv3(s->d, Dinv)) {
     return D6_ERR_SINGULAR;
@@ -410,7 +412,7 @@ static void d6_rot_zxy(const double th[D6_JOINTS], double R[3][3]) {
 
 /// Intrinsic XYZ angles of R = Rx(φ)·Ry(ϑ)·Rz(ψ), ϑ in [−π/2, π/2]; at the
 /// gimbal lock ψ = 0 (as scipy).
-static void d6_rpy_from_rot(const double R[3][3], double rpy[3]) {
+static void d6_rpy_from_rot(double R[3][3], double rpy[3]) {
   const double cp = sqrt(R[1][2] * R[1][2] + R[2][2] * R[2][2]);
   rpy[1] = atan2(R[0][2], cp);
   if (cp > D6_GIMBAL_EPS) {
@@ -443,7 +445,7 @@ static void d6_rot_xyz(const double rpy[3], double R[3][3]) {
 
 /// (θ4, θ5, θ6) with Rz(θ6)·Rx(θ4)·Ry(θ5) = R, θ4 in [−π/2, π/2]; at the
 /// gimbal lock θ5 = 0 (as scipy).
-static void d6_zxy_from_rot(const double R[3][3], double th456[3]) {
+static void d6_zxy_from_rot(double R[3][3], double th456[3]) {
   const double cb = sqrt(R[2][0] * R[2][0] + R[2][2] * R[2][2]);
   th456[0] = atan2(R[2][1], cb);
   if (cb > D6_GIMBAL_EPS) {
