@@ -1,0 +1,413 @@
+#include "can/sensor_client.hpp"
+
+#include <cmath>
+
+#include "can/d6_can_phys.h"
+
+namespace d6::can {
+namespace {
+
+// Frame bits of a sample (internal): classic frames 0..5, FD frames 6..7.
+constexpr uint8_t kFrForce = 0x01, kFrMoment = 0x02, kFrPosition = 0x04, kFrOrientation = 0x08,
+                  kFrRawA = 0x10, kFrRawB = 0x20, kFrFdSample = 0x40, kFrFdRaw = 0x80;
+
+uint8_t frames_for_content(uint8_t content, d6_can_layout_t layout) {
+  uint8_t f = 0;
+  if (layout == D6_CAN_LAYOUT_CLASSIC) {
+    if (content & D6_CAN_CONTENT_WRENCH) f |= kFrForce | kFrMoment;
+    if (content & D6_CAN_CONTENT_POSE) f |= kFrPosition | kFrOrientation;
+    if (content & D6_CAN_CONTENT_RAW) f |= kFrRawA | kFrRawB;
+  } else {
+    if (content & (D6_CAN_CONTENT_WRENCH | D6_CAN_CONTENT_POSE)) f |= kFrFdSample;
+    if (content & D6_CAN_CONTENT_RAW) f |= kFrFdRaw;
+  }
+  return f;
+}
+
+int popcount8(uint8_t v) {
+  int n = 0;
+  for (; v != 0; v &= static_cast<uint8_t>(v - 1)) ++n;
+  return n;
+}
+
+int to_ms(int64_t ns) { return ns <= 0 ? 0 : static_cast<int>((ns + 999999) / 1000000); }
+
+}  // namespace
+
+const char *to_string(CommandError e) {
+  switch (e) {
+    case CommandError::Ok: return "ok";
+    case CommandError::Timeout: return "timeout";
+    case CommandError::Nack: return "nack";
+    case CommandError::SendFailed: return "port failed";
+    case CommandError::Closed: return "port closed";
+    case CommandError::BadArgument: return "bad argument";
+  }
+  return "unknown";
+}
+
+const char *nack_string(uint8_t result) {
+  switch (result) {
+    case D6_CAN_ACK_OK: return "ok";
+    case D6_CAN_NACK_OPCODE: return "unknown opcode";
+    case D6_CAN_NACK_LENGTH: return "wrong command length";
+    case D6_CAN_NACK_ARGUMENT: return "argument out of range";
+    case D6_CAN_NACK_RATE: return "stream rate/content not sustainable";
+    case D6_CAN_NACK_STATE: return "not possible in this state";
+    case D6_CAN_NACK_FAULT: return "refused: sensor fault";
+    case D6_CAN_NACK_STORAGE: return "configuration storage failed";
+    default: return "unknown nack code";
+  }
+}
+
+std::string CommandResult::message() const {
+  if (error == CommandError::Nack) {
+    return std::string("nack ") + std::to_string(nack) + ": " + nack_string(nack);
+  }
+  return to_string(error);
+}
+
+SensorClient::SensorClient(Port &port, uint8_t node) : port_(port), node_(node) {
+  port_.set_filters({Filter{node_, D6_CAN_NODE_MASK}});
+}
+
+uint8_t SensorClient::expected_content() const {
+  return commanded_content_ != 0 ? commanded_content_ : learned_content_;
+}
+
+uint32_t SensorClient::frames_per_sample(uint8_t content, d6_can_layout_t layout) const {
+  return static_cast<uint32_t>(popcount8(frames_for_content(content, layout)));
+}
+
+int64_t SensorClient::heartbeat_age_ns(int64_t now_ns) const {
+  return hb_.status_t_ns == 0 ? -1 : now_ns - hb_.status_t_ns;
+}
+
+void SensorClient::handle(const TimedFrame &tf) {
+  d6_can_msg_type_t type;
+  uint8_t node;
+  const d6_can_err_t ce = d6_can_classify(&tf.frame, &type, &node);
+  if (ce == D6_CAN_ERR_ID || ce == D6_CAN_ERR_ARG) {
+    ++stats_.not_delta6;
+    return;
+  }
+  if ((tf.frame.id & D6_CAN_NODE_MASK) != node_) {
+    ++stats_.other_nodes;
+    return;
+  }
+  d6_can_msg_t m;
+  if (d6_can_unpack(&tf.frame, &m) != D6_CAN_OK) {
+    ++stats_.malformed;
+    return;
+  }
+  ++stats_.frames;
+  if (on_message_) on_message_(m, tf.t_ns);
+  switch (m.type) {
+    case D6_CAN_MSG_STATUS: {
+      if (hb_.status_t_ns != 0 && m.u.status.uptime_s + 1U < hb_.status.uptime_s) {
+        ++stats_.reboots;
+        have_last_ = false;  // the counter restarts; not a loss
+      }
+      hb_.status = m.u.status;
+      hb_.status_t_ns = tf.t_ns;
+      ++stats_.heartbeats;
+      if (m.u.status.content != 0) commanded_content_ = m.u.status.content;
+      break;
+    }
+    case D6_CAN_MSG_INFO:
+      hb_.info = m.u.info;
+      hb_.info_t_ns = tf.t_ns;
+      break;
+    case D6_CAN_MSG_ACK:
+      ++stats_.acks;
+      if (waiting_ && m.u.ack.opcode == wait_opcode_ && m.u.ack.token == wait_token_) {
+        ack_ = m.u.ack;
+        ack_t_ns_ = tf.t_ns;
+        ack_seen_ = true;
+      }
+      break;
+    case D6_CAN_MSG_COMMAND: break;  // another host talking to our sensor
+    default: handle_stream(m, tf.t_ns); break;
+  }
+}
+
+void SensorClient::begin_sample(d6_can_layout_t layout, uint32_t wire, int64_t t_ns) {
+  cur_ = Sample{};
+  cur_.node = node_;
+  cur_.layout = layout;
+  cur_.wire_seq = wire;
+  cur_.t_ns = t_ns;
+  pending_ = true;
+  if (!have_last_ || layout != last_layout_) {
+    cur_.seq = have_last_ ? last_seq_ + 1 : wire;
+    return;
+  }
+  const bool classic = layout == D6_CAN_LAYOUT_CLASSIC;
+  const uint64_t modulo = classic ? 256U : (1ULL << 32);
+  uint64_t d = (static_cast<uint64_t>(wire) + modulo - last_wire_) % modulo;
+  if (d == 0 || d > modulo / 2) {
+    ++stats_.seq_restarts;
+    cur_.seq = last_seq_ + 1;
+    return;
+  }
+  // An 8-bit counter aliases after 256 samples: use the time since the last
+  // sample and the stream rate to pick the right number of wraps.
+  const uint16_t rate = hb_.status_t_ns != 0 ? hb_.status.rate_hz : 0;
+  if (classic && rate != 0) {
+    const double expected = static_cast<double>(t_ns - last_t_ns_) * 1e-9 * rate;
+    if (expected > 128.0) {
+      const double wraps = std::floor((expected - static_cast<double>(d)) / 256.0 + 0.5);
+      if (wraps > 0) d += static_cast<uint64_t>(wraps) * 256U;
+    }
+  }
+  stats_.lost_samples += d - 1;
+  stats_.lost_frames += (d - 1) * frames_per_sample(expected_content(), layout);
+  cur_.seq = last_seq_ + d;
+}
+
+void SensorClient::deliver() {
+  if (!pending_) return;
+  pending_ = false;
+  const uint8_t got = cur_.parts;  // frame bits while assembling
+  uint8_t parts = 0;
+  if ((got & (kFrForce | kFrMoment)) == (kFrForce | kFrMoment)) parts |= D6_CAN_CONTENT_WRENCH;
+  if ((got & (kFrPosition | kFrOrientation)) == (kFrPosition | kFrOrientation)) {
+    parts |= D6_CAN_CONTENT_POSE;
+  }
+  if ((got & (kFrRawA | kFrRawB)) == (kFrRawA | kFrRawB)) parts |= D6_CAN_CONTENT_RAW;
+  if (got & kFrFdRaw) parts |= D6_CAN_CONTENT_RAW;
+  if (got & kFrFdSample) parts |= fd_content_;
+  const uint8_t want = frames_for_content(expected_content(), cur_.layout);
+  const uint8_t missing = static_cast<uint8_t>(want & ~got);
+  cur_.parts = parts;
+  cur_.complete = missing == 0;
+  ++stats_.samples;
+  if (!cur_.complete) {
+    ++stats_.incomplete_samples;
+    stats_.lost_frames += static_cast<uint64_t>(popcount8(missing));
+  }
+  have_last_ = true;
+  last_wire_ = cur_.wire_seq;
+  last_seq_ = cur_.seq;
+  last_t_ns_ = cur_.t_ns;
+  last_layout_ = cur_.layout;
+  latest_ = cur_;
+  if (on_sample_) on_sample_(cur_);
+}
+
+void SensorClient::flush() { deliver(); }
+
+void SensorClient::handle_stream(const d6_can_msg_t &m, int64_t t_ns) {
+  const bool fd = m.type == D6_CAN_MSG_FD_SAMPLE || m.type == D6_CAN_MSG_FD_RAW;
+  const d6_can_layout_t layout = fd ? D6_CAN_LAYOUT_FD : D6_CAN_LAYOUT_CLASSIC;
+  uint32_t wire = 0;
+  switch (m.type) {
+    case D6_CAN_MSG_FD_SAMPLE: wire = m.u.fd_sample.seq; break;
+    case D6_CAN_MSG_FD_RAW: wire = m.u.fd_raw.seq; break;
+    case D6_CAN_MSG_RAW_A:
+    case D6_CAN_MSG_RAW_B: wire = m.u.raw3.seq; break;
+    default: wire = m.u.vec3.seq; break;
+  }
+  if (!(pending_ && layout == cur_.layout && wire == cur_.wire_seq)) {
+    if (!pending_ && have_last_ && layout == last_layout_ && wire == last_wire_) {
+      ++stats_.late_frames;
+      return;
+    }
+    deliver();
+    begin_sample(layout, wire, t_ns);
+  }
+  cur_.t_ns = t_ns;
+  uint8_t bit = 0;
+  switch (m.type) {
+    case D6_CAN_MSG_FORCE:
+    case D6_CAN_MSG_MOMENT:
+    case D6_CAN_MSG_POSITION:
+    case D6_CAN_MSG_ORIENTATION: {
+      const int q = static_cast<int>(m.type) - static_cast<int>(D6_CAN_MSG_FORCE);
+      bit = static_cast<uint8_t>(1U << q);
+      double *dst = q < 2 ? &cur_.wrench[3 * q] : &cur_.pose[3 * (q - 2)];
+      const bool sat = (m.u.vec3.status & D6_CAN_ST_SATURATED) != 0;
+      for (int i = 0; i < 3; ++i) {
+        dst[i] = d6_can_phys_vec3(m.type, i, m.u.vec3.v[i]);
+        if (sat && (m.u.vec3.v[i] == INT16_MAX || m.u.vec3.v[i] == INT16_MIN)) {
+          cur_.sat_mask = static_cast<uint16_t>(cur_.sat_mask | (1U << (3 * q + i)));
+        }
+      }
+      cur_.status |= m.u.vec3.status;
+      learned_content_ |= q < 2 ? D6_CAN_CONTENT_WRENCH : D6_CAN_CONTENT_POSE;
+      break;
+    }
+    case D6_CAN_MSG_RAW_A:
+    case D6_CAN_MSG_RAW_B: {
+      const int h = m.type == D6_CAN_MSG_RAW_B ? 1 : 0;
+      bit = h ? kFrRawB : kFrRawA;
+      for (int i = 0; i < 3; ++i) cur_.raw[3 * h + i] = m.u.raw3.count[i];
+      cur_.raw_err = static_cast<uint8_t>(cur_.raw_err | (m.u.raw3.err_mask << (3 * h)));
+      cur_.status |= m.u.raw3.status;
+      learned_content_ |= D6_CAN_CONTENT_RAW;
+      break;
+    }
+    case D6_CAN_MSG_FD_SAMPLE: {
+      bit = kFrFdSample;
+      d6_can_phys_t p;
+      d6_can_phys_from_fd_sample(&m.u.fd_sample, &p);
+      for (int i = 0; i < 6; ++i) {
+        cur_.wrench[i] = p.wrench[i];
+        cur_.pose[i] = p.pose[i];
+      }
+      cur_.sat_mask = static_cast<uint16_t>(cur_.sat_mask | m.u.fd_sample.sat_mask);
+      cur_.status |= m.u.fd_sample.status;
+      fd_content_ = m.u.fd_sample.content;
+      learned_content_ |= m.u.fd_sample.content;
+      break;
+    }
+    case D6_CAN_MSG_FD_RAW:
+      bit = kFrFdRaw;
+      for (int i = 0; i < 6; ++i) cur_.raw[i] = m.u.fd_raw.count[i];
+      cur_.raw_err = m.u.fd_raw.err_mask;
+      cur_.status |= m.u.fd_raw.status;
+      learned_content_ |= D6_CAN_CONTENT_RAW;
+      break;
+    default: return;
+  }
+  cur_.parts |= bit;
+  // Without a STATUS or an acknowledged SET_STREAM the content is learned from
+  // one whole sample first (delivered when the counter moves on).
+  if (commanded_content_ == 0 && !have_last_) return;
+  const uint8_t want = frames_for_content(expected_content(), layout);
+  if (want != 0 && (cur_.parts & want) == want) deliver();
+}
+
+int SensorClient::poll(int timeout_ms) {
+  const int64_t deadline = monotonic_ns() + static_cast<int64_t>(timeout_ms) * 1000000LL;
+  int n = 0;
+  for (;;) {
+    TimedFrame tf;
+    const int left = to_ms(deadline - monotonic_ns());
+    const IoResult r = port_.receive(tf, left);
+    if (r == IoResult::Ok) {
+      handle(tf);
+      ++n;
+      continue;
+    }
+    if (r == IoResult::Timeout) {
+      if (monotonic_ns() >= deadline) return n;
+      if (left > 0) return n;  // interrupted by a signal: give the caller a look
+      continue;
+    }
+    return n > 0 ? n : -1;
+  }
+}
+
+CommandResult SensorClient::send_and_wait_ack(const d6_can_frame_t &frame, uint8_t opcode,
+                                              uint8_t token, int timeout_ms) {
+  CommandResult res;
+  waiting_ = true;
+  ack_seen_ = false;
+  wait_opcode_ = opcode;
+  wait_token_ = token;
+  const int64_t t0 = monotonic_ns();
+  const int64_t deadline = t0 + static_cast<int64_t>(timeout_ms) * 1000000LL;
+  const IoResult s = port_.send(frame);
+  if (s != IoResult::Ok) {
+    waiting_ = false;
+    res.error = s == IoResult::Closed ? CommandError::Closed : CommandError::SendFailed;
+    return res;
+  }
+  while (!ack_seen_) {
+    const int64_t left = deadline - monotonic_ns();
+    if (left <= 0) break;
+    TimedFrame tf;
+    const IoResult r = port_.receive(tf, to_ms(left));
+    if (r == IoResult::Ok) {
+      handle(tf);
+    } else if (r == IoResult::Closed) {
+      waiting_ = false;
+      res.error = CommandError::Closed;
+      return res;
+    } else if (r == IoResult::Error) {
+      waiting_ = false;
+      res.error = CommandError::SendFailed;
+      return res;
+    }
+  }
+  waiting_ = false;
+  if (!ack_seen_) {
+    res.error = CommandError::Timeout;
+    return res;
+  }
+  res.latency_ns = ack_t_ns_ - t0;
+  res.detail = ack_.detail;
+  res.nack = ack_.result;
+  res.error = ack_.result == D6_CAN_ACK_OK ? CommandError::Ok : CommandError::Nack;
+  return res;
+}
+
+CommandResult SensorClient::command(d6_can_command_t cmd, int timeout_ms) {
+  token_ = static_cast<uint8_t>(token_ == 255 ? 1 : token_ + 1);  // 0 is kept for "unknown"
+  cmd.token = token_;
+  d6_can_frame_t f;
+  if (d6_can_pack_command(node_, &cmd, &f) != D6_CAN_OK) {
+    CommandResult r;
+    r.error = CommandError::BadArgument;
+    return r;
+  }
+  CommandResult r = send_and_wait_ack(f, cmd.opcode, cmd.token, timeout_ms);
+  if (r.ok() && cmd.opcode == D6_CAN_OP_SET_STREAM) commanded_content_ = cmd.content;
+  return r;
+}
+
+namespace {
+d6_can_command_t simple(d6_can_opcode_t op) {
+  d6_can_command_t c{};
+  c.opcode = static_cast<uint8_t>(op);
+  c.layout = D6_CAN_LAYOUT_CLASSIC;
+  return c;
+}
+}  // namespace
+
+CommandResult SensorClient::tare(int t) { return command(simple(D6_CAN_OP_TARE), t); }
+CommandResult SensorClient::clear_tare(int t) { return command(simple(D6_CAN_OP_CLEAR_TARE), t); }
+CommandResult SensorClient::zero(int t) { return command(simple(D6_CAN_OP_ZERO), t); }
+CommandResult SensorClient::start(int t) { return command(simple(D6_CAN_OP_START), t); }
+CommandResult SensorClient::stop(int t) { return command(simple(D6_CAN_OP_STOP), t); }
+CommandResult SensorClient::reboot(int t) { return command(simple(D6_CAN_OP_REBOOT), t); }
+
+CommandResult SensorClient::set_stream(uint16_t rate_hz, uint8_t content, d6_can_layout_t layout,
+                                       int t) {
+  d6_can_command_t c = simple(D6_CAN_OP_SET_STREAM);
+  c.rate_hz = rate_hz;
+  c.content = content;
+  c.layout = layout;
+  return command(c, t);
+}
+
+CommandResult SensorClient::set_node_id(uint8_t new_node, int t) {
+  d6_can_command_t c = simple(D6_CAN_OP_SET_NODE_ID);
+  c.node_id = new_node;
+  return command(c, t);
+}
+
+CommandResult SensorClient::query(int timeout_ms) {
+  const int64_t deadline = monotonic_ns() + static_cast<int64_t>(timeout_ms) * 1000000LL;
+  CommandResult r = command(simple(D6_CAN_OP_QUERY), timeout_ms);
+  if (!r.ok()) return r;
+  while (hb_.status_t_ns < ack_t_ns_) {
+    const int64_t left = deadline - monotonic_ns();
+    if (left <= 0) {
+      r.error = CommandError::Timeout;  // ACK came, the STATUS after it did not
+      return r;
+    }
+    TimedFrame tf;
+    const IoResult io = port_.receive(tf, to_ms(left));
+    if (io == IoResult::Ok) {
+      handle(tf);
+    } else if (io == IoResult::Closed || io == IoResult::Error) {
+      r.error = io == IoResult::Closed ? CommandError::Closed : CommandError::SendFailed;
+      return r;
+    }
+  }
+  return r;
+}
+
+}  // namespace d6::can
