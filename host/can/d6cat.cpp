@@ -280,9 +280,11 @@ int main(int argc, char **argv) {
   d6::can::SensorClient client(*port, static_cast<uint8_t>(node));
   const int64_t t0 = d6::can::monotonic_ns();
   long printed = 0;
+  bool printing = false;  // set once the commands are done
+  auto want_more = [&] { return printing && !g_stop && (count < 0 || printed < count); };
   if (frames) {
     client.on_message([&](const d6_can_msg_t &m, int64_t t) {
-      if (!listen || g_stop) return;
+      if (!want_more()) return;
       d6_can_frame_t f;
       if (d6_can_pack(&m, &f) != D6_CAN_OK) return;
       if (!quiet) print_frame(m, f, t, t0);
@@ -290,7 +292,7 @@ int main(int argc, char **argv) {
     });
   } else {
     client.on_sample([&](const d6::can::Sample &s) {
-      if (!listen || g_stop) return;
+      if (!want_more()) return;
       if (!quiet) print_sample(s, t0);
       ++printed;
     });
@@ -353,6 +355,7 @@ int main(int argc, char **argv) {
     if (!(c.op == D6_CAN_OP_TARE || c.op == D6_CAN_OP_CLEAR_TARE || c.op == D6_CAN_OP_ZERO)) run(c);
   }
   if (!listen) return 0;
+  printing = true;
 
   const int64_t end_ns = duration_s > 0 ? t0 + static_cast<int64_t>(duration_s * 1e9) : -1;
   while (!g_stop && (count < 0 || printed < count)) {
@@ -368,9 +371,9 @@ int main(int argc, char **argv) {
   }
   const auto &st = client.stats();
   std::fprintf(stderr,
-               "d6cat: %" PRIu64 " samples (%" PRIu64 " incomplete), lost %" PRIu64
+               "d6cat: printed %ld; received %" PRIu64 " samples (%" PRIu64 " incomplete), lost %" PRIu64
                " samples / %" PRIu64 " frames, %" PRIu64 " malformed, %" PRIu64 " heartbeats\n",
-               st.samples, st.incomplete_samples, st.lost_samples, st.lost_frames, st.malformed,
+               printed, st.samples, st.incomplete_samples, st.lost_samples, st.lost_frames, st.malformed,
                st.heartbeats);
   return 0;
 }

@@ -145,20 +145,22 @@ void SensorClient::begin_sample(d6_can_layout_t layout, uint32_t wire, int64_t t
   const bool classic = layout == D6_CAN_LAYOUT_CLASSIC;
   const uint64_t modulo = classic ? 256U : (1ULL << 32);
   uint64_t d = (static_cast<uint64_t>(wire) + modulo - last_wire_) % modulo;
-  if (d == 0 || d > modulo / 2) {
+  // An 8-bit counter aliases after 256 samples: the time since the last
+  // sample and the stream rate pick the number of wraps.
+  const uint16_t rate = hb_.status_t_ns != 0 ? hb_.status.rate_hz : 0;
+  bool timed = false;
+  if (classic && rate != 0) {
+    const double expected = static_cast<double>(t_ns - last_t_ns_) * 1e-9 * rate;
+    if (expected > 64.0) {
+      const double wraps = std::floor((expected - static_cast<double>(d)) / 256.0 + 0.5);
+      if (wraps > 0) d += static_cast<uint64_t>(wraps) * 256U;
+      timed = true;
+    }
+  }
+  if (d == 0 || (!timed && d > modulo / 2)) {
     ++stats_.seq_restarts;
     cur_.seq = last_seq_ + 1;
     return;
-  }
-  // An 8-bit counter aliases after 256 samples: use the time since the last
-  // sample and the stream rate to pick the right number of wraps.
-  const uint16_t rate = hb_.status_t_ns != 0 ? hb_.status.rate_hz : 0;
-  if (classic && rate != 0) {
-    const double expected = static_cast<double>(t_ns - last_t_ns_) * 1e-9 * rate;
-    if (expected > 128.0) {
-      const double wraps = std::floor((expected - static_cast<double>(d)) / 256.0 + 0.5);
-      if (wraps > 0) d += static_cast<uint64_t>(wraps) * 256U;
-    }
   }
   stats_.lost_samples += d - 1;
   stats_.lost_frames += (d - 1) * frames_per_sample(expected_content(), layout);
@@ -392,10 +394,10 @@ CommandResult SensorClient::query(int timeout_ms) {
   const int64_t deadline = monotonic_ns() + static_cast<int64_t>(timeout_ms) * 1000000LL;
   CommandResult r = command(simple(D6_CAN_OP_QUERY), timeout_ms);
   if (!r.ok()) return r;
-  while (hb_.status_t_ns < ack_t_ns_) {
+  while (hb_.status_t_ns < ack_t_ns_ || hb_.info_t_ns < ack_t_ns_) {
     const int64_t left = deadline - monotonic_ns();
     if (left <= 0) {
-      r.error = CommandError::Timeout;  // ACK came, the STATUS after it did not
+      r.error = CommandError::Timeout;  // ACK came, STATUS/INFO after it did not
       return r;
     }
     TimedFrame tf;

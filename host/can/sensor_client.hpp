@@ -114,7 +114,7 @@ class SensorClient {
   CommandResult start(int timeout_ms = kDefaultTimeoutMs);
   CommandResult stop(int timeout_ms = kDefaultTimeoutMs);
   CommandResult reboot(int timeout_ms = kDefaultTimeoutMs);
-  /// ACK, then waits (same timeout) for the STATUS that follows it.
+  /// ACK, then waits (same timeout) for the STATUS and INFO that follow it.
   CommandResult query(int timeout_ms = kDefaultTimeoutMs);
   CommandResult set_node_id(uint8_t new_node, int timeout_ms = kDefaultTimeoutMs);
   /// Sends any frame (e.g. a malformed command) and waits for an ACK echoing

@@ -1,0 +1,312 @@
+// Sensor client against a protocol peer (responder.hpp) on a private udp
+// bus: decoded values, saturation flags, loss counting with wrap-around,
+// incomplete samples, commands with ACK / NACK / timeout, two sensors on one
+// bus, heartbeat tracking.
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+extern "C" {
+#include <cmocka.h>
+}
+
+#include <atomic>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+#include "can/d6_can_phys.h"
+#include "can/sensor_client.hpp"
+#include "responder.hpp"
+#include "test_util.hpp"
+
+using d6::can::CommandError;
+using d6::can::Sample;
+using d6::can::SensorClient;
+
+namespace {
+
+int16_t clip(int32_t v) { return d6_can_sat16(v, nullptr); }
+
+// Checks a sample against the responder's formula for counter value `seq`.
+bool matches(const Sample &s, uint32_t seq, bool raw_expected) {
+  const d6_can_sample_t e = d6test::expected_sample(seq);
+  if (s.parts & D6_CAN_CONTENT_WRENCH) {
+    for (int i = 0; i < 3; ++i) {
+      if (s.wrench[i] != d6_can_force_n(clip(e.force[i]))) return false;
+      if (s.wrench[3 + i] != d6_can_moment_nm(clip(e.moment[i]))) return false;
+    }
+    const bool sat = e.force[0] != clip(e.force[0]);
+    if (sat != ((s.sat_mask & 1U) != 0) || sat != ((s.status & D6_CAN_ST_SATURATED) != 0)) return false;
+  }
+  if (s.parts & D6_CAN_CONTENT_POSE) {
+    for (int i = 0; i < 3; ++i) {
+      if (s.pose[i] != d6_can_position_m(i, clip(e.position[i]))) return false;
+      if (s.pose[3 + i] != d6_can_orientation_rad(clip(e.orientation[i]))) return false;
+    }
+  }
+  if (raw_expected) {
+    for (int i = 0; i < 6; ++i) {
+      if (s.raw[i] != e.raw[i]) return false;
+    }
+    if (s.raw_err != e.raw_err) return false;
+  }
+  return true;
+}
+
+struct Rig {
+  std::unique_ptr<d6::can::Port> port;
+  std::unique_ptr<SensorClient> client;
+  std::unique_ptr<d6test::Responder> responder;
+  std::vector<Sample> samples;
+  Rig(int bus, d6test::ResponderConfig cfg, uint8_t client_node = 0xFF) {
+    const std::string uri = d6test::private_bus(bus);
+    port = d6::can::open_port(uri);  // before the responder: no frame is missed
+    client = std::make_unique<SensorClient>(*port, client_node == 0xFF ? cfg.node : client_node);
+    client->on_sample([this](const Sample &s) { samples.push_back(s); });
+    responder = std::make_unique<d6test::Responder>(d6::can::open_port(uri), std::move(cfg));
+  }
+  void run_ms(int ms) { client->poll(ms); }
+};
+
+}  // namespace
+
+static void test_stream_values_classic(void **) {
+  d6test::ResponderConfig cfg;
+  cfg.node = 1;
+  Rig rig(0, cfg);
+  rig.run_ms(350);
+  const auto &st = rig.client->stats();
+  assert_true(rig.samples.size() > 150);
+  assert_int_equal(st.lost_samples, 0);
+  assert_int_equal(st.incomplete_samples, 0);
+  assert_int_equal(st.malformed, 0);
+  assert_true(st.heartbeats >= 2);
+  assert_true(rig.client->heartbeat_age_ns(d6::can::monotonic_ns()) < 300000000LL);
+  assert_int_equal(rig.client->heartbeat().info.config_crc, 0xC0FFEE11U);
+  // The 8-bit wire counter: find the responder counter of the first sample.
+  const Sample &first = rig.samples.front();
+  bool found = false;
+  uint32_t base = 0;
+  for (uint32_t b = first.wire_seq; b <= rig.responder->samples_made(); b += 256) {
+    if (matches(first, b, false)) {
+      base = b;
+      found = true;
+      break;
+    }
+  }
+  assert_true(found);
+  int saturated = 0;
+  for (size_t k = 0; k < rig.samples.size(); ++k) {
+    const Sample &s = rig.samples[k];
+    assert_true(s.complete);
+    assert_int_equal(s.parts, D6_CAN_CONTENT_WRENCH | D6_CAN_CONTENT_POSE);
+    assert_int_equal(s.seq - first.seq, k);  // consecutive, unwrapped across 255 → 0
+    assert_true(matches(s, base + static_cast<uint32_t>(k), false));
+    if (k > 0) assert_true(s.t_ns >= rig.samples[k - 1].t_ns);
+    saturated += (s.sat_mask & 1U) != 0;
+  }
+  assert_true(saturated >= 1);  // every 97th sample clips Fx at +32.767 N
+}
+
+static void test_loss_counting_wraparound(void **) {
+  d6test::ResponderConfig cfg;
+  cfg.node = 2;
+  // 20 + 1 + 300 lost samples (the last gap is longer than the 8-bit counter),
+  // and one frame (MOMENT) of sample 800 lost.
+  cfg.drop_sample = [](uint32_t s) {
+    return (s >= 500 && s < 520) || s == 600 || (s >= 700 && s < 1000);
+  };
+  cfg.drop_frame = [](uint32_t s, size_t k) { return s == 1100 && k == 1; };
+  Rig rig(1, cfg);
+  while (rig.responder->samples_made() < 1250) rig.run_ms(20);
+  rig.run_ms(20);
+  rig.responder->stop();
+  rig.run_ms(20);
+  rig.client->flush();
+  const auto &st = rig.client->stats();
+  assert_int_equal(rig.port->stats().rx_gaps, 0);  // the udp bus itself lost nothing
+  assert_int_equal(st.lost_samples, 321);
+  assert_int_equal(st.incomplete_samples, 1);
+  assert_int_equal(st.lost_frames, 321 * 4 + 1);
+  assert_int_equal(st.seq_restarts, 0);
+  // Unwrapped counter: last − first + 1 = delivered + lost.
+  const uint64_t span = rig.samples.back().seq - rig.samples.front().seq + 1;
+  assert_int_equal(span, rig.samples.size() + st.lost_samples);
+  int incomplete = 0;
+  for (const Sample &s : rig.samples) {
+    if (!s.complete) {
+      ++incomplete;
+      assert_int_equal(s.parts, D6_CAN_CONTENT_POSE);  // wrench half-missing
+    }
+  }
+  assert_int_equal(incomplete, 1);
+}
+
+static void test_commands_ack_nack(void **) {
+  d6test::ResponderConfig cfg;
+  cfg.node = 3;
+  cfg.mute_opcodes_mask = 1U << D6_CAN_OP_REBOOT;
+  Rig rig(2, cfg);
+  SensorClient &c = *rig.client;
+  rig.run_ms(50);
+
+  auto r = c.tare();
+  assert_true(r.ok());
+  assert_true(r.latency_ns > 0 && r.latency_ns < 200000000LL);
+  rig.samples.clear();
+  rig.run_ms(50);
+  assert_false(rig.samples.empty());
+  assert_true(rig.samples.back().status & D6_CAN_ST_TARED);
+  assert_true(c.clear_tare().ok());
+  assert_true(c.zero().ok());
+
+  // Raw counts at 1500 Hz.
+  r = c.set_stream(1500, D6_CAN_CONTENT_RAW, D6_CAN_LAYOUT_CLASSIC);
+  assert_true(r.ok());
+  assert_int_equal(r.detail, 1500);
+  rig.run_ms(30);
+  rig.samples.clear();
+  rig.run_ms(100);
+  assert_true(rig.samples.size() > 50);
+  for (const Sample &s : rig.samples) assert_int_equal(s.parts, D6_CAN_CONTENT_RAW);
+
+  // 4 kHz wrench+pose does not fit classic CAN (max 1846 Hz), fits CAN FD.
+  r = c.set_stream(4000, D6_CAN_CONTENT_DEFAULT, D6_CAN_LAYOUT_CLASSIC);
+  assert_int_equal(r.error, CommandError::Nack);
+  assert_int_equal(r.nack, D6_CAN_NACK_RATE);
+  r = c.set_stream(4000, D6_CAN_CONTENT_ALL, D6_CAN_LAYOUT_FD);
+  assert_true(r.ok());
+  rig.run_ms(30);
+  rig.samples.clear();
+  rig.run_ms(150);
+  assert_true(rig.samples.size() > 200);
+  for (const Sample &s : rig.samples) {
+    assert_int_equal(s.layout, D6_CAN_LAYOUT_FD);
+    assert_int_equal(s.parts, D6_CAN_CONTENT_ALL);
+    assert_true(s.complete);
+    assert_true(matches(s, s.wire_seq, true));  // 32-bit counter: exact
+  }
+
+  // Stop, then nothing streams; start again.
+  assert_true(c.stop().ok());
+  rig.run_ms(30);
+  rig.samples.clear();
+  rig.run_ms(100);
+  assert_true(rig.samples.empty());
+  assert_true(c.start().ok());
+  rig.run_ms(50);
+  assert_false(rig.samples.empty());
+
+  // Query: ACK, then a fresh STATUS.
+  r = c.query();
+  assert_true(r.ok());
+  assert_int_equal(r.detail, 0xC0FFEE11U);
+  assert_int_equal(c.heartbeat().status.rate_hz, 4000);
+  assert_int_equal(c.heartbeat().status.layout, D6_CAN_LAYOUT_FD);
+  assert_true(c.heartbeat().status.streaming);
+
+  // Typed NACKs for malformed commands, decided by the peer with the codec.
+  d6_can_frame_t f{};
+  f.id = d6_can_id(D6_CAN_MSG_COMMAND, 3);
+  f.len = 5;
+  f.data[0] = D6_CAN_OP_TARE;
+  f.data[1] = 0x77;
+  r = c.send_and_wait_ack(f, D6_CAN_OP_TARE, 0x77, 200);
+  assert_int_equal(r.error, CommandError::Nack);
+  assert_int_equal(r.nack, D6_CAN_NACK_LENGTH);
+  f.len = 0;
+  r = c.send_and_wait_ack(f, 0, 0, 200);
+  assert_int_equal(r.nack, D6_CAN_NACK_LENGTH);
+  f.len = 8;
+  f.data[0] = 0x42;
+  r = c.send_and_wait_ack(f, 0x42, 0x77, 200);
+  assert_int_equal(r.nack, D6_CAN_NACK_OPCODE);
+  f.data[0] = D6_CAN_OP_START;
+  f.data[6] = 1;  // reserved byte
+  r = c.send_and_wait_ack(f, D6_CAN_OP_START, 0x77, 200);
+  assert_int_equal(r.nack, D6_CAN_NACK_ARGUMENT);
+  f.data[6] = 0;
+  f.data[0] = D6_CAN_OP_SET_STREAM;  // rate 0
+  r = c.send_and_wait_ack(f, D6_CAN_OP_SET_STREAM, 0x77, 200);
+  assert_int_equal(r.nack, D6_CAN_NACK_ARGUMENT);
+  assert_string_equal(r.message().c_str(), "nack 3: argument out of range");
+  r = c.set_node_id(5);
+  assert_int_equal(r.nack, D6_CAN_NACK_STORAGE);
+
+  // Timeout: the peer does not answer REBOOT.
+  const int64_t t0 = d6::can::monotonic_ns();
+  r = c.reboot(80);
+  const int64_t dt = d6::can::monotonic_ns() - t0;
+  assert_int_equal(r.error, CommandError::Timeout);
+  assert_true(dt >= 80000000LL && dt < 1000000000LL);
+  // The client refuses what the codec refuses, without sending.
+  r = c.set_stream(0, D6_CAN_CONTENT_WRENCH, D6_CAN_LAYOUT_CLASSIC);
+  assert_int_equal(r.error, CommandError::BadArgument);
+  assert_int_equal(c.stats().malformed, 0);
+}
+
+static void test_timeout_no_sensor(void **) {
+  auto port = d6::can::open_port(d6test::private_bus(3));
+  SensorClient c(*port, 9);
+  const int64_t t0 = d6::can::monotonic_ns();
+  const auto r = c.tare(60);
+  const int64_t dt = d6::can::monotonic_ns() - t0;
+  assert_int_equal(r.error, CommandError::Timeout);
+  assert_true(dt >= 60000000LL && dt < 1000000000LL);
+  assert_string_equal(r.message().c_str(), "timeout");
+  assert_true(c.heartbeat_age_ns(d6::can::monotonic_ns()) < 0);
+  port->close();
+  assert_int_equal(c.tare(60).error, CommandError::Closed);
+  assert_int_equal(c.poll(10), -1);
+}
+
+static void test_two_sensors_one_bus(void **) {
+  const std::string uri = d6test::private_bus(4);
+  auto p1 = d6::can::open_port(uri);
+  auto p2 = d6::can::open_port(uri);
+  SensorClient leader(*p1, 1), follower(*p2, 2);
+  // Kernel-side filters see only their node; feed the leader's client the
+  // follower's frames by hand too, to check it ignores them.
+  std::vector<Sample> s1, s2;
+  leader.on_sample([&](const Sample &s) { s1.push_back(s); });
+  follower.on_sample([&](const Sample &s) { s2.push_back(s); });
+  d6test::ResponderConfig a, b;
+  a.node = 1;
+  a.layout = b.layout = D6_CAN_LAYOUT_FD;
+  b.node = 2;
+  b.rate_hz = 500;
+  d6test::Responder r1(d6::can::open_port(uri), a), r2(d6::can::open_port(uri), b);
+  for (int i = 0; i < 15; ++i) {
+    leader.poll(10);
+    follower.poll(10);
+  }
+  assert_true(s1.size() > 80);
+  assert_true(s2.size() > 40);
+  for (const Sample &s : s1) assert_int_equal(s.node, 1);
+  for (const Sample &s : s2) assert_int_equal(s.node, 2);
+  assert_int_equal(leader.heartbeat().status.rate_hz, 1000);
+  assert_int_equal(follower.heartbeat().status.rate_hz, 500);
+  d6::can::TimedFrame tf;
+  d6_can_status_t st{};
+  assert_int_equal(d6_can_pack_status(2, &st, &tf.frame), D6_CAN_OK);
+  const uint64_t before = leader.stats().other_nodes;
+  leader.handle(tf);
+  assert_int_equal(leader.stats().other_nodes, before + 1);
+  tf.frame.id = 0x7F3;  // not a Delta6 id
+  leader.handle(tf);
+  assert_int_equal(leader.stats().not_delta6, 1);
+  tf.frame.id = d6_can_id(D6_CAN_MSG_STATUS, 1);
+  tf.frame.len = 7;  // malformed
+  leader.handle(tf);
+  assert_int_equal(leader.stats().malformed, 1);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_stream_values_classic), cmocka_unit_test(test_loss_counting_wraparound),
+      cmocka_unit_test(test_commands_ack_nack),     cmocka_unit_test(test_timeout_no_sensor),
+      cmocka_unit_test(test_two_sensors_one_bus),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
