@@ -19,7 +19,9 @@ static void put_u32(uint8_t *p, uint32_t v) {
   p[3] = (uint8_t)(v >> 24);
 }
 
-static uint16_t get_u16(const uint8_t *p) { return (uint16_t)(p[0] | ((uint16_t)p[1] << 8)); }
+static uint16_t get_u16(const uint8_t *p) {
+  return (uint16_t)(p[0] | ((uint16_t)p[1] << 8));
+}
 
 static uint32_t get_u32(const uint8_t *p) {
   return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
@@ -34,8 +36,12 @@ static int16_t i16_of_u16(uint16_t u) {
   return u >= 32768U ? (int16_t)((long)u - 65536L) : (int16_t)u;
 }
 
-static void put_i16(uint8_t *p, int16_t v) { put_u16(p, u16_of_i16(v)); }
-static int16_t get_i16(const uint8_t *p) { return i16_of_u16(get_u16(p)); }
+static void put_i16(uint8_t *p, int16_t v) {
+  put_u16(p, u16_of_i16(v));
+}
+static int16_t get_i16(const uint8_t *p) {
+  return i16_of_u16(get_u16(p));
+}
 
 static bool all_zero(const uint8_t *p, size_t n) {
   for (size_t i = 0; i < n; ++i) {
@@ -49,15 +55,24 @@ static bool all_zero(const uint8_t *p, size_t n) {
 
 const char *d6_can_err_str(d6_can_err_t err) {
   switch (err) {
-    case D6_CAN_OK: return "ok";
-    case D6_CAN_ERR_ARG: return "bad argument";
-    case D6_CAN_ERR_ID: return "unknown or invalid CAN id";
-    case D6_CAN_ERR_FORMAT: return "wrong frame format (classic/FD)";
-    case D6_CAN_ERR_LENGTH: return "wrong frame length";
-    case D6_CAN_ERR_TYPE: return "unexpected message type";
-    case D6_CAN_ERR_OPCODE: return "unknown command opcode";
-    case D6_CAN_ERR_RESERVED: return "reserved bits not zero";
-    case D6_CAN_ERR_VALUE: return "field out of range";
+    case D6_CAN_OK:
+      return "ok";
+    case D6_CAN_ERR_ARG:
+      return "bad argument";
+    case D6_CAN_ERR_ID:
+      return "unknown or invalid CAN id";
+    case D6_CAN_ERR_FORMAT:
+      return "wrong frame format (classic/FD)";
+    case D6_CAN_ERR_LENGTH:
+      return "wrong frame length";
+    case D6_CAN_ERR_TYPE:
+      return "unexpected message type";
+    case D6_CAN_ERR_OPCODE:
+      return "unknown command opcode";
+    case D6_CAN_ERR_RESERVED:
+      return "reserved bits not zero";
+    case D6_CAN_ERR_VALUE:
+      return "field out of range";
   }
   return "unknown error";
 }
@@ -73,9 +88,12 @@ uint8_t d6_can_msg_len(d6_can_msg_type_t type) {
     case D6_CAN_MSG_RAW_A:
     case D6_CAN_MSG_RAW_B:
     case D6_CAN_MSG_STATUS:
-    case D6_CAN_MSG_INFO: return (uint8_t)D6_CAN_CLASSIC_LEN;
-    case D6_CAN_MSG_FD_SAMPLE: return (uint8_t)D6_CAN_FD_SAMPLE_LEN;
-    case D6_CAN_MSG_FD_RAW: return (uint8_t)D6_CAN_FD_RAW_LEN;
+    case D6_CAN_MSG_INFO:
+      return (uint8_t)D6_CAN_CLASSIC_LEN;
+    case D6_CAN_MSG_FD_SAMPLE:
+      return (uint8_t)D6_CAN_FD_SAMPLE_LEN;
+    case D6_CAN_MSG_FD_RAW:
+      return (uint8_t)D6_CAN_FD_RAW_LEN;
   }
   return 0U;
 }
@@ -99,8 +117,7 @@ static d6_can_err_t split_id(uint32_t id, d6_can_msg_type_t *type, uint8_t *node
   return D6_CAN_OK;
 }
 
-d6_can_err_t d6_can_classify(const d6_can_frame_t *frame, d6_can_msg_type_t *type,
-                             uint8_t *node) {
+d6_can_err_t d6_can_classify(const d6_can_frame_t *frame, d6_can_msg_type_t *type, uint8_t *node) {
   if (frame == NULL) return D6_CAN_ERR_ARG;
   d6_can_msg_type_t t;
   uint8_t n;
@@ -158,8 +175,8 @@ d6_can_err_t d6_can_pack_vec3(d6_can_msg_type_t type, uint8_t node, const d6_can
   return D6_CAN_OK;
 }
 
-d6_can_err_t d6_can_unpack_vec3(const d6_can_frame_t *frame, d6_can_msg_type_t *type,
-                                uint8_t *node, d6_can_vec3_t *out) {
+d6_can_err_t d6_can_unpack_vec3(const d6_can_frame_t *frame, d6_can_msg_type_t *type, uint8_t *node,
+                                d6_can_vec3_t *out) {
   if (frame == NULL || type == NULL || out == NULL) return D6_CAN_ERR_ARG;
   d6_can_msg_type_t t;
   uint8_t n;
@@ -198,8 +215,8 @@ d6_can_err_t d6_can_pack_raw3(d6_can_msg_type_t type, uint8_t node, const d6_can
   return D6_CAN_OK;
 }
 
-d6_can_err_t d6_can_unpack_raw3(const d6_can_frame_t *frame, d6_can_msg_type_t *type,
-                                uint8_t *node, d6_can_raw3_t *out) {
+d6_can_err_t d6_can_unpack_raw3(const d6_can_frame_t *frame, d6_can_msg_type_t *type, uint8_t *node,
+                                d6_can_raw3_t *out) {
   if (frame == NULL || type == NULL || out == NULL) return D6_CAN_ERR_ARG;
   d6_can_msg_type_t t;
   uint8_t n;
@@ -402,7 +419,9 @@ d6_can_err_t d6_can_unpack_info(const d6_can_frame_t *frame, uint8_t *node, d6_c
 // ---------------------------------------------------------------------------
 // Commands
 
-static bool content_valid(uint8_t c) { return c != 0U && (c & ~D6_CAN_CONTENT_ALL) == 0U; }
+static bool content_valid(uint8_t c) {
+  return c != 0U && (c & ~D6_CAN_CONTENT_ALL) == 0U;
+}
 
 static bool opcode_known(uint8_t op) {
   return op >= (uint8_t)D6_CAN_OP_TARE && op <= (uint8_t)D6_CAN_OP_SET_NODE_ID;
@@ -480,11 +499,15 @@ d6_can_err_t d6_can_unpack_command(const d6_can_frame_t *frame, uint8_t *node,
 
 d6_can_ack_result_t d6_can_nack_for(d6_can_err_t err) {
   switch (err) {
-    case D6_CAN_OK: return D6_CAN_ACK_OK;
-    case D6_CAN_ERR_OPCODE: return D6_CAN_NACK_OPCODE;
+    case D6_CAN_OK:
+      return D6_CAN_ACK_OK;
+    case D6_CAN_ERR_OPCODE:
+      return D6_CAN_NACK_OPCODE;
     case D6_CAN_ERR_LENGTH:
-    case D6_CAN_ERR_FORMAT: return D6_CAN_NACK_LENGTH;
-    default: return D6_CAN_NACK_ARGUMENT;
+    case D6_CAN_ERR_FORMAT:
+      return D6_CAN_NACK_LENGTH;
+    default:
+      return D6_CAN_NACK_ARGUMENT;
   }
 }
 
@@ -519,18 +542,26 @@ d6_can_err_t d6_can_unpack_ack(const d6_can_frame_t *frame, uint8_t *node, d6_ca
 d6_can_err_t d6_can_pack(const d6_can_msg_t *msg, d6_can_frame_t *frame) {
   if (msg == NULL) return D6_CAN_ERR_ARG;
   switch (msg->type) {
-    case D6_CAN_MSG_COMMAND: return d6_can_pack_command(msg->node, &msg->u.command, frame);
-    case D6_CAN_MSG_ACK: return d6_can_pack_ack(msg->node, &msg->u.ack, frame);
+    case D6_CAN_MSG_COMMAND:
+      return d6_can_pack_command(msg->node, &msg->u.command, frame);
+    case D6_CAN_MSG_ACK:
+      return d6_can_pack_ack(msg->node, &msg->u.ack, frame);
     case D6_CAN_MSG_FORCE:
     case D6_CAN_MSG_MOMENT:
     case D6_CAN_MSG_POSITION:
-    case D6_CAN_MSG_ORIENTATION: return d6_can_pack_vec3(msg->type, msg->node, &msg->u.vec3, frame);
+    case D6_CAN_MSG_ORIENTATION:
+      return d6_can_pack_vec3(msg->type, msg->node, &msg->u.vec3, frame);
     case D6_CAN_MSG_RAW_A:
-    case D6_CAN_MSG_RAW_B: return d6_can_pack_raw3(msg->type, msg->node, &msg->u.raw3, frame);
-    case D6_CAN_MSG_FD_SAMPLE: return d6_can_pack_fd_sample(msg->node, &msg->u.fd_sample, frame);
-    case D6_CAN_MSG_FD_RAW: return d6_can_pack_fd_raw(msg->node, &msg->u.fd_raw, frame);
-    case D6_CAN_MSG_STATUS: return d6_can_pack_status(msg->node, &msg->u.status, frame);
-    case D6_CAN_MSG_INFO: return d6_can_pack_info(msg->node, &msg->u.info, frame);
+    case D6_CAN_MSG_RAW_B:
+      return d6_can_pack_raw3(msg->type, msg->node, &msg->u.raw3, frame);
+    case D6_CAN_MSG_FD_SAMPLE:
+      return d6_can_pack_fd_sample(msg->node, &msg->u.fd_sample, frame);
+    case D6_CAN_MSG_FD_RAW:
+      return d6_can_pack_fd_raw(msg->node, &msg->u.fd_raw, frame);
+    case D6_CAN_MSG_STATUS:
+      return d6_can_pack_status(msg->node, &msg->u.status, frame);
+    case D6_CAN_MSG_INFO:
+      return d6_can_pack_info(msg->node, &msg->u.info, frame);
   }
   return D6_CAN_ERR_ARG;
 }
@@ -545,19 +576,37 @@ d6_can_err_t d6_can_unpack(const d6_can_frame_t *frame, d6_can_msg_t *out) {
   memset(&m, 0, sizeof m);
   m.type = t;
   switch (t) {
-    case D6_CAN_MSG_COMMAND: e = d6_can_unpack_command(frame, &m.node, &m.u.command); break;
-    case D6_CAN_MSG_ACK: e = d6_can_unpack_ack(frame, &m.node, &m.u.ack); break;
+    case D6_CAN_MSG_COMMAND:
+      e = d6_can_unpack_command(frame, &m.node, &m.u.command);
+      break;
+    case D6_CAN_MSG_ACK:
+      e = d6_can_unpack_ack(frame, &m.node, &m.u.ack);
+      break;
     case D6_CAN_MSG_FORCE:
     case D6_CAN_MSG_MOMENT:
     case D6_CAN_MSG_POSITION:
-    case D6_CAN_MSG_ORIENTATION: e = d6_can_unpack_vec3(frame, &m.type, &m.node, &m.u.vec3); break;
+    case D6_CAN_MSG_ORIENTATION:
+      e = d6_can_unpack_vec3(frame, &m.type, &m.node, &m.u.vec3);
+      break;
     case D6_CAN_MSG_RAW_A:
-    case D6_CAN_MSG_RAW_B: e = d6_can_unpack_raw3(frame, &m.type, &m.node, &m.u.raw3); break;
-    case D6_CAN_MSG_FD_SAMPLE: e = d6_can_unpack_fd_sample(frame, &m.node, &m.u.fd_sample); break;
-    case D6_CAN_MSG_FD_RAW: e = d6_can_unpack_fd_raw(frame, &m.node, &m.u.fd_raw); break;
-    case D6_CAN_MSG_STATUS: e = d6_can_unpack_status(frame, &m.node, &m.u.status); break;
-    case D6_CAN_MSG_INFO: e = d6_can_unpack_info(frame, &m.node, &m.u.info); break;
-    default: e = D6_CAN_ERR_ID; break;
+    case D6_CAN_MSG_RAW_B:
+      e = d6_can_unpack_raw3(frame, &m.type, &m.node, &m.u.raw3);
+      break;
+    case D6_CAN_MSG_FD_SAMPLE:
+      e = d6_can_unpack_fd_sample(frame, &m.node, &m.u.fd_sample);
+      break;
+    case D6_CAN_MSG_FD_RAW:
+      e = d6_can_unpack_fd_raw(frame, &m.node, &m.u.fd_raw);
+      break;
+    case D6_CAN_MSG_STATUS:
+      e = d6_can_unpack_status(frame, &m.node, &m.u.status);
+      break;
+    case D6_CAN_MSG_INFO:
+      e = d6_can_unpack_info(frame, &m.node, &m.u.info);
+      break;
+    default:
+      e = D6_CAN_ERR_ID;
+      break;
   }
   if (e != D6_CAN_OK) return e;
   m.node = n;
@@ -611,8 +660,7 @@ size_t d6_can_pack_sample(uint8_t node, const d6_can_sample_t *sample, uint8_t c
   const uint8_t base = (uint8_t)(sample->status & (uint8_t)~D6_CAN_ST_SATURATED);
   size_t k = 0U;
   if (layout == D6_CAN_LAYOUT_CLASSIC) {
-    const int32_t *src[4] = {sample->force, sample->moment, sample->position,
-                             sample->orientation};
+    const int32_t *src[4] = {sample->force, sample->moment, sample->position, sample->orientation};
     const d6_can_msg_type_t types[4] = {D6_CAN_MSG_FORCE, D6_CAN_MSG_MOMENT, D6_CAN_MSG_POSITION,
                                         D6_CAN_MSG_ORIENTATION};
     for (int q = 0; q < 4; ++q) {
@@ -642,8 +690,7 @@ size_t d6_can_pack_sample(uint8_t node, const d6_can_sample_t *sample, uint8_t c
   if (want_w || want_p) {
     d6_can_fd_sample_t s;
     memset(&s, 0, sizeof s);
-    const int32_t *src[4] = {sample->force, sample->moment, sample->position,
-                             sample->orientation};
+    const int32_t *src[4] = {sample->force, sample->moment, sample->position, sample->orientation};
     bool any = false;
     for (int q = 0; q < 4; ++q) {
       if ((q < 2 && !want_w) || (q >= 2 && !want_p)) continue;
@@ -736,8 +783,7 @@ uint32_t d6_can_frame_time_ns(uint8_t len, bool fd, bool brs, uint32_t nominal_b
 static bool stream_cost_ns(uint8_t content, d6_can_layout_t layout, uint64_t *per_sample_ns,
                            uint64_t *heartbeat_ns_per_s) {
   if (!content_valid(content)) return false;
-  const uint64_t classic8 =
-      d6_can_frame_time_ns(8U, false, false, D6_CAN_NOMINAL_BITRATE_BPS, 0U);
+  const uint64_t classic8 = d6_can_frame_time_ns(8U, false, false, D6_CAN_NOMINAL_BITRATE_BPS, 0U);
   uint64_t s = 0U;
   const bool w = (content & D6_CAN_CONTENT_WRENCH) != 0U;
   const bool p = (content & D6_CAN_CONTENT_POSE) != 0U;
@@ -750,8 +796,8 @@ static bool stream_cost_ns(uint8_t content, d6_can_layout_t layout, uint64_t *pe
                                 D6_CAN_NOMINAL_BITRATE_BPS, D6_CAN_FD_DATA_BITRATE_BPS);
     }
     if (r) {
-      s += d6_can_frame_time_ns((uint8_t)D6_CAN_FD_RAW_LEN, true, true,
-                                D6_CAN_NOMINAL_BITRATE_BPS, D6_CAN_FD_DATA_BITRATE_BPS);
+      s += d6_can_frame_time_ns((uint8_t)D6_CAN_FD_RAW_LEN, true, true, D6_CAN_NOMINAL_BITRATE_BPS,
+                                D6_CAN_FD_DATA_BITRATE_BPS);
     }
   } else {
     return false;

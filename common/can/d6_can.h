@@ -124,7 +124,7 @@ typedef enum {
   D6_CAN_ERR_TYPE = 5,      ///< frame is a valid message, but not the type asked for
   D6_CAN_ERR_OPCODE = 6,    ///< command with an unknown opcode
   D6_CAN_ERR_RESERVED = 7,  ///< a reserved bit or byte is not zero
-  D6_CAN_ERR_VALUE = 8      ///< a field is out of range (raw count > 16383, bad content, rate 0, ...)
+  D6_CAN_ERR_VALUE = 8  ///< a field is out of range (raw count > 16383, bad content, rate 0, ...)
 } d6_can_err_t;
 
 /// Short English name of an error (static string, never NULL).
@@ -136,8 +136,7 @@ uint32_t d6_can_id(d6_can_msg_type_t type, uint8_t node);
 
 /// Splits an id into type and node and checks the frame's format and length
 /// for that type. Outputs are written only on D6_CAN_OK (either may be NULL).
-d6_can_err_t d6_can_classify(const d6_can_frame_t *frame, d6_can_msg_type_t *type,
-                             uint8_t *node);
+d6_can_err_t d6_can_classify(const d6_can_frame_t *frame, d6_can_msg_type_t *type, uint8_t *node);
 
 /// Expected length (bytes) and format of a message type; 0 for an unknown type.
 uint8_t d6_can_msg_len(d6_can_msg_type_t type);
@@ -233,9 +232,9 @@ typedef struct {
 /// (bit 0 streaming, bits 1-3 content, bit 4 FD layout, bits 5-7 reserved);
 /// bytes 3-4 stream rate Hz uint16; bytes 5-7 uptime s uint24.
 typedef struct {
-  uint16_t faults;   ///< D6_CAN_FAULT_*
+  uint16_t faults;  ///< D6_CAN_FAULT_*
   bool streaming;
-  uint8_t content;   ///< D6_CAN_CONTENT_* bits
+  uint8_t content;  ///< D6_CAN_CONTENT_* bits
   d6_can_layout_t layout;
   uint16_t rate_hz;
   uint32_t uptime_s;  ///< 0..16777215 (saturates, does not wrap)
@@ -256,15 +255,15 @@ typedef struct {
 /// COMMAND id: byte 0 opcode; byte 1 token (chosen by the host, echoed in
 /// the ACK); bytes 2-7 arguments, reserved bytes zero.
 typedef enum {
-  D6_CAN_OP_TARE = 0x01,         ///< bias the wrench: following samples read zero here
-  D6_CAN_OP_CLEAR_TARE = 0x02,   ///< remove the bias
-  D6_CAN_OP_ZERO = 0x03,         ///< store the current encoder angles as the neutral pose
-  D6_CAN_OP_SET_STREAM = 0x04,   ///< bytes 2-3 rate Hz uint16, byte 4 content, byte 5 layout
-  D6_CAN_OP_START = 0x05,        ///< start streaming
-  D6_CAN_OP_STOP = 0x06,         ///< stop streaming (heartbeat continues)
-  D6_CAN_OP_REBOOT = 0x07,       ///< ACK first, then reset
-  D6_CAN_OP_QUERY = 0x08,        ///< ACK, then one STATUS and one INFO frame at once
-  D6_CAN_OP_SET_NODE_ID = 0x09   ///< byte 2 new node id (stored; used after reboot)
+  D6_CAN_OP_TARE = 0x01,        ///< bias the wrench: following samples read zero here
+  D6_CAN_OP_CLEAR_TARE = 0x02,  ///< remove the bias
+  D6_CAN_OP_ZERO = 0x03,        ///< store the current encoder angles as the neutral pose
+  D6_CAN_OP_SET_STREAM = 0x04,  ///< bytes 2-3 rate Hz uint16, byte 4 content, byte 5 layout
+  D6_CAN_OP_START = 0x05,       ///< start streaming
+  D6_CAN_OP_STOP = 0x06,        ///< stop streaming (heartbeat continues)
+  D6_CAN_OP_REBOOT = 0x07,      ///< ACK first, then reset
+  D6_CAN_OP_QUERY = 0x08,       ///< ACK, then one STATUS and one INFO frame at once
+  D6_CAN_OP_SET_NODE_ID = 0x09  ///< byte 2 new node id (stored; used after reboot)
 } d6_can_opcode_t;
 
 /// A decoded command.
@@ -320,14 +319,14 @@ d6_can_ack_result_t d6_can_nack_for(d6_can_err_t err);
 d6_can_err_t d6_can_pack_vec3(d6_can_msg_type_t type, uint8_t node, const d6_can_vec3_t *in,
                               d6_can_frame_t *frame);
 /// On success *type is the frame's type (one of the four vec3 types).
-d6_can_err_t d6_can_unpack_vec3(const d6_can_frame_t *frame, d6_can_msg_type_t *type,
-                                uint8_t *node, d6_can_vec3_t *out);
+d6_can_err_t d6_can_unpack_vec3(const d6_can_frame_t *frame, d6_can_msg_type_t *type, uint8_t *node,
+                                d6_can_vec3_t *out);
 
 /// RAW_A / RAW_B.
 d6_can_err_t d6_can_pack_raw3(d6_can_msg_type_t type, uint8_t node, const d6_can_raw3_t *in,
                               d6_can_frame_t *frame);
-d6_can_err_t d6_can_unpack_raw3(const d6_can_frame_t *frame, d6_can_msg_type_t *type,
-                                uint8_t *node, d6_can_raw3_t *out);
+d6_can_err_t d6_can_unpack_raw3(const d6_can_frame_t *frame, d6_can_msg_type_t *type, uint8_t *node,
+                                d6_can_raw3_t *out);
 
 d6_can_err_t d6_can_pack_fd_sample(uint8_t node, const d6_can_fd_sample_t *in,
                                    d6_can_frame_t *frame);
@@ -335,12 +334,10 @@ d6_can_err_t d6_can_unpack_fd_sample(const d6_can_frame_t *frame, uint8_t *node,
                                      d6_can_fd_sample_t *out);
 
 d6_can_err_t d6_can_pack_fd_raw(uint8_t node, const d6_can_fd_raw_t *in, d6_can_frame_t *frame);
-d6_can_err_t d6_can_unpack_fd_raw(const d6_can_frame_t *frame, uint8_t *node,
-                                  d6_can_fd_raw_t *out);
+d6_can_err_t d6_can_unpack_fd_raw(const d6_can_frame_t *frame, uint8_t *node, d6_can_fd_raw_t *out);
 
 d6_can_err_t d6_can_pack_status(uint8_t node, const d6_can_status_t *in, d6_can_frame_t *frame);
-d6_can_err_t d6_can_unpack_status(const d6_can_frame_t *frame, uint8_t *node,
-                                  d6_can_status_t *out);
+d6_can_err_t d6_can_unpack_status(const d6_can_frame_t *frame, uint8_t *node, d6_can_status_t *out);
 
 d6_can_err_t d6_can_pack_info(uint8_t node, const d6_can_info_t *in, d6_can_frame_t *frame);
 d6_can_err_t d6_can_unpack_info(const d6_can_frame_t *frame, uint8_t *node, d6_can_info_t *out);
@@ -390,14 +387,14 @@ d6_can_err_t d6_can_unpack(const d6_can_frame_t *frame, d6_can_msg_t *out);
 /// values are int32 so that the codec, not the caller, clips them to int16
 /// and sets D6_CAN_ST_SATURATED (and the FD saturation mask).
 typedef struct {
-  uint32_t seq;               ///< sample counter, +1 per sample
-  uint8_t status;             ///< D6_CAN_ST_* except SATURATED (set per frame by the codec)
-  int32_t force[3];           ///< Fx Fy Fz, 1 LSB = 1 mN
-  int32_t moment[3];          ///< Mx My Mz, 1 LSB = 25 µN·m
-  int32_t position[3];        ///< x, y, z − 0.167 m, 1 LSB = 1 µm
-  int32_t orientation[3];     ///< roll pitch yaw, 1 LSB = 25 µrad
-  uint16_t raw[6];            ///< encoder counts 0..16383
-  uint8_t raw_err;            ///< bit i: encoder i+1 invalid
+  uint32_t seq;            ///< sample counter, +1 per sample
+  uint8_t status;          ///< D6_CAN_ST_* except SATURATED (set per frame by the codec)
+  int32_t force[3];        ///< Fx Fy Fz, 1 LSB = 1 mN
+  int32_t moment[3];       ///< Mx My Mz, 1 LSB = 25 µN·m
+  int32_t position[3];     ///< x, y, z − 0.167 m, 1 LSB = 1 µm
+  int32_t orientation[3];  ///< roll pitch yaw, 1 LSB = 25 µrad
+  uint16_t raw[6];         ///< encoder counts 0..16383
+  uint8_t raw_err;         ///< bit i: encoder i+1 invalid
 } d6_can_sample_t;
 
 /// Clips v to int16; sets *saturated (if not NULL) to true when clipped,
@@ -421,8 +418,7 @@ size_t d6_can_pack_sample(uint8_t node, const d6_can_sample_t *sample, uint8_t c
 /// at the data rate (FD with BRS only; 0 otherwise). Classic, 11-bit id:
 /// 47 + 8n + ⌊(34 + 8n − 1)/4⌋ bits. FD: see common/can/README.md.
 /// Returns false for an invalid length.
-bool d6_can_frame_bits(uint8_t len, bool fd, bool brs, uint32_t *nominal_bits,
-                       uint32_t *data_bits);
+bool d6_can_frame_bits(uint8_t len, bool fd, bool brs, uint32_t *nominal_bits, uint32_t *data_bits);
 
 /// Worst-case time on the bus of one frame, ns, at the given bit rates
 /// (data_bps used only for FD with BRS). 0 for an invalid length or rate.

@@ -4,8 +4,12 @@
 
 #include <math.h>
 
-double d6_can_force_n(int32_t wire) { return (double)wire * D6_CAN_FORCE_N_PER_LSB; }
-double d6_can_moment_nm(int32_t wire) { return (double)wire * D6_CAN_MOMENT_NM_PER_LSB; }
+double d6_can_force_n(int32_t wire) {
+  return (double)wire * D6_CAN_FORCE_N_PER_LSB;
+}
+double d6_can_moment_nm(int32_t wire) {
+  return (double)wire * D6_CAN_MOMENT_NM_PER_LSB;
+}
 double d6_can_orientation_rad(int32_t wire) {
   return (double)wire * D6_CAN_ORIENTATION_RAD_PER_LSB;
 }
@@ -46,11 +50,16 @@ int32_t d6_can_position_wire(int axis, double m, bool *saturated) {
 
 double d6_can_phys_vec3(d6_can_msg_type_t type, int i, int16_t wire) {
   switch (type) {
-    case D6_CAN_MSG_FORCE: return d6_can_force_n(wire);
-    case D6_CAN_MSG_MOMENT: return d6_can_moment_nm(wire);
-    case D6_CAN_MSG_POSITION: return d6_can_position_m(i, wire);
-    case D6_CAN_MSG_ORIENTATION: return d6_can_orientation_rad(wire);
-    default: return 0.0;
+    case D6_CAN_MSG_FORCE:
+      return d6_can_force_n(wire);
+    case D6_CAN_MSG_MOMENT:
+      return d6_can_moment_nm(wire);
+    case D6_CAN_MSG_POSITION:
+      return d6_can_position_m(i, wire);
+    case D6_CAN_MSG_ORIENTATION:
+      return d6_can_orientation_rad(wire);
+    default:
+      return 0.0;
   }
 }
 

@@ -18,7 +18,9 @@
 namespace {
 
 volatile sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+void on_signal(int) {
+  g_stop = 1;
+}
 
 const char kUsage[] =
     "usage: d6cat --can URI [--node N] [commands] [--listen] [options]\n"
@@ -73,11 +75,16 @@ uint8_t parse_content(const std::string &s) {
   while (pos <= s.size()) {
     const size_t end = s.find_first_of("+,", pos);
     const std::string w = s.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
-    if (w == "wrench") c |= D6_CAN_CONTENT_WRENCH;
-    else if (w == "pose") c |= D6_CAN_CONTENT_POSE;
-    else if (w == "raw") c |= D6_CAN_CONTENT_RAW;
-    else if (w == "all") c |= D6_CAN_CONTENT_ALL;
-    else die("--content: unknown part '" + w + "' (wrench, pose, raw, all)", 2);
+    if (w == "wrench")
+      c |= D6_CAN_CONTENT_WRENCH;
+    else if (w == "pose")
+      c |= D6_CAN_CONTENT_POSE;
+    else if (w == "raw")
+      c |= D6_CAN_CONTENT_RAW;
+    else if (w == "all")
+      c |= D6_CAN_CONTENT_ALL;
+    else
+      die("--content: unknown part '" + w + "' (wrench, pose, raw, all)", 2);
     if (end == std::string::npos) break;
     pos = end + 1;
   }
@@ -94,28 +101,40 @@ std::string content_name(uint8_t c) {
 
 const char *type_name(d6_can_msg_type_t t) {
   switch (t) {
-    case D6_CAN_MSG_COMMAND: return "COMMAND";
-    case D6_CAN_MSG_ACK: return "ACK";
-    case D6_CAN_MSG_FORCE: return "FORCE";
-    case D6_CAN_MSG_MOMENT: return "MOMENT";
-    case D6_CAN_MSG_POSITION: return "POSITION";
-    case D6_CAN_MSG_ORIENTATION: return "ORIENTATION";
-    case D6_CAN_MSG_RAW_A: return "RAW_A";
-    case D6_CAN_MSG_RAW_B: return "RAW_B";
-    case D6_CAN_MSG_FD_SAMPLE: return "FD_SAMPLE";
-    case D6_CAN_MSG_FD_RAW: return "FD_RAW";
-    case D6_CAN_MSG_STATUS: return "STATUS";
-    case D6_CAN_MSG_INFO: return "INFO";
+    case D6_CAN_MSG_COMMAND:
+      return "COMMAND";
+    case D6_CAN_MSG_ACK:
+      return "ACK";
+    case D6_CAN_MSG_FORCE:
+      return "FORCE";
+    case D6_CAN_MSG_MOMENT:
+      return "MOMENT";
+    case D6_CAN_MSG_POSITION:
+      return "POSITION";
+    case D6_CAN_MSG_ORIENTATION:
+      return "ORIENTATION";
+    case D6_CAN_MSG_RAW_A:
+      return "RAW_A";
+    case D6_CAN_MSG_RAW_B:
+      return "RAW_B";
+    case D6_CAN_MSG_FD_SAMPLE:
+      return "FD_SAMPLE";
+    case D6_CAN_MSG_FD_RAW:
+      return "FD_RAW";
+    case D6_CAN_MSG_STATUS:
+      return "STATUS";
+    case D6_CAN_MSG_INFO:
+      return "INFO";
   }
   return "?";
 }
 
 void print_status(const d6::can::Heartbeat &hb, uint8_t node) {
   const d6_can_status_t &s = hb.status;
-  std::printf("status node=%u faults=0x%04x %s content=%s layout=%s rate=%u Hz uptime=%" PRIu32
-              " s\n",
-              node, s.faults, s.streaming ? "streaming" : "stopped", content_name(s.content).c_str(),
-              s.layout == D6_CAN_LAYOUT_FD ? "fd" : "classic", s.rate_hz, s.uptime_s);
+  std::printf(
+      "status node=%u faults=0x%04x %s content=%s layout=%s rate=%u Hz uptime=%" PRIu32 " s\n",
+      node, s.faults, s.streaming ? "streaming" : "stopped", content_name(s.content).c_str(),
+      s.layout == D6_CAN_LAYOUT_FD ? "fd" : "classic", s.rate_hz, s.uptime_s);
   if (hb.info_t_ns != 0) {
     std::printf("info node=%u firmware=%u.%u.%u protocol=%u config_crc=0x%08" PRIx32 "\n", node,
                 hb.info.fw_major, hb.info.fw_minor, hb.info.fw_patch, hb.info.protocol,
@@ -230,9 +249,12 @@ int main(int argc, char **argv) {
       content = parse_content(value());
     } else if (a == "--layout") {
       const std::string l = value();
-      if (l == "classic") layout = D6_CAN_LAYOUT_CLASSIC;
-      else if (l == "fd") layout = D6_CAN_LAYOUT_FD;
-      else die("--layout: expected classic or fd, got '" + l + "'", 2);
+      if (l == "classic")
+        layout = D6_CAN_LAYOUT_CLASSIC;
+      else if (l == "fd")
+        layout = D6_CAN_LAYOUT_FD;
+      else
+        die("--layout: expected classic or fd, got '" + l + "'", 2);
     } else if (a == "--start") {
       cmds.push_back({"start", D6_CAN_OP_START});
     } else if (a == "--stop") {
@@ -315,18 +337,31 @@ int main(int argc, char **argv) {
   auto run = [&](const Cmd &c) {
     d6::can::CommandResult r;
     switch (c.op) {
-      case D6_CAN_OP_TARE: r = client.tare(static_cast<int>(timeout_ms)); break;
-      case D6_CAN_OP_CLEAR_TARE: r = client.clear_tare(static_cast<int>(timeout_ms)); break;
-      case D6_CAN_OP_ZERO: r = client.zero(static_cast<int>(timeout_ms)); break;
-      case D6_CAN_OP_START: r = client.start(static_cast<int>(timeout_ms)); break;
-      case D6_CAN_OP_STOP: r = client.stop(static_cast<int>(timeout_ms)); break;
-      case D6_CAN_OP_REBOOT: r = client.reboot(static_cast<int>(timeout_ms)); break;
+      case D6_CAN_OP_TARE:
+        r = client.tare(static_cast<int>(timeout_ms));
+        break;
+      case D6_CAN_OP_CLEAR_TARE:
+        r = client.clear_tare(static_cast<int>(timeout_ms));
+        break;
+      case D6_CAN_OP_ZERO:
+        r = client.zero(static_cast<int>(timeout_ms));
+        break;
+      case D6_CAN_OP_START:
+        r = client.start(static_cast<int>(timeout_ms));
+        break;
+      case D6_CAN_OP_STOP:
+        r = client.stop(static_cast<int>(timeout_ms));
+        break;
+      case D6_CAN_OP_REBOOT:
+        r = client.reboot(static_cast<int>(timeout_ms));
+        break;
       case D6_CAN_OP_QUERY:
         r = client.query(static_cast<int>(timeout_ms));
         report(c.name, r);
         print_status(client.heartbeat(), static_cast<uint8_t>(node));
         return;
-      default: return;
+      default:
+        return;
     }
     report(c.name, r);
   };
@@ -343,11 +378,11 @@ int main(int argc, char **argv) {
       if (content < 0) content = known && s.content != 0 ? s.content : D6_CAN_CONTENT_DEFAULT;
       if (layout < 0) layout = known ? s.layout : D6_CAN_LAYOUT_CLASSIC;
     }
-    const auto r = client.set_stream(static_cast<uint16_t>(rate), static_cast<uint8_t>(content),
-                                     static_cast<d6_can_layout_t>(layout),
-                                     static_cast<int>(timeout_ms));
-    report("set-stream rate=" + std::to_string(rate) + " content=" +
-               content_name(static_cast<uint8_t>(content)) +
+    const auto r =
+        client.set_stream(static_cast<uint16_t>(rate), static_cast<uint8_t>(content),
+                          static_cast<d6_can_layout_t>(layout), static_cast<int>(timeout_ms));
+    report("set-stream rate=" + std::to_string(rate) +
+               " content=" + content_name(static_cast<uint8_t>(content)) +
                (layout == D6_CAN_LAYOUT_FD ? " layout=fd" : " layout=classic"),
            r);
   }
@@ -371,9 +406,10 @@ int main(int argc, char **argv) {
   }
   const auto &st = client.stats();
   std::fprintf(stderr,
-               "d6cat: printed %ld; received %" PRIu64 " samples (%" PRIu64 " incomplete), lost %" PRIu64
-               " samples / %" PRIu64 " frames, %" PRIu64 " malformed, %" PRIu64 " heartbeats\n",
-               printed, st.samples, st.incomplete_samples, st.lost_samples, st.lost_frames, st.malformed,
-               st.heartbeats);
+               "d6cat: printed %ld; received %" PRIu64 " samples (%" PRIu64
+               " incomplete), lost %" PRIu64 " samples / %" PRIu64 " frames, %" PRIu64
+               " malformed, %" PRIu64 " heartbeats\n",
+               printed, st.samples, st.incomplete_samples, st.lost_samples, st.lost_frames,
+               st.malformed, st.heartbeats);
   return 0;
 }

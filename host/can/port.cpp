@@ -15,11 +15,16 @@ int64_t monotonic_ns() {
 
 const char *to_string(IoResult r) {
   switch (r) {
-    case IoResult::Ok: return "ok";
-    case IoResult::Timeout: return "timeout";
-    case IoResult::WouldBlock: return "would block";
-    case IoResult::Closed: return "closed";
-    case IoResult::Error: return "error";
+    case IoResult::Ok:
+      return "ok";
+    case IoResult::Timeout:
+      return "timeout";
+    case IoResult::WouldBlock:
+      return "would block";
+    case IoResult::Closed:
+      return "closed";
+    case IoResult::Error:
+      return "error";
   }
   return "unknown";
 }

@@ -30,33 +30,50 @@ int popcount8(uint8_t v) {
   return n;
 }
 
-int to_ms(int64_t ns) { return ns <= 0 ? 0 : static_cast<int>((ns + 999999) / 1000000); }
+int to_ms(int64_t ns) {
+  return ns <= 0 ? 0 : static_cast<int>((ns + 999999) / 1000000);
+}
 
 }  // namespace
 
 const char *to_string(CommandError e) {
   switch (e) {
-    case CommandError::Ok: return "ok";
-    case CommandError::Timeout: return "timeout";
-    case CommandError::Nack: return "nack";
-    case CommandError::SendFailed: return "port failed";
-    case CommandError::Closed: return "port closed";
-    case CommandError::BadArgument: return "bad argument";
+    case CommandError::Ok:
+      return "ok";
+    case CommandError::Timeout:
+      return "timeout";
+    case CommandError::Nack:
+      return "nack";
+    case CommandError::SendFailed:
+      return "port failed";
+    case CommandError::Closed:
+      return "port closed";
+    case CommandError::BadArgument:
+      return "bad argument";
   }
   return "unknown";
 }
 
 const char *nack_string(uint8_t result) {
   switch (result) {
-    case D6_CAN_ACK_OK: return "ok";
-    case D6_CAN_NACK_OPCODE: return "unknown opcode";
-    case D6_CAN_NACK_LENGTH: return "wrong command length";
-    case D6_CAN_NACK_ARGUMENT: return "argument out of range";
-    case D6_CAN_NACK_RATE: return "stream rate/content not sustainable";
-    case D6_CAN_NACK_STATE: return "not possible in this state";
-    case D6_CAN_NACK_FAULT: return "refused: sensor fault";
-    case D6_CAN_NACK_STORAGE: return "configuration storage failed";
-    default: return "unknown nack code";
+    case D6_CAN_ACK_OK:
+      return "ok";
+    case D6_CAN_NACK_OPCODE:
+      return "unknown opcode";
+    case D6_CAN_NACK_LENGTH:
+      return "wrong command length";
+    case D6_CAN_NACK_ARGUMENT:
+      return "argument out of range";
+    case D6_CAN_NACK_RATE:
+      return "stream rate/content not sustainable";
+    case D6_CAN_NACK_STATE:
+      return "not possible in this state";
+    case D6_CAN_NACK_FAULT:
+      return "refused: sensor fault";
+    case D6_CAN_NACK_STORAGE:
+      return "configuration storage failed";
+    default:
+      return "unknown nack code";
   }
 }
 
@@ -126,8 +143,11 @@ void SensorClient::handle(const TimedFrame &tf) {
         ack_seen_ = true;
       }
       break;
-    case D6_CAN_MSG_COMMAND: break;  // another host talking to our sensor
-    default: handle_stream(m, tf.t_ns); break;
+    case D6_CAN_MSG_COMMAND:
+      break;  // another host talking to our sensor
+    default:
+      handle_stream(m, tf.t_ns);
+      break;
   }
 }
 
@@ -197,18 +217,28 @@ void SensorClient::deliver() {
   if (on_sample_) on_sample_(cur_);
 }
 
-void SensorClient::flush() { deliver(); }
+void SensorClient::flush() {
+  deliver();
+}
 
 void SensorClient::handle_stream(const d6_can_msg_t &m, int64_t t_ns) {
   const bool fd = m.type == D6_CAN_MSG_FD_SAMPLE || m.type == D6_CAN_MSG_FD_RAW;
   const d6_can_layout_t layout = fd ? D6_CAN_LAYOUT_FD : D6_CAN_LAYOUT_CLASSIC;
   uint32_t wire = 0;
   switch (m.type) {
-    case D6_CAN_MSG_FD_SAMPLE: wire = m.u.fd_sample.seq; break;
-    case D6_CAN_MSG_FD_RAW: wire = m.u.fd_raw.seq; break;
+    case D6_CAN_MSG_FD_SAMPLE:
+      wire = m.u.fd_sample.seq;
+      break;
+    case D6_CAN_MSG_FD_RAW:
+      wire = m.u.fd_raw.seq;
+      break;
     case D6_CAN_MSG_RAW_A:
-    case D6_CAN_MSG_RAW_B: wire = m.u.raw3.seq; break;
-    default: wire = m.u.vec3.seq; break;
+    case D6_CAN_MSG_RAW_B:
+      wire = m.u.raw3.seq;
+      break;
+    default:
+      wire = m.u.vec3.seq;
+      break;
   }
   if (!(pending_ && layout == cur_.layout && wire == cur_.wire_seq)) {
     if (!pending_ && have_last_ && layout == last_layout_ && wire == last_wire_) {
@@ -270,7 +300,8 @@ void SensorClient::handle_stream(const d6_can_msg_t &m, int64_t t_ns) {
       cur_.status |= m.u.fd_raw.status;
       learned_content_ |= D6_CAN_CONTENT_RAW;
       break;
-    default: return;
+    default:
+      return;
   }
   cur_.parts |= bit;
   // Without a STATUS or an acknowledged SET_STREAM the content is learned from
@@ -368,12 +399,24 @@ d6_can_command_t simple(d6_can_opcode_t op) {
 }
 }  // namespace
 
-CommandResult SensorClient::tare(int t) { return command(simple(D6_CAN_OP_TARE), t); }
-CommandResult SensorClient::clear_tare(int t) { return command(simple(D6_CAN_OP_CLEAR_TARE), t); }
-CommandResult SensorClient::zero(int t) { return command(simple(D6_CAN_OP_ZERO), t); }
-CommandResult SensorClient::start(int t) { return command(simple(D6_CAN_OP_START), t); }
-CommandResult SensorClient::stop(int t) { return command(simple(D6_CAN_OP_STOP), t); }
-CommandResult SensorClient::reboot(int t) { return command(simple(D6_CAN_OP_REBOOT), t); }
+CommandResult SensorClient::tare(int t) {
+  return command(simple(D6_CAN_OP_TARE), t);
+}
+CommandResult SensorClient::clear_tare(int t) {
+  return command(simple(D6_CAN_OP_CLEAR_TARE), t);
+}
+CommandResult SensorClient::zero(int t) {
+  return command(simple(D6_CAN_OP_ZERO), t);
+}
+CommandResult SensorClient::start(int t) {
+  return command(simple(D6_CAN_OP_START), t);
+}
+CommandResult SensorClient::stop(int t) {
+  return command(simple(D6_CAN_OP_STOP), t);
+}
+CommandResult SensorClient::reboot(int t) {
+  return command(simple(D6_CAN_OP_REBOOT), t);
+}
 
 CommandResult SensorClient::set_stream(uint16_t rate_hz, uint8_t content, d6_can_layout_t layout,
                                        int t) {

@@ -21,15 +21,15 @@ namespace d6::can {
 
 /// One sensor sample in SI units.
 struct Sample {
-  int64_t t_ns = 0;        ///< monotonic receive time of the frame that completed it
+  int64_t t_ns = 0;  ///< monotonic receive time of the frame that completed it
   uint8_t node = 0;
-  uint64_t seq = 0;        ///< sample counter, unwrapped (classic: from its 8 wire bits)
-  uint32_t wire_seq = 0;   ///< the counter as on the wire (classic: 0..255)
+  uint64_t seq = 0;       ///< sample counter, unwrapped (classic: from its 8 wire bits)
+  uint32_t wire_seq = 0;  ///< the counter as on the wire (classic: 0..255)
   d6_can_layout_t layout = D6_CAN_LAYOUT_CLASSIC;
-  uint8_t parts = 0;       ///< D6_CAN_CONTENT_* bits received
-  bool complete = false;   ///< every part of the expected content arrived
-  uint8_t status = 0;      ///< OR of the D6_CAN_ST_* bits of its frames
-  uint16_t sat_mask = 0;   ///< bit i: value i of wrench[0..5], pose[0..5] saturated
+  uint8_t parts = 0;               ///< D6_CAN_CONTENT_* bits received
+  bool complete = false;           ///< every part of the expected content arrived
+  uint8_t status = 0;              ///< OR of the D6_CAN_ST_* bits of its frames
+  uint16_t sat_mask = 0;           ///< bit i: value i of wrench[0..5], pose[0..5] saturated
   std::array<double, 6> wrench{};  ///< Fx Fy Fz (N), Mx My Mz (N·m), TCP frame
   std::array<double, 6> pose{};    ///< x y z (m), roll pitch yaw (rad, intrinsic XYZ)
   std::array<uint16_t, 6> raw{};   ///< encoder counts 0..16383
@@ -63,11 +63,11 @@ struct ClientStats {
 /// Why a command failed.
 enum class CommandError {
   Ok,
-  Timeout,       ///< no matching ACK within the timeout
-  Nack,          ///< the sensor refused it; CommandResult::nack says why
-  SendFailed,    ///< the port failed (send or receive error)
-  Closed,        ///< the port is closed
-  BadArgument    ///< the command does not pack (codec refused it)
+  Timeout,     ///< no matching ACK within the timeout
+  Nack,        ///< the sensor refused it; CommandResult::nack says why
+  SendFailed,  ///< the port failed (send or receive error)
+  Closed,      ///< the port is closed
+  BadArgument  ///< the command does not pack (codec refused it)
 };
 const char *to_string(CommandError e);
 /// Name of an ACK result code ("ok", "unknown opcode", ...).

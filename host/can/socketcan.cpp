@@ -18,7 +18,9 @@ namespace {
 
 constexpr int kSendTimeoutMs = 10;
 
-std::string errno_text(const std::string &what, int err) { return what + ": " + std::strerror(err); }
+std::string errno_text(const std::string &what, int err) {
+  return what + ": " + std::strerror(err);
+}
 
 int64_t realtime_ns() {
   timespec ts{};
@@ -35,7 +37,8 @@ SocketCanPort::SocketCanPort(const std::string &ifname) : ifname_(ifname) {
   fd_ = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
   if (fd_ < 0) {
     const int err = errno;
-    if (err == EAFNOSUPPORT) throw PortError("socketcan: no AF_CAN in this kernel: EAFNOSUPPORT", err);
+    if (err == EAFNOSUPPORT)
+      throw PortError("socketcan: no AF_CAN in this kernel: EAFNOSUPPORT", err);
     throw PortError(errno_text("socketcan: socket", err), err);
   }
   auto fail = [this](const std::string &what) {
@@ -158,7 +161,8 @@ IoResult SocketCanPort::receive(TimedFrame &out, int timeout_ms) {
         if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
           timespec ts{};
           std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
-          const int64_t age = realtime_ns() - (static_cast<int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec);
+          const int64_t age =
+              realtime_ns() - (static_cast<int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec);
           if (age >= 0 && age < 10000000000LL) t = mono - age;  // kernel time, monotonic scale
         }
       }

@@ -89,8 +89,10 @@ UdpBusPort::UdpBusPort(const Address &addr) : addr_(addr), sender_id_(random_sen
     throw PortError(errno_text(what, err), err);
   };
   const int one = 1;
-  if (setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) < 0) fail("udp bus: SO_REUSEADDR");
-  if (setsockopt(fd_, SOL_SOCKET, SO_REUSEPORT, &one, sizeof one) < 0) fail("udp bus: SO_REUSEPORT");
+  if (setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) < 0)
+    fail("udp bus: SO_REUSEADDR");
+  if (setsockopt(fd_, SOL_SOCKET, SO_REUSEPORT, &one, sizeof one) < 0)
+    fail("udp bus: SO_REUSEPORT");
   sockaddr_in group{};
   group.sin_family = AF_INET;
   group.sin_port = htons(addr_.port);
@@ -105,12 +107,14 @@ UdpBusPort::UdpBusPort(const Address &addr) : addr_(addr), sender_id_(random_sen
   }
   in_addr lo{};
   lo.s_addr = htonl(INADDR_LOOPBACK);
-  if (setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_IF, &lo, sizeof lo) < 0) fail("udp bus: IP_MULTICAST_IF");
+  if (setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_IF, &lo, sizeof lo) < 0)
+    fail("udp bus: IP_MULTICAST_IF");
   const unsigned char loop = 1, ttl = 0;
   if (setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_LOOP, &loop, sizeof loop) < 0) {
     fail("udp bus: IP_MULTICAST_LOOP");
   }
-  if (setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl) < 0) fail("udp bus: IP_MULTICAST_TTL");
+  if (setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl) < 0)
+    fail("udp bus: IP_MULTICAST_TTL");
   const int rcvbuf = 1 << 20;  // 1 MiB: a 1 kHz stream tolerates a long stall of the reader
   setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
   wake_fd_ = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
@@ -135,7 +139,9 @@ void UdpBusPort::close() {
   }
 }
 
-std::string UdpBusPort::uri() const { return "udp:" + addr_.group + ":" + std::to_string(addr_.port); }
+std::string UdpBusPort::uri() const {
+  return "udp:" + addr_.group + ":" + std::to_string(addr_.port);
+}
 
 size_t UdpBusPort::encode(const d6_can_frame_t &f, uint32_t sender, uint32_t seq, uint8_t *buf,
                           size_t cap) {
@@ -226,7 +232,8 @@ IoResult UdpBusPort::receive(TimedFrame &out, int timeout_ms) {
       const int64_t t = monotonic_ns();
       d6_can_frame_t f;
       uint32_t sender = 0, seq = 0;
-      if (static_cast<size_t>(n) > sizeof buf || !decode(buf, static_cast<size_t>(n), f, sender, seq)) {
+      if (static_cast<size_t>(n) > sizeof buf ||
+          !decode(buf, static_cast<size_t>(n), f, sender, seq)) {
         ++stats_.rx_malformed;
         continue;
       }

@@ -11,7 +11,9 @@ static void computed(const char *name, double v, const char *unit, const char *h
   printf("%s: %.6g %s (computed: %s)\n", name, v, unit, how);
 }
 
-static double pct(uint32_t ppm) { return (double)ppm / 10000.0; }
+static double pct(uint32_t ppm) {
+  return (double)ppm / 10000.0;
+}
 
 typedef struct {
   d6_can_sample_t s;
@@ -40,11 +42,12 @@ int main(void) {
   const uint8_t wp = D6_CAN_CONTENT_DEFAULT;
   const uint32_t hundred = 1000000U, sixty = 600000U;
   computed("can_bus_load_1khz_pct", pct(d6_can_bus_load_ppm(1000, wp, D6_CAN_LAYOUT_CLASSIC)), "%",
-           "classic 1 Mbit/s, wrench+pose 4x8-byte frames/sample + heartbeat 20 frames/s, 135 bit/frame");
+           "classic 1 Mbit/s, wrench+pose 4x8-byte frames/sample + heartbeat 20 frames/s, 135 "
+           "bit/frame");
   computed("can_max_rate_classic_hz", d6_can_max_rate_hz(wp, D6_CAN_LAYOUT_CLASSIC, hundred), "Hz",
            "wrench+pose, classic, bus load <= 100 %");
-  computed("can_max_rate_classic_60pct_hz", d6_can_max_rate_hz(wp, D6_CAN_LAYOUT_CLASSIC, sixty), "Hz",
-           "wrench+pose, classic, bus load <= 60 %");
+  computed("can_max_rate_classic_60pct_hz", d6_can_max_rate_hz(wp, D6_CAN_LAYOUT_CLASSIC, sixty),
+           "Hz", "wrench+pose, classic, bus load <= 60 %");
   computed("can_max_rate_classic_wrench_hz",
            d6_can_max_rate_hz(D6_CAN_CONTENT_WRENCH, D6_CAN_LAYOUT_CLASSIC, hundred), "Hz",
            "wrench only, classic, <= 100 %");
@@ -69,8 +72,8 @@ int main(void) {
   c.layout = D6_CAN_LAYOUT_CLASSIC;
   c.content = wp;
   const int batch = 1000, repeats = 51;
-  d6_bench_report("can_pack_sample_classic_ns", d6_bench_median_ns(do_pack, &c, batch, repeats), "ns",
-                  batch, repeats);
+  d6_bench_report("can_pack_sample_classic_ns", d6_bench_median_ns(do_pack, &c, batch, repeats),
+                  "ns", batch, repeats);
   d6_bench_report("can_unpack_sample_classic_ns", d6_bench_median_ns(do_unpack, &c, batch, repeats),
                   "ns", batch, repeats);
   c.layout = D6_CAN_LAYOUT_FD;

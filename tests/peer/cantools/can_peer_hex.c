@@ -32,8 +32,12 @@ static void print_frame(const d6_can_frame_t *f) {
   if (f->len == 0) printf("-");
 }
 
-static void kv(const char *name, double v) { printf(" %s=%.17g", name, v); }
-static void kvu(const char *name, unsigned long v) { printf(" %s=%lu", name, v); }
+static void kv(const char *name, double v) {
+  printf(" %s=%.17g", name, v);
+}
+static void kvu(const char *name, unsigned long v) {
+  printf(" %s=%lu", name, v);
+}
 
 static void status_bits(uint8_t s) {
   kvu("Saturated", s & 1U);
@@ -199,17 +203,17 @@ static void random_msg(d6_can_msg_type_t t, d6_can_msg_t *m) {
       m->u.status.uptime_s = rnd() & 0xFFFFFFU;
       break;
     case D6_CAN_MSG_INFO:
-      m->u.info = (d6_can_info_t){(uint8_t)rnd(), (uint8_t)rnd(), (uint8_t)rnd(), (uint8_t)rnd(),
-                                  rnd()};
+      m->u.info =
+          (d6_can_info_t){(uint8_t)rnd(), (uint8_t)rnd(), (uint8_t)rnd(), (uint8_t)rnd(), rnd()};
       break;
   }
 }
 
 static int gen(unsigned long seed, int n) {
   static const d6_can_msg_type_t types[] = {
-      D6_CAN_MSG_COMMAND,     D6_CAN_MSG_ACK,   D6_CAN_MSG_FORCE,     D6_CAN_MSG_MOMENT,
-      D6_CAN_MSG_POSITION,    D6_CAN_MSG_ORIENTATION, D6_CAN_MSG_RAW_A, D6_CAN_MSG_RAW_B,
-      D6_CAN_MSG_FD_SAMPLE,   D6_CAN_MSG_FD_RAW, D6_CAN_MSG_STATUS,   D6_CAN_MSG_INFO};
+      D6_CAN_MSG_COMMAND,   D6_CAN_MSG_ACK,         D6_CAN_MSG_FORCE,  D6_CAN_MSG_MOMENT,
+      D6_CAN_MSG_POSITION,  D6_CAN_MSG_ORIENTATION, D6_CAN_MSG_RAW_A,  D6_CAN_MSG_RAW_B,
+      D6_CAN_MSG_FD_SAMPLE, D6_CAN_MSG_FD_RAW,      D6_CAN_MSG_STATUS, D6_CAN_MSG_INFO};
   rng = seed ? seed : 1U;
   for (int r = 0; r < n; ++r) {
     for (size_t k = 0; k < sizeof types / sizeof types[0]; ++k) {
@@ -280,7 +284,8 @@ static int decode(void) {
 }
 
 int main(int argc, char **argv) {
-  if (argc == 4 && strcmp(argv[1], "gen") == 0) return gen(strtoul(argv[2], NULL, 0), atoi(argv[3]));
+  if (argc == 4 && strcmp(argv[1], "gen") == 0)
+    return gen(strtoul(argv[2], NULL, 0), atoi(argv[3]));
   if (argc == 2 && strcmp(argv[1], "decode") == 0) return decode();
   fprintf(stderr, "usage: can_peer_hex gen SEED N | can_peer_hex decode\n");
   return 2;

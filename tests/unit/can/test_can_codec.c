@@ -2,11 +2,13 @@
 /// seeded random fields, the sample packer with saturation flags, malformed
 /// frames (wrong DLC, unknown id, wrong format, truncated, reserved bits),
 /// command validation → NACK codes, the bit budget, and random garbage.
+// clang-format off
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+// clang-format on
 #include <math.h>
 #include <string.h>
 
@@ -16,7 +18,9 @@
 #define N_RANDOM 2000
 
 static uint64_t rng_state;
-static void rng_seed(uint64_t s) { rng_state = s ? s : 1U; }
+static void rng_seed(uint64_t s) {
+  rng_state = s ? s : 1U;
+}
 static uint32_t rng_u32(void) {
   // xorshift64*
   rng_state ^= rng_state >> 12;
@@ -24,11 +28,21 @@ static uint32_t rng_u32(void) {
   rng_state ^= rng_state >> 27;
   return (uint32_t)((rng_state * 2685821657736338717ULL) >> 32);
 }
-static int16_t rng_i16(void) { return (int16_t)(int32_t)(rng_u32() % 65536U) - 0; }
-static uint8_t rng_u8(void) { return (uint8_t)rng_u32(); }
-static uint8_t rng_node(void) { return (uint8_t)(rng_u32() % 16U); }
-static uint8_t rng_status(void) { return (uint8_t)(rng_u32() & 0x1FU); }
-static uint16_t rng_count(void) { return (uint16_t)(rng_u32() % 16384U); }
+static int16_t rng_i16(void) {
+  return (int16_t)(int32_t)(rng_u32() % 65536U) - 0;
+}
+static uint8_t rng_u8(void) {
+  return (uint8_t)rng_u32();
+}
+static uint8_t rng_node(void) {
+  return (uint8_t)(rng_u32() % 16U);
+}
+static uint8_t rng_status(void) {
+  return (uint8_t)(rng_u32() & 0x1FU);
+}
+static uint16_t rng_count(void) {
+  return (uint16_t)(rng_u32() % 16384U);
+}
 
 static int16_t to_i16(uint32_t u) {
   u &= 0xFFFFU;
@@ -36,9 +50,9 @@ static int16_t to_i16(uint32_t u) {
 }
 
 static const d6_can_msg_type_t all_types[] = {
-    D6_CAN_MSG_COMMAND,  D6_CAN_MSG_ACK,         D6_CAN_MSG_FORCE,     D6_CAN_MSG_MOMENT,
-    D6_CAN_MSG_POSITION, D6_CAN_MSG_ORIENTATION, D6_CAN_MSG_RAW_A,     D6_CAN_MSG_RAW_B,
-    D6_CAN_MSG_FD_SAMPLE, D6_CAN_MSG_FD_RAW,     D6_CAN_MSG_STATUS,    D6_CAN_MSG_INFO};
+    D6_CAN_MSG_COMMAND,   D6_CAN_MSG_ACK,         D6_CAN_MSG_FORCE,  D6_CAN_MSG_MOMENT,
+    D6_CAN_MSG_POSITION,  D6_CAN_MSG_ORIENTATION, D6_CAN_MSG_RAW_A,  D6_CAN_MSG_RAW_B,
+    D6_CAN_MSG_FD_SAMPLE, D6_CAN_MSG_FD_RAW,      D6_CAN_MSG_STATUS, D6_CAN_MSG_INFO};
 #define N_TYPES (sizeof all_types / sizeof all_types[0])
 
 // A random valid message of a type.
@@ -316,7 +330,8 @@ static void test_pack_sample_saturation(void **state) {
         const size_t n = d6_can_pack_sample(node, &s, content, (d6_can_layout_t)layout, fr, 6);
         size_t expect_n;
         if (layout == 0) {
-          expect_n = 2U * (((content & 1U) != 0U) + ((content & 2U) != 0U) + ((content & 4U) != 0U));
+          expect_n =
+              2U * (((content & 1U) != 0U) + ((content & 2U) != 0U) + ((content & 4U) != 0U));
         } else {
           expect_n = ((content & 3U) != 0U) + ((content & 4U) != 0U);
         }
@@ -415,8 +430,8 @@ static void test_malformed_frames(void **state) {
     g = f;
     g.fd = !g.fd;
     g.brs = g.fd;
-    assert_int_equal(d6_can_unpack(&g, &m), all_types[k] == D6_CAN_MSG_COMMAND ? D6_CAN_ERR_FORMAT
-                                                                            : D6_CAN_ERR_FORMAT);
+    assert_int_equal(d6_can_unpack(&g, &m),
+                     all_types[k] == D6_CAN_MSG_COMMAND ? D6_CAN_ERR_FORMAT : D6_CAN_ERR_FORMAT);
     g = f;
     if (!g.fd) {
       g.brs = true;  // BRS without FDF is not a frame
@@ -574,8 +589,8 @@ static void test_command_validation(void **state) {
     uint16_t rate;
     uint8_t content, layout;
     d6_can_err_t want;
-  } cases[] = {{1000, 3, 0, D6_CAN_OK},    {0, 3, 0, D6_CAN_ERR_VALUE},
-               {10000, 7, 1, D6_CAN_OK},   {10001, 3, 0, D6_CAN_ERR_VALUE},
+  } cases[] = {{1000, 3, 0, D6_CAN_OK},        {0, 3, 0, D6_CAN_ERR_VALUE},
+               {10000, 7, 1, D6_CAN_OK},       {10001, 3, 0, D6_CAN_ERR_VALUE},
                {1000, 0, 0, D6_CAN_ERR_VALUE}, {1000, 8, 0, D6_CAN_ERR_VALUE},
                {1000, 1, 2, D6_CAN_ERR_VALUE}, {1, 4, 1, D6_CAN_OK}};
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
@@ -674,7 +689,8 @@ static void test_bit_budget(void **state) {
   assert_int_equal(d6_can_bus_load_ppm(1000, D6_CAN_CONTENT_DEFAULT, D6_CAN_LAYOUT_CLASSIC),
                    540000 + 2700);
   assert_true(d6_can_bus_load_ppm(1000, D6_CAN_CONTENT_DEFAULT, D6_CAN_LAYOUT_CLASSIC) <= 600000);
-  const uint32_t max100 = d6_can_max_rate_hz(D6_CAN_CONTENT_DEFAULT, D6_CAN_LAYOUT_CLASSIC, 1000000);
+  const uint32_t max100 =
+      d6_can_max_rate_hz(D6_CAN_CONTENT_DEFAULT, D6_CAN_LAYOUT_CLASSIC, 1000000);
   assert_int_equal(max100, 1846);
   assert_true(d6_can_bus_load_ppm(max100 + 1, D6_CAN_CONTENT_DEFAULT, D6_CAN_LAYOUT_CLASSIC) >
               1000000);
@@ -711,10 +727,14 @@ static void test_phys(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_round_trip_every_type), cmocka_unit_test(test_known_layout),
-      cmocka_unit_test(test_pack_sample_saturation), cmocka_unit_test(test_malformed_frames),
-      cmocka_unit_test(test_reserved_bits),          cmocka_unit_test(test_command_validation),
-      cmocka_unit_test(test_random_garbage),         cmocka_unit_test(test_bit_budget),
+      cmocka_unit_test(test_round_trip_every_type),
+      cmocka_unit_test(test_known_layout),
+      cmocka_unit_test(test_pack_sample_saturation),
+      cmocka_unit_test(test_malformed_frames),
+      cmocka_unit_test(test_reserved_bits),
+      cmocka_unit_test(test_command_validation),
+      cmocka_unit_test(test_random_garbage),
+      cmocka_unit_test(test_bit_budget),
       cmocka_unit_test(test_phys),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

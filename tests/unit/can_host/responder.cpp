@@ -8,13 +8,18 @@ d6_can_sample_t expected_sample(uint32_t seq) {
   d6_can_sample_t s{};
   s.seq = seq;
   for (int i = 0; i < 3; ++i) {
-    s.force[i] = static_cast<int32_t>((seq * 37U + 1000U * static_cast<uint32_t>(i)) % 20001U) - 10000;
-    s.moment[i] = static_cast<int32_t>((seq * 11U + 77U * static_cast<uint32_t>(i)) % 30001U) - 15000;
-    s.position[i] = static_cast<int32_t>((seq * 5U + 300U * static_cast<uint32_t>(i)) % 40001U) - 20000;
-    s.orientation[i] = static_cast<int32_t>((seq * 3U + 9U * static_cast<uint32_t>(i)) % 60001U) - 30000;
+    s.force[i] =
+        static_cast<int32_t>((seq * 37U + 1000U * static_cast<uint32_t>(i)) % 20001U) - 10000;
+    s.moment[i] =
+        static_cast<int32_t>((seq * 11U + 77U * static_cast<uint32_t>(i)) % 30001U) - 15000;
+    s.position[i] =
+        static_cast<int32_t>((seq * 5U + 300U * static_cast<uint32_t>(i)) % 40001U) - 20000;
+    s.orientation[i] =
+        static_cast<int32_t>((seq * 3U + 9U * static_cast<uint32_t>(i)) % 60001U) - 30000;
   }
   if (seq % 97U == 0U) s.force[0] = 40000;  // beyond int16: must be clipped and flagged
-  for (int i = 0; i < 6; ++i) s.raw[i] = static_cast<uint16_t>((seq * 13U + 2000U * static_cast<uint32_t>(i)) % 16384U);
+  for (int i = 0; i < 6; ++i)
+    s.raw[i] = static_cast<uint16_t>((seq * 13U + 2000U * static_cast<uint32_t>(i)) % 16384U);
   s.raw_err = static_cast<uint8_t>(seq % 5U == 0U ? 0x04U : 0U);
   return s;
 }
@@ -26,7 +31,9 @@ Responder::Responder(std::unique_ptr<d6::can::Port> port, ResponderConfig cfg)
   thread_ = std::thread([this] { run(); });
 }
 
-Responder::~Responder() { stop(); }
+Responder::~Responder() {
+  stop();
+}
 
 void Responder::stop() {
   if (stop_.exchange(true)) return;

@@ -26,7 +26,9 @@ using d6::can::SensorClient;
 
 namespace {
 
-int16_t clip(int32_t v) { return d6_can_sat16(v, nullptr); }
+int16_t clip(int32_t v) {
+  return d6_can_sat16(v, nullptr);
+}
 
 // Checks a sample against the responder's formula for counter value `seq`.
 bool matches(const Sample &s, uint32_t seq, bool raw_expected) {
@@ -37,7 +39,8 @@ bool matches(const Sample &s, uint32_t seq, bool raw_expected) {
       if (s.wrench[3 + i] != d6_can_moment_nm(clip(e.moment[i]))) return false;
     }
     const bool sat = e.force[0] != clip(e.force[0]);
-    if (sat != ((s.sat_mask & 1U) != 0) || sat != ((s.status & D6_CAN_ST_SATURATED) != 0)) return false;
+    if (sat != ((s.sat_mask & 1U) != 0) || sat != ((s.status & D6_CAN_ST_SATURATED) != 0))
+      return false;
   }
   if (s.parts & D6_CAN_CONTENT_POSE) {
     for (int i = 0; i < 3; ++i) {

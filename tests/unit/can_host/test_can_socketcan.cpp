@@ -2,7 +2,6 @@
 // Skipped (exit 77, reason printed) where the kernel has no AF_CAN or the
 // interface does not exist.
 #include <errno.h>
-
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

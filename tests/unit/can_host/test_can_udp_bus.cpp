@@ -3,13 +3,12 @@
 // parsing, filters, close() waking a blocked receive, invalid frames refused.
 #include <arpa/inet.h>
 #include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <sys/socket.h>
+#include <unistd.h>
 extern "C" {
 #include <cmocka.h>
 }
@@ -44,7 +43,8 @@ static void test_fan_out_three_nodes(void **) {
   const uint32_t kFrames = 200;
   for (uint32_t k = 0; k < kFrames; ++k) {
     for (int i = 0; i < 3; ++i) {
-      assert_int_equal(nodes[i]->send(frame_of(0x100 + i, static_cast<uint8_t>(i), k)), IoResult::Ok);
+      assert_int_equal(nodes[i]->send(frame_of(0x100 + i, static_cast<uint8_t>(i), k)),
+                       IoResult::Ok);
     }
   }
   // FD frame from node 2 as well.
@@ -110,9 +110,9 @@ static void test_malformed_datagrams(void **) {
   const size_t n = d6::can::UdpBusPort::encode(f, 0xABCDEF01U, 0, good, sizeof good);
   assert_int_equal(n, 28);
   std::vector<std::vector<uint8_t>> bad;
-  bad.push_back({});                                             // empty
-  bad.push_back(std::vector<uint8_t>(good, good + 19));          // short header
-  bad.push_back(std::vector<uint8_t>(good, good + n - 1));       // truncated data
+  bad.push_back({});                                        // empty
+  bad.push_back(std::vector<uint8_t>(good, good + 19));     // short header
+  bad.push_back(std::vector<uint8_t>(good, good + n - 1));  // truncated data
   auto mutate = [&](size_t i, uint8_t v) {
     std::vector<uint8_t> d(good, good + n);
     d[i] = v;
@@ -140,8 +140,9 @@ static void test_malformed_datagrams(void **) {
   }
   bad.push_back(std::vector<uint8_t>(300, 0x55));  // oversized
   for (const auto &d : bad) {
-    assert_int_equal(sendto(s, d.data(), d.size(), 0, reinterpret_cast<sockaddr *>(&dst), sizeof dst),
-                     static_cast<ssize_t>(d.size()));
+    assert_int_equal(
+        sendto(s, d.data(), d.size(), 0, reinterpret_cast<sockaddr *>(&dst), sizeof dst),
+        static_cast<ssize_t>(d.size()));
   }
   assert_int_equal(sendto(s, good, n, 0, reinterpret_cast<sockaddr *>(&dst), sizeof dst),
                    static_cast<ssize_t>(n));
@@ -220,8 +221,13 @@ static void test_timeout_and_uris(void **) {
   assert_string_equal(a.group.c_str(), "239.1.2.3");
   a = d6::can::UdpBusPort::parse_address("239.1.2.3:7001");
   assert_int_equal(a.port, 7001);
-  const char *bad[] = {"udp:10.0.0.1:7000", "udp:239.1.2.3:0", "udp:239.1.2.3:70000",
-                       "udp:x", "tcp:1", "socketcan:", ""};
+  const char *bad[] = {"udp:10.0.0.1:7000",
+                       "udp:239.1.2.3:0",
+                       "udp:239.1.2.3:70000",
+                       "udp:x",
+                       "tcp:1",
+                       "socketcan:",
+                       ""};
   for (const char *u : bad) {
     bool threw = false;
     try {
@@ -237,8 +243,10 @@ static void test_timeout_and_uris(void **) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_fan_out_three_nodes), cmocka_unit_test(test_malformed_datagrams),
-      cmocka_unit_test(test_sender_gaps_filters_invalid), cmocka_unit_test(test_close_wakes_receive),
+      cmocka_unit_test(test_fan_out_three_nodes),
+      cmocka_unit_test(test_malformed_datagrams),
+      cmocka_unit_test(test_sender_gaps_filters_invalid),
+      cmocka_unit_test(test_close_wakes_receive),
       cmocka_unit_test(test_timeout_and_uris),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1,15 +1,14 @@
 // d6cat against a protocol peer on a private udp bus: commands with ACK,
 // decoded sample lines, --count, SIGINT, and one-line errors.
 #include <fcntl.h>
+#include <setjmp.h>
 #include <signal.h>
 #include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <sys/wait.h>
+#include <unistd.h>
 extern "C" {
 #include <cmocka.h>
 }
