@@ -242,8 +242,14 @@ void SensorClient::handle_stream(const d6_can_msg_t &m, int64_t t_ns) {
   }
   if (!(pending_ && layout == cur_.layout && wire == cur_.wire_seq)) {
     if (!pending_ && have_last_ && layout == last_layout_ && wire == last_wire_) {
-      ++stats_.late_frames;
-      return;
+      // Same counter as the last delivered sample: a late frame of it, unless
+      // so much time passed that the 8-bit counter went round (256·k lost).
+      const uint16_t rate = hb_.status_t_ns != 0 ? hb_.status.rate_hz : 0;
+      const double periods = static_cast<double>(t_ns - last_t_ns_) * 1e-9 * rate;
+      if (layout != D6_CAN_LAYOUT_CLASSIC || periods <= 64.0) {
+        ++stats_.late_frames;
+        return;
+      }
     }
     deliver();
     begin_sample(layout, wire, t_ns);

@@ -17,6 +17,7 @@ extern "C" {
 
 #include "can/d6_can_phys.h"
 #include "can/sensor_client.hpp"
+#include "can/udp_bus.hpp"
 #include "responder.hpp"
 #include "test_util.hpp"
 
@@ -305,11 +306,120 @@ static void test_two_sensors_one_bus(void **) {
   assert_int_equal(leader.stats().malformed, 1);
 }
 
+// Deterministic assembly and loss counting, frames fed by hand with chosen
+// receive times: gaps of 1, 127, 200, 255, 256 and 300 samples on the 8-bit
+// counter, a reboot, and random garbage (never crashes, always counted).
+namespace {
+struct Feeder {
+  d6::can::UdpBusPort::Address unused;
+  std::unique_ptr<d6::can::Port> port;
+  std::unique_ptr<SensorClient> c;
+  std::vector<Sample> got;
+  int64_t t = 1000000000LL;
+  explicit Feeder(int bus) {
+    port = d6::can::open_port(d6test::private_bus(bus));
+    c = std::make_unique<SensorClient>(*port, 6);
+    c->on_sample([this](const Sample &s) { got.push_back(s); });
+  }
+  void feed(const d6_can_frame_t &f) {
+    d6::can::TimedFrame tf;
+    tf.frame = f;
+    tf.t_ns = t;
+    c->handle(tf);
+  }
+  void status(uint32_t uptime_s) {
+    d6_can_status_t st{};
+    st.streaming = true;
+    st.content = D6_CAN_CONTENT_WRENCH;
+    st.rate_hz = 1000;
+    st.uptime_s = uptime_s;
+    d6_can_frame_t f;
+    assert_int_equal(d6_can_pack_status(6, &st, &f), D6_CAN_OK);
+    feed(f);
+  }
+  // Sample `seq` (full counter) at 1 kHz time.
+  void sample(uint32_t seq, bool send_moment = true) {
+    t = 1000000000LL + static_cast<int64_t>(seq) * 1000000LL;
+    d6_can_sample_t s = d6test::expected_sample(seq);
+    d6_can_frame_t fr[6];
+    assert_int_equal(d6_can_pack_sample(6, &s, D6_CAN_CONTENT_WRENCH, D6_CAN_LAYOUT_CLASSIC, fr, 6),
+                     2);
+    feed(fr[0]);
+    if (send_moment) feed(fr[1]);
+  }
+};
+}  // namespace
+
+static void test_assembly_by_hand(void **) {
+  Feeder f(5);
+  f.status(10);
+  uint32_t seq = 0;
+  uint64_t want_lost = 0;
+  f.sample(seq);
+  const uint32_t gaps[] = {1, 2, 128, 201, 256, 257, 301, 1, 1000};
+  for (uint32_t g : gaps) {
+    seq += g;
+    want_lost += g - 1;
+    f.sample(seq);
+    f.status(10);  // keep the rate known
+  }
+  const auto &st = f.c->stats();
+  assert_int_equal(st.lost_samples, want_lost);
+  assert_int_equal(st.lost_frames, 2 * want_lost);
+  assert_int_equal(st.seq_restarts, 0);
+  assert_int_equal(f.got.size(), 1 + sizeof gaps / sizeof gaps[0]);
+  assert_int_equal(f.got.back().seq - f.got.front().seq, seq);
+  for (const Sample &s : f.got) assert_true(s.complete);
+  // A frame of an already delivered sample is late, not a new sample.
+  d6_can_sample_t s = d6test::expected_sample(seq);
+  d6_can_frame_t fr[6];
+  d6_can_pack_sample(6, &s, D6_CAN_CONTENT_WRENCH, D6_CAN_LAYOUT_CLASSIC, fr, 6);
+  f.feed(fr[1]);
+  assert_int_equal(st.late_frames, 1);
+  // A missing MOMENT: delivered incomplete when the next sample starts.
+  f.sample(++seq, false);
+  f.sample(++seq);
+  assert_int_equal(st.incomplete_samples, 1);
+  assert_int_equal(st.lost_frames, 2 * want_lost + 1);
+  assert_false(f.got[f.got.size() - 2].complete);
+  assert_int_equal(f.got[f.got.size() - 2].parts, 0);
+  // Reboot: uptime goes back, the counter restarts without counting a loss.
+  f.status(2);
+  assert_int_equal(st.reboots, 1);
+  f.sample(0);
+  f.sample(1);
+  assert_int_equal(st.lost_samples, want_lost);
+  assert_int_equal(f.c->heartbeat().status.uptime_s, 2);
+
+  // Garbage: frames of node 6 with random ids/lengths/bytes.
+  uint64_t x = 0x5eed;
+  auto rnd = [&x]() {
+    x ^= x << 13;
+    x ^= x >> 7;
+    x ^= x << 17;
+    return static_cast<uint32_t>(x);
+  };
+  const uint64_t before = st.frames + st.malformed + st.not_delta6 + st.other_nodes;
+  for (int i = 0; i < 50000; ++i) {
+    d6_can_frame_t g{};
+    g.id = (rnd() % 0x80U) << 4 | (rnd() % 3U == 0 ? rnd() % 16U : 6U);
+    g.fd = (rnd() & 1U) != 0;
+    g.brs = g.fd && (rnd() & 1U);
+    g.len = static_cast<uint8_t>(
+        rnd() % 3U == 0 ? rnd() % 65U : d6_can_msg_len(static_cast<d6_can_msg_type_t>(g.id >> 4)));
+    for (int k = 0; k < 64; ++k) g.data[k] = (rnd() % 4U == 0) ? static_cast<uint8_t>(rnd()) : 0;
+    f.t += 1000;
+    f.feed(g);
+  }
+  assert_int_equal(st.frames + st.malformed + st.not_delta6 + st.other_nodes, before + 50000);
+  assert_true(st.malformed > 0 && st.not_delta6 > 0 && st.other_nodes > 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_stream_values_classic), cmocka_unit_test(test_loss_counting_wraparound),
       cmocka_unit_test(test_commands_ack_nack),     cmocka_unit_test(test_timeout_no_sensor),
-      cmocka_unit_test(test_two_sensors_one_bus),
+      cmocka_unit_test(test_two_sensors_one_bus),   cmocka_unit_test(test_assembly_by_hand),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
