@@ -1,0 +1,138 @@
+#pragma once
+/// @file follower.hpp
+/// The follower-side Delta6 impedance controller (paper Sec. IV-C, Fig. 7),
+/// realised as a position-based outer loop, one step per f^F_impd tick:
+///
+///   X      = ᴳχ_M ⊕ ᴹχ_T                       measured TCP pose (flange ⊕ Delta6)
+///   e_p    = −vec_XYZ(T(X)⁻¹·T(X_d))           pose error "X − X_d" in the TCP frame
+///   ĕ_v    = LP_τv[(e_p,k − e_p,k−1)/dt]        low-passed finite difference
+///   W_d    = K ⊙ e_p + B ⊙ ĕ_v                 reference wrench (eq. 5 as eq. 4 prescribes
+///                                              the *external* wrench: B·ė + K·(X − X_d) = W_ext)
+///   W_err  = W − W_d                           W: measured Delta6 external wrench, TCP frame
+///   Δ      = PID(W_err) = kp⊙W_err + ki⊙∫W_err dt + kd⊙dW_err/dt   (incremental pose, TCP frame)
+///   ᴹχ̂_T   = ᴹχ_T ⊕ Δ⁻¹                        target Delta6 state: the TCP pulled back by Δ
+///   ᴳχ̂_M   = (ᴳχ_M ⊕ ᴹχ_T) ⊖ ᴹχ̂_T             flange command (eq. 6) = flange advanced by Δ
+///
+/// Sign and units. The flange advances by Δ in the TCP frame each step, so in
+/// free space (W ≈ 0) Δ = −kp·K·e_p drives X toward X_d; in contact the
+/// advance compresses the Delta6 by Δ and changes the measured wrench by
+/// −K_d6·Δ = −K_d6·kp·W_err, i.e. W_err shrinks by the factor (1 − K_d6·kp)
+/// per step (K_d6: the Delta6's Cartesian stiffness, ≈ 0.35–1.4 N/mm and
+/// ≈ 0.64 N·m/rad at neutral, README.md). The paper does not state the units
+/// of kp, ki; its numbers are consistent with **mm/N and mrad/(N·m)** (10⁻³ SI),
+/// per control step, and ki on the time integral (mm/(N·s), mrad/(N·m·s)):
+/// then the free-space loop gain per step kp·K is 0.03–0.125 (z: −3 dB near
+/// 3 Hz at 150 Hz, as the paper reports), the damping term kp·B/dt ≤ 0.6
+/// (stable with τ_v = 0.03 s), and the contact loop gain kp·K_d6 is < 0.4.
+/// With SI or degrees these gains would be unstable (README.md derives it).
+/// Params hold the paper's numbers in the paper's units; configure() converts.
+///
+/// Lifecycle: configure → activate(flange, delta6) captures X^F_0 (and uses it
+/// as X_d until a target arrives) → step → deactivate (hold). Faults latch as
+/// in leader.hpp. When the input says the target is stale (watchdog), the
+/// previous fresh target is held and target_held is reported.
+
+#include "control/pid.hpp"
+#include "control/types.hpp"
+
+namespace d6 {
+namespace control {
+
+/// Paper units → SI factor for kp, ki, kd (mm → m, mrad → rad).
+constexpr double kFollowerGainToSi = 1e-3;
+
+/// All follower parameters. Defaults: paper Table II where it gives a value.
+struct FollowerParams {
+  /// K^F: N/m (x y z), N·m/rad (roll pitch yaw), ≥ 0.
+  Vec6 stiffness = vec6(300.0, 300.0, 500.0, 2.4, 2.4, 1.2);
+  /// B^F: N·s/m, N·m·s/rad, ≥ 0.
+  Vec6 damping = vec6(2.0, 2.0, 3.0, 0.2, 0.2, 0.1);
+  /// τ_v of the velocity-error low-pass, s, ≥ 0.
+  double tau_v_s = 0.03;
+  /// kp per step: mm/N (x y z), mrad/(N·m) (roll pitch yaw), ≥ 0.
+  Vec6 kp = vec6(0.1, 0.1, 0.25, 20.0, 20.0, 40.0);
+  /// ki per step on ∫W_err dt: mm/(N·s), mrad/(N·m·s), ≥ 0.
+  Vec6 ki = vec6(0.01, 0.01, 0.02, 5.0, 5.0, 10.0);
+  /// kd per step on dW_err/dt: mm·s/N, mrad·s/(N·m), ≥ 0 (not in the paper: 0).
+  Vec6 kd = Vec6::Zero();
+  /// Output limit: largest increment per step, m (x y z) and rad (roll pitch yaw), > 0.
+  /// At 150 Hz the defaults allow 0.45 m/s and 3 rad/s.
+  Vec6 max_step = vec6(3e-3, 3e-3, 3e-3, 0.02, 0.02, 0.02);
+  /// Anti-windup: largest |ki·I| per step, m and rad, ≥ 0.
+  Vec6 integral_limit = vec6(1e-3, 1e-3, 1e-3, 0.01, 0.01, 0.01);
+  /// Measured wrenches beyond this per-axis magnitude are faults: N, N·m.
+  Vec6 max_input_wrench = vec6(60.0, 60.0, 60.0, 2.0, 2.0, 2.0);
+  /// Target poses farther than this from the current TCP are faults
+  /// (translation norm m, rotation: each angle difference, rad).
+  double max_target_distance_m = 1.0;
+  double dt_max_s = 0.1;             ///< largest accepted step, s (> 0)
+
+  /// Ok, or the first offending field: "stiffness[i]", "damping[i]", "tau_v_s",
+  /// "kp[i]", "ki[i]", "kd[i]", "max_step[i]", "integral_limit[i]",
+  /// "max_input_wrench[i]", "max_target_distance_m", "dt_max_s".
+  ParamError validate() const;
+};
+
+/// Inputs of one follower step (all measured, latest samples).
+struct FollowerInput {
+  FrameState flange;                 ///< ᴳχ^F_M: measured flange state (arm)
+  FrameState delta6;                 ///< ᴹχ^F_T: measured Delta6 state (d6_fk of θ)
+  Vec6 wrench = Vec6::Zero();        ///< ᵀW^F: measured Delta6 external wrench, TCP frame
+  Vec6 tcp_target = Vec6::Zero();    ///< X^F_d in G (coupling.hpp: follower_target())
+  /// False when the watchdog says the teleop stream is stale: hold the last
+  /// fresh target. Before the first fresh target the target is X^F_0.
+  bool target_fresh = true;
+};
+
+/// Output of one follower step.
+struct FollowerCommand {
+  FrameState flange;                  ///< ᴳχ̂^F_M: next-tick flange target
+  Vec6 delta6_target = Vec6::Zero();  ///< ᴹX̂^F_T
+  Vec6 tcp_pose = Vec6::Zero();       ///< X^F: measured TCP pose in G
+  Vec6 tcp_target = Vec6::Zero();     ///< X^F_d actually used (held when stale)
+  Vec6 pose_error = Vec6::Zero();     ///< e_p (m, rad; TCP frame)
+  Vec6 velocity_error = Vec6::Zero(); ///< ĕ_v (m/s, rad/s)
+  Vec6 wrench_reference = Vec6::Zero(); ///< W^F_d
+  Vec6 wrench_error = Vec6::Zero();   ///< W_err = W − W_d
+  Vec6 increment = Vec6::Zero();      ///< Δ (m, rad; TCP frame) after limits
+  Vec6 wrench_external = Vec6::Zero(); ///< W^F_ext (= measured W) to stream to the leader
+  unsigned saturated_mask = 0;        ///< bit i: axis i hit max_step
+  bool target_held = false;           ///< stale target: holding the last fresh one
+  Fault fault = Fault::None;          ///< latched fault; command is the held safe one
+  bool ok() const { return fault == Fault::None; }
+};
+
+class FollowerController {
+ public:
+  ParamError configure(const FollowerParams &p);
+  /// Captures X^F_0 = flange ⊕ delta6, resets the velocity filter, the PID
+  /// and the held target (= X^F_0). Returns false if not configured or not finite.
+  bool activate(const FrameState &flange_measured, const FrameState &delta6_measured);
+  const FollowerCommand &step(const FollowerInput &in, double dt_s);
+  /// Active → Inactive; the last commanded flange pose with zero twist.
+  const FollowerCommand &deactivate();
+
+  Lifecycle state() const { return state_; }
+  Fault fault() const { return last_.fault; }
+  const Vec6 &tcp_pose_0() const { return tcp_pose_0_; }
+  const FollowerParams &params() const { return params_; }
+  const FollowerCommand &last() const { return last_; }
+  /// The PID gains in SI as configured (kp in m/N and rad/(N·m), ...).
+  const PidParams &pid_params_si() const { return pid_.params(); }
+
+ private:
+  void hold_with(Fault f);
+
+  FollowerParams params_{};
+  Lifecycle state_ = Lifecycle::Unconfigured;
+  Pid6 pid_{};
+  LowPass6 vel_filter_{};
+  Vec6 tcp_pose_0_ = Vec6::Zero();
+  Vec6 held_target_ = Vec6::Zero();
+  Vec6 prev_pose_error_ = Vec6::Zero();
+  bool have_prev_error_ = false;
+  FollowerCommand last_{};
+};
+
+}  // namespace control
+}  // namespace d6

@@ -1,0 +1,115 @@
+#pragma once
+/// @file types.hpp
+/// Shared vocabulary of the control library: 6-vectors, frame states χ,
+/// fault codes, parameter errors, the controller lifecycle, and thin C++
+/// wrappers around the ⊕ / ⊖ operators of common/se3 (se3.h).
+///
+/// Conventions (shared/docs/architecture.md, paper Sec. IV):
+/// - pose X = [x y z φ ϑ ψ] (m, rad), intrinsic XYZ Euler angles;
+/// - wrench W = [Fx Fy Fz Mx My Mz] (N, N·m), expressed in the TCP frame {T}
+///   unless a name says otherwise; the Delta6 reports the *external* wrench
+///   acting on its TCP (delta6.h);
+/// - a frame state χ = (pose, twist, accel) of a frame relative to its parent,
+///   twist and accel expressed in the parent (se3.h);
+/// - time steps dt in seconds, passed in by the caller; nothing here reads a
+///   clock or does I/O.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+
+#include "se3/se3.h"
+
+namespace d6 {
+namespace control {
+
+/// A 6-vector: pose, twist, wrench or per-axis parameter ([lin ×3, ang ×3]).
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+/// A 3-vector.
+using Vec3 = Eigen::Matrix<double, 3, 1>;
+
+/// Builds a Vec6 from six numbers (handy for parameter defaults).
+inline Vec6 vec6(double a, double b, double c, double d, double e, double f) {
+  Vec6 v;
+  v << a, b, c, d, e, f;
+  return v;
+}
+
+/// Frame state χ = (X, Ẋ, Ẍ) of a frame B in its parent A; see se3.h.
+/// twist = [v; ω] and accel = [a; α] are expressed in A.
+struct FrameState {
+  Vec6 pose = Vec6::Zero();   ///< [x y z φ ϑ ψ], m and rad
+  Vec6 twist = Vec6::Zero();  ///< [v ω], m/s and rad/s, in the parent frame
+  Vec6 accel = Vec6::Zero();  ///< [a α], m/s² and rad/s², in the parent frame
+
+  /// A state at `pose` with zero twist and acceleration.
+  static FrameState at(const Vec6 &pose);
+  /// True if every component is finite.
+  bool finite() const;
+};
+
+/// Conversions to and from the C struct of se3.h.
+se3_state_t to_se3(const FrameState &s);
+FrameState from_se3(const se3_state_t &s);
+
+/// χ_a ⊕ χ_b (a: A in G, b: B in A → B in G), se3_compose.
+FrameState compose(const FrameState &a, const FrameState &b);
+/// χ_a ⊖ χ_b (a: B in G, b: B in C → C in G), se3_difference.
+FrameState difference(const FrameState &a, const FrameState &b);
+/// Pose-only ⊕: vec(T(a)·T(b)).
+Vec6 pose_compose(const Vec6 &a, const Vec6 &b);
+/// Pose-only ⊖: vec(T(a)·T(b)⁻¹).
+Vec6 pose_difference(const Vec6 &a, const Vec6 &b);
+/// Pose of b seen from a: vec(T(a)⁻¹·T(b)).
+Vec6 pose_between(const Vec6 &a, const Vec6 &b);
+
+/// True if all six values are finite.
+bool all_finite(const Vec6 &v);
+
+/// Why a step did not run normally. A controller that faults holds its last
+/// safe command (see each controller) until it is re-activated.
+enum class Fault : std::uint8_t {
+  None = 0,
+  NotActive,         ///< step() called before configure()+activate() or after deactivate()
+  NonFiniteInput,    ///< NaN or ±inf in an input
+  InputOutOfRange,   ///< an input beyond its configured physical limit
+  BadTimeStep,       ///< dt not in (0, dt_max_s]
+  NumericalFailure   ///< internal computation produced a non-finite value
+};
+/// Short name of a fault ("none", "not-active", "non-finite-input", ...).
+const char *fault_name(Fault f);
+
+/// Result of configure(): ok, or the name of the first offending parameter
+/// (e.g. "damping[2]", "notch.lambda[0]") and why it was rejected.
+struct ParamError {
+  std::string parameter;  ///< empty when ok
+  std::string reason;     ///< human-readable reason, empty when ok
+  bool ok() const { return parameter.empty(); }
+  /// "parameter: reason", or "ok".
+  std::string message() const;
+  static ParamError none() { return {}; }
+  static ParamError bad(std::string param, std::string why) { return {std::move(param), std::move(why)}; }
+};
+
+/// Controller lifecycle, as in cartesian_controllers / ROS 2 lifecycle nodes:
+/// configure (validate) → activate (capture X_0, reset state) → step … →
+/// deactivate (safe command) → activate again, or configure anew.
+enum class Lifecycle : std::uint8_t {
+  Unconfigured = 0,  ///< no valid parameters yet
+  Inactive,          ///< configured, not running
+  Active             ///< running; step() produces commands
+};
+const char *lifecycle_name(Lifecycle s);
+
+namespace detail {
+/// Parameter checks used by every configure(); each returns a ParamError naming
+/// `name[i]` on failure.
+ParamError check_positive(const std::string &name, const Vec6 &v);
+ParamError check_nonnegative(const std::string &name, const Vec6 &v);
+ParamError check_positive(const std::string &name, double v);
+ParamError check_nonnegative(const std::string &name, double v);
+ParamError check_range(const std::string &name, const Vec6 &v, double lo, double hi);
+}  // namespace detail
+
+}  // namespace control
+}  // namespace d6
