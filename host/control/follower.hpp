@@ -62,8 +62,7 @@ struct FollowerParams {
   Vec6 integral_limit = vec6(1e-3, 1e-3, 1e-3, 0.01, 0.01, 0.01);
   /// Measured wrenches beyond this per-axis magnitude are faults: N, N·m.
   Vec6 max_input_wrench = vec6(60.0, 60.0, 60.0, 2.0, 2.0, 2.0);
-  /// Target poses farther than this from the current TCP are faults
-  /// (translation norm m, rotation: each angle difference, rad).
+  /// Target positions farther than this from the current TCP are faults, m (> 0).
   double max_target_distance_m = 1.0;
   double dt_max_s = 0.1;             ///< largest accepted step, s (> 0)
 

@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
+#include <utility>
 
 #include "se3/se3.h"
 

@@ -1,0 +1,150 @@
+#include "control/follower.hpp"
+
+#include <cmath>
+
+namespace d6 {
+namespace control {
+
+ParamError FollowerParams::validate() const {
+  ParamError e = detail::check_nonnegative("stiffness", stiffness);
+  if (!e.ok()) return e;
+  if (!(e = detail::check_nonnegative("damping", damping)).ok()) return e;
+  if (!(e = detail::check_nonnegative("tau_v_s", tau_v_s)).ok()) return e;
+  if (!(e = detail::check_nonnegative("kp", kp)).ok()) return e;
+  if (!(e = detail::check_nonnegative("ki", ki)).ok()) return e;
+  if (!(e = detail::check_nonnegative("kd", kd)).ok()) return e;
+  if (!(e = detail::check_positive("max_step", max_step)).ok()) return e;
+  if (!(e = detail::check_nonnegative("integral_limit", integral_limit)).ok()) return e;
+  if (!(e = detail::check_positive("max_input_wrench", max_input_wrench)).ok()) return e;
+  if (!(e = detail::check_positive("max_target_distance_m", max_target_distance_m)).ok()) return e;
+  return detail::check_positive("dt_max_s", dt_max_s);
+}
+
+ParamError FollowerController::configure(const FollowerParams &p) {
+  if (state_ == Lifecycle::Active) return ParamError::bad("lifecycle", "configure() while active; deactivate() first");
+  ParamError e = p.validate();
+  if (!e.ok()) return e;
+  PidParams pp;
+  pp.kp = p.kp * kFollowerGainToSi;
+  pp.ki = p.ki * kFollowerGainToSi;
+  pp.kd = p.kd * kFollowerGainToSi;
+  pp.output_limit = p.max_step;
+  pp.integral_limit = p.integral_limit;
+  pp.derivative_tau_s = p.tau_v_s;
+  Pid6 pid;
+  e = pid.configure(pp);
+  if (!e.ok()) return e;
+  params_ = p;
+  pid_ = pid;
+  vel_filter_.set_tau(p.tau_v_s);
+  state_ = Lifecycle::Inactive;
+  return e;
+}
+
+bool FollowerController::activate(const FrameState &flange_measured, const FrameState &delta6_measured) {
+  if (state_ == Lifecycle::Unconfigured) return false;
+  if (!flange_measured.finite() || !delta6_measured.finite()) return false;
+  const Vec6 x0 = pose_compose(flange_measured.pose, delta6_measured.pose);
+  if (!all_finite(x0)) return false;
+  tcp_pose_0_ = x0;
+  held_target_ = x0;
+  pid_.reset();
+  vel_filter_.reset();
+  prev_pose_error_.setZero();
+  have_prev_error_ = false;
+  last_ = FollowerCommand{};
+  last_.flange = FrameState::at(flange_measured.pose);
+  last_.delta6_target = delta6_measured.pose;
+  last_.tcp_pose = x0;
+  last_.tcp_target = x0;
+  state_ = Lifecycle::Active;
+  return true;
+}
+
+void FollowerController::hold_with(Fault f) {
+  if (last_.fault == Fault::None) last_.fault = f;
+  last_.flange.twist.setZero();
+  last_.flange.accel.setZero();
+  last_.increment.setZero();
+}
+
+const FollowerCommand &FollowerController::step(const FollowerInput &in, double dt_s) {
+  if (state_ != Lifecycle::Active) {
+    last_.fault = Fault::NotActive;
+    return last_;
+  }
+  if (last_.fault != Fault::None) return last_;  // latched: keep holding
+  if (!std::isfinite(dt_s) || !(dt_s > 0.0) || dt_s > params_.dt_max_s) {
+    hold_with(Fault::BadTimeStep);
+    return last_;
+  }
+  const bool fresh = in.target_fresh;
+  if (!in.flange.finite() || !in.delta6.finite() || !all_finite(in.wrench) ||
+      (fresh && !all_finite(in.tcp_target))) {
+    hold_with(Fault::NonFiniteInput);
+    return last_;
+  }
+  for (int i = 0; i < 6; ++i) {
+    if (std::fabs(in.wrench[i]) > params_.max_input_wrench[i]) {
+      hold_with(Fault::InputOutOfRange);
+      return last_;
+    }
+  }
+
+  // Measured TCP state X = ᴳχ_M ⊕ ᴹχ_T.
+  const FrameState tcp = compose(in.flange, in.delta6);
+  const Vec6 target = fresh ? in.tcp_target : held_target_;
+  if ((target.head<3>() - tcp.pose.head<3>()).norm() > params_.max_target_distance_m) {
+    hold_with(Fault::InputOutOfRange);
+    return last_;
+  }
+  if (fresh) held_target_ = target;
+
+  // Impedance reference W_d = K ⊙ e_p + B ⊙ ĕ_v, e_p = "X − X_d" in the TCP frame.
+  const Vec6 e_p = -pose_between(tcp.pose, target);
+  Vec6 raw_v = Vec6::Zero();
+  if (have_prev_error_) raw_v = (e_p - prev_pose_error_) / dt_s;
+  prev_pose_error_ = e_p;
+  have_prev_error_ = true;
+  const Vec6 e_v = vel_filter_.step(raw_v, dt_s);
+  const Vec6 w_d = params_.stiffness.cwiseProduct(e_p) + params_.damping.cwiseProduct(e_v);
+  const Vec6 w_err = in.wrench - w_d;
+
+  // PID → incremental pose Δ (TCP frame) → target Delta6 state ᴹχ̂_T = ᴹχ_T ⊕ Δ⁻¹.
+  unsigned mask = 0;
+  const Vec6 delta = pid_.step(w_err, dt_s, &mask);
+  const Vec6 delta_inv = pose_between(delta, Vec6::Zero());
+  FrameState target_d6;
+  target_d6.pose = pose_compose(in.delta6.pose, delta_inv);
+  target_d6.twist = in.delta6.twist;
+  // Flange command, eq. 6: (ᴳχ_M ⊕ ᴹχ_T) ⊖ ᴹχ̂_T.
+  FrameState flange = difference(tcp, target_d6);
+  flange.accel.setZero();
+  if (!flange.finite() || !all_finite(w_err) || !all_finite(delta)) {
+    hold_with(Fault::NumericalFailure);
+    return last_;
+  }
+  last_.flange = flange;
+  last_.delta6_target = target_d6.pose;
+  last_.tcp_pose = tcp.pose;
+  last_.tcp_target = target;
+  last_.pose_error = e_p;
+  last_.velocity_error = e_v;
+  last_.wrench_reference = w_d;
+  last_.wrench_error = w_err;
+  last_.increment = delta;
+  last_.wrench_external = in.wrench;
+  last_.saturated_mask = mask;
+  last_.target_held = !fresh;
+  return last_;
+}
+
+const FollowerCommand &FollowerController::deactivate() {
+  if (state_ == Lifecycle::Active) state_ = Lifecycle::Inactive;
+  last_.flange.twist.setZero();
+  last_.flange.accel.setZero();
+  return last_;
+}
+
+}  // namespace control
+}  // namespace d6
