@@ -6,6 +6,20 @@
 namespace d6 {
 namespace control {
 
+namespace {
+// RK4 on φ̇ = J_XYZ(φ)⁻¹·ω, φ(0) = 0, over dt. False at a gimbal singularity.
+bool euler_increment(const double w[3], double dt, double phi[3]) {
+  double k[4][3], y[3];
+  const double c[4] = {0.0, 0.5, 0.5, 1.0};
+  for (int s = 0; s < 4; ++s) {
+    for (int i = 0; i < 3; ++i) y[i] = s == 0 ? 0.0 : c[s] * dt * k[s - 1][i];
+    if (se3_euler_rates_from_omega(y, w, SE3_GIMBAL_MIN_COS, k[s]) != SE3_OK) return false;
+  }
+  for (int i = 0; i < 3; ++i) phi[i] = dt / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+  return true;
+}
+}  // namespace
+
 ParamError AdmittanceParams::validate() const {
   ParamError e = detail::check_positive("damping", damping);
   if (!e.ok()) return e;
@@ -39,20 +53,18 @@ const FrameState &Admittance::step(const Vec6 &wrench_error, double dt_s, bool *
   }
   if (twist_clamped) *twist_clamped = clamped;
 
-  // Increment in the TCP frame: forward Euler in translation; orientation by
-  // the Euler-rate Jacobian at the midpoint of the increment's Euler path.
+  // Increment in the TCP frame: forward Euler in translation; in orientation
+  // the XYZ angles of the increment integrate φ̇ = J_XYZ(φ)⁻¹·ω from φ = 0 over
+  // dt (classical RK4; ω constant over the step).
   Vec6 delta;
   const double w[3] = {twist_tcp_[3], twist_tcp_[4], twist_tcp_[5]};
-  const double mid[3] = {0.5 * w[0] * dt_s, 0.5 * w[1] * dt_s, 0.5 * w[2] * dt_s};
-  double rates[3];
-  if (se3_euler_rates_from_omega(mid, w, SE3_GIMBAL_MIN_COS, rates) != SE3_OK) {
-    rates[0] = w[0];
-    rates[1] = w[1];
-    rates[2] = w[2];
+  double phi[3] = {0.0, 0.0, 0.0};
+  if (!euler_increment(w, dt_s, phi)) {
+    for (int i = 0; i < 3; ++i) phi[i] = w[i] * dt_s;  // |ϑ| ≈ π/2 within one step: first order
   }
   for (int i = 0; i < 3; ++i) {
     delta[i] = twist_tcp_[i] * dt_s;
-    delta[3 + i] = rates[i] * dt_s;
+    delta[3 + i] = phi[i];
   }
   desired_.pose = pose_compose(desired_.pose, delta);
 

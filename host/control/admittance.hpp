@@ -7,10 +7,11 @@
 /// The wrench error (TCP frame) gives the commanded TCP twist
 /// ᵀẊ_d = [v; ω] = B⁻¹·e_W (per axis, optionally clamped to max_twist). Per
 /// step the increment ΔX = [v·dt; Δφ] is built with forward Euler in
-/// translation and through the XYZ Euler-rate Jacobian in orientation,
-/// Δφ = J_XYZ(Δφ̃/2)⁻¹·ω·dt with Δφ̃ = ω·dt (the midpoint of the increment's own
-/// Euler path, second-order accurate; at zero J_XYZ = I), and applied in the
-/// TCP frame with ⊕:  X_d ← X_d ⊕ ΔX.
+/// translation and through the XYZ Euler-rate Jacobian in orientation: the
+/// increment's angles Δφ integrate φ̇ = J_XYZ(φ)⁻¹·ω from φ = 0 over dt (RK4,
+/// ω constant over the step; to first order Δφ = ω·dt since J_XYZ(0) = I), and
+/// the increment is applied in the TCP frame with ⊕:  X_d ← X_d ⊕ ΔX. A
+/// constant moment therefore gives exactly R_d(t) = R_d(0)·exp([B⁻¹M]× t).
 /// The desired TCP state carries the twist in the global frame G.
 
 #include "control/types.hpp"

@@ -17,7 +17,8 @@ ParamError FollowerParams::validate() const {
   if (!(e = detail::check_nonnegative("integral_limit", integral_limit)).ok()) return e;
   if (!(e = detail::check_positive("max_input_wrench", max_input_wrench)).ok()) return e;
   if (!(e = detail::check_positive("max_target_distance_m", max_target_distance_m)).ok()) return e;
-  return detail::check_positive("dt_max_s", dt_max_s);
+  if (!(e = detail::check_positive("dt_max_s", dt_max_s)).ok()) return e;
+  return detail::check_positive("rate_hz", rate_hz);
 }
 
 ParamError FollowerController::configure(const FollowerParams &p) {
@@ -26,7 +27,7 @@ ParamError FollowerController::configure(const FollowerParams &p) {
   if (!e.ok()) return e;
   PidParams pp;
   pp.kp = p.kp * kFollowerGainToSi;
-  pp.ki = p.ki * kFollowerGainToSi;
+  pp.ki = p.ki * (kFollowerGainToSi * (p.ki_per_step ? p.rate_hz : 1.0));
   pp.kd = p.kd * kFollowerGainToSi;
   pp.output_limit = p.max_step;
   pp.integral_limit = p.integral_limit;

@@ -17,13 +17,14 @@
 /// free space (W ≈ 0) Δ = −kp·K·e_p drives X toward X_d; in contact the
 /// advance compresses the Delta6 by Δ and changes the measured wrench by
 /// −K_d6·Δ = −K_d6·kp·W_err, i.e. W_err shrinks by the factor (1 − K_d6·kp)
-/// per step (K_d6: the Delta6's Cartesian stiffness, ≈ 0.35–1.4 N/mm and
-/// ≈ 0.64 N·m/rad at neutral, README.md). The paper does not state the units
+/// per step (K_d6: the Delta6's Cartesian stiffness at neutral, from the
+/// model: 326 N/m in x and y, 636 N/m in z, 0.639 N·m/rad per rotation axis). The paper does not state the units
 /// of kp, ki; its numbers are consistent with **mm/N and mrad/(N·m)** (10⁻³ SI),
 /// per control step, and ki on the time integral (mm/(N·s), mrad/(N·m·s)):
 /// then the free-space loop gain per step kp·K is 0.03–0.125 (z: −3 dB near
 /// 3 Hz at 150 Hz, as the paper reports), the damping term kp·B/dt ≤ 0.6
-/// (stable with τ_v = 0.03 s), and the contact loop gain kp·K_d6 is < 0.4.
+/// (stable with τ_v = 0.03 s), and the contact loop gain kp·K_d6 is
+/// 0.013–0.16 (a fraction 3–16 % of the dead-beat kp = 1/K_d6 in translation).
 /// With SI or degrees these gains would be unstable (README.md derives it).
 /// Params hold the paper's numbers in the paper's units; configure() converts.
 ///
@@ -55,6 +56,14 @@ struct FollowerParams {
   Vec6 ki = vec6(0.01, 0.01, 0.02, 5.0, 5.0, 10.0);
   /// kd per step on dW_err/dt: mm·s/N, mrad·s/(N·m), ≥ 0 (not in the paper: 0).
   Vec6 kd = Vec6::Zero();
+  /// Alternative reading of ki: false (default) integrates the wrench error
+  /// over time (I = ∫W_err dt, ki in mm/(N·s)); true sums it per step
+  /// (I = ΣW_err, ki in mm/N per step, i.e. ki·rate_hz on the time integral).
+  /// The per-step reading tracks faster but rings in rotational contact
+  /// (README.md, "Units of kp and ki").
+  bool ki_per_step = false;
+  /// Nominal loop rate f^F_impd, Hz (> 0); used only when ki_per_step.
+  double rate_hz = 150.0;
   /// Output limit: largest increment per step, m (x y z) and rad (roll pitch yaw), > 0.
   /// At 150 Hz the defaults allow 0.45 m/s and 3 rad/s.
   Vec6 max_step = vec6(3e-3, 3e-3, 3e-3, 0.02, 0.02, 0.02);
@@ -68,7 +77,7 @@ struct FollowerParams {
 
   /// Ok, or the first offending field: "stiffness[i]", "damping[i]", "tau_v_s",
   /// "kp[i]", "ki[i]", "kd[i]", "max_step[i]", "integral_limit[i]",
-  /// "max_input_wrench[i]", "max_target_distance_m", "dt_max_s".
+  /// "max_input_wrench[i]", "max_target_distance_m", "dt_max_s", "rate_hz".
   ParamError validate() const;
 };
 

@@ -62,10 +62,15 @@ const Vec6 &Pid6::step(const Vec6 &error, double dt_s, unsigned *saturated_mask)
       const double ilim = params_.integral_limit[i] / ki;
       cand = std::clamp(cand, -ilim, ilim);
       const double u_cand = pd + ki * cand;
-      // Conditional integration: while saturated, accept only error that
-      // moves the integral term back toward the unsaturated range.
-      const bool winding = (u_cand > lim && cand > integ) || (u_cand < -lim && cand < integ);
-      if (!winding) integ = cand;
+      // Conditional integration: integrate only up to the point where the
+      // output reaches its limit, never beyond; error that drives the output
+      // back out of saturation is always integrated.
+      if (u_cand > lim && cand > integ)
+        integ = std::max(integ, (lim - pd) / ki);
+      else if (u_cand < -lim && cand < integ)
+        integ = std::min(integ, (-lim - pd) / ki);
+      else
+        integ = cand;
     }
     integral_[i] = integ;
     double u = pd + ki * integ;

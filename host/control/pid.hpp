@@ -43,9 +43,9 @@ struct PidParams {
 
 /// u = kp⊙e + ki⊙I + kd⊙D, I = ∫e dt, D = low-passed de/dt (0 on the first step).
 /// Anti-windup, per axis: (a) the integral term is clamped to ±integral_limit;
-/// (b) conditional integration: while the output is saturated, the integrator
-/// only accepts error that drives the output back out of saturation. Finally u
-/// is clamped to ±output_limit.
+/// (b) conditional integration: the integrator winds only up to the point where
+/// the output reaches ±output_limit, never beyond, and always accepts error that
+/// drives the output back out of saturation. Finally u is clamped to ±output_limit.
 class Pid6 {
  public:
   ParamError configure(const PidParams &p);

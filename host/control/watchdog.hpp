@@ -15,6 +15,8 @@
 /// Pure: time passed in (ns), no clock reads, header-only.
 
 #include <cstdint>
+#include <type_traits>
+#include <utility>
 
 namespace d6 {
 namespace control {
@@ -35,10 +37,24 @@ struct WatchdogStatus {
   double age_s = 0.0;          ///< time since the last accepted arrival (∞ → 1e300 before any)
 };
 
+namespace detail {
+template <class T, class = void>
+struct has_set_zero : std::false_type {};
+template <class T>
+struct has_set_zero<T, std::void_t<decltype(std::declval<T &>().setZero())>> : std::true_type {};
+/// T{} — and zeroed for Eigen types, whose default constructor leaves them uninitialised.
+template <class T>
+T zero_value() {
+  T v{};
+  if constexpr (has_set_zero<T>::value) v.setZero();
+  return v;
+}
+}  // namespace detail
+
 template <class T>
 class LatestSampleHold {
  public:
-  explicit LatestSampleHold(WatchdogParams p = {}) : params_(p) {}
+  explicit LatestSampleHold(WatchdogParams p = {}) : params_(p), value_(detail::zero_value<T>()) {}
   void set_params(const WatchdogParams &p) { params_ = p; }
   const WatchdogParams &params() const { return params_; }
 
@@ -74,7 +90,7 @@ class LatestSampleHold {
   }
 
   bool has_sample() const { return has_; }
-  /// The held sample (default-constructed T before the first one).
+  /// The held sample (T{}, or zero for Eigen types, before the first one).
   const T &value() const { return value_; }
   std::uint64_t seq() const { return seq_; }
   std::int64_t sender_stamp_ns() const { return stamp_ns_; }
@@ -85,7 +101,7 @@ class LatestSampleHold {
 
  private:
   WatchdogParams params_;
-  T value_{};
+  T value_;
   std::uint64_t seq_ = 0;
   std::int64_t stamp_ns_ = 0;
   std::int64_t arrival_ns_ = 0;

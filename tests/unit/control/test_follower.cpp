@@ -1,0 +1,301 @@
+// Follower impedance controller: free-space tracking, steady-state contact
+// stiffness (F = K·z_err), target hold, faults, parameter validation.
+#include "test_util.hpp"
+
+#include "control/follower.hpp"
+
+using namespace d6::control;
+
+namespace {
+const double kDt = 1.0 / 150.0;
+const Vec6 kNeutral = vec6(0, 0, 0.167301, 0, 0, 0);
+
+d6_params_t model() {
+  d6_params_t p;
+  d6_params_default(&p);
+  return p;
+}
+
+Vec6 neutral_pose() {
+  const d6_params_t m = model();
+  double zero[6] = {0};
+  Vec6 n;
+  d6_fk(&m, zero, n.data());
+  return n;
+}
+
+// A perfect arm in free space: the flange reaches the command, the unloaded
+// Delta6 stays at neutral, the measured wrench is zero.
+struct FreeSpace {
+  Vec6 flange;
+  Vec6 d6 = neutral_pose();
+  FollowerInput input(const Vec6 &target) const {
+    FollowerInput in;
+    in.flange = FrameState::at(flange);
+    in.delta6 = FrameState::at(d6);
+    in.tcp_target = target;
+    return in;
+  }
+};
+
+// A rigid frictionless plate normal to G's z axis at z = plate_z, the tool
+// pointing along +z (flange rotation identity): when the free TCP would pass
+// the plate, the TCP stops at it and the Delta6 is compressed; the measured
+// wrench is the model's wrench at that deflection.
+struct Plate {
+  double plate_z;
+  Vec6 flange = Vec6::Zero();
+  Vec6 d6 = neutral_pose();
+  Vec6 wrench = Vec6::Zero();
+  void measure() {
+    const d6_params_t m = model();
+    d6 = neutral_pose();
+    if (flange[2] + d6[2] > plate_z) {
+      d6[2] = plate_z - flange[2];
+      double th[6];
+      assert_int_equal(d6_ik(&m, d6.data(), th), D6_OK);
+      assert_int_equal(d6_wrench(&m, th, wrench.data(), nullptr), D6_OK);
+    } else {
+      wrench.setZero();
+    }
+  }
+};
+
+FollowerController active(const Vec6 &flange, const FollowerParams &p = {}) {
+  FollowerController c;
+  assert_true(c.configure(p).ok());
+  assert_true(c.activate(FrameState::at(flange), FrameState::at(neutral_pose())));
+  return c;
+}
+}  // namespace
+
+static void defaults_are_table_ii(void **) {
+  FollowerParams p;
+  NEAR6(p.stiffness, vec6(300, 300, 500, 2.4, 2.4, 1.2), 0);
+  NEAR6(p.damping, vec6(2, 2, 3, 0.2, 0.2, 0.1), 0);
+  NEAR(p.tau_v_s, 0.03, 0);
+  NEAR6(p.kp, vec6(0.1, 0.1, 0.25, 20, 20, 40), 0);
+  NEAR6(p.ki, vec6(0.01, 0.01, 0.02, 5, 5, 10), 0);
+  FollowerController c;
+  assert_true(c.configure(p).ok());
+  // mm/N → m/N, mrad/(N·m) → rad/(N·m)
+  NEAR6(c.pid_params_si().kp, vec6(1e-4, 1e-4, 2.5e-4, 0.02, 0.02, 0.04), 1e-18);
+  NEAR6(c.pid_params_si().ki, vec6(1e-5, 1e-5, 2e-5, 5e-3, 5e-3, 1e-2), 1e-18);
+}
+
+static void at_rest_commands_measured_flange(void **) {
+  const Vec6 flange = vec6(0.4, 0.1, 0.3, 3.1, 0.1, -1.0);
+  FollowerController c = active(flange);
+  FreeSpace arm{flange};
+  for (int k = 0; k < 10; ++k) {
+    const FollowerCommand &cmd = c.step(arm.input(c.tcp_pose_0()), kDt);
+    assert_true(cmd.ok());
+    NEAR6(cmd.flange.pose, flange, 1e-12);
+    NEAR6(cmd.increment, Vec6::Zero(), 1e-15);
+  }
+}
+
+// Free space: the TCP converges to a target offset in translation and rotation,
+// and each step's first move is −kp·K·e_p (flange advanced by Δ in the TCP frame).
+static void free_space_tracks_target(void **) {
+  std::mt19937_64 g(51);
+  for (int trial = 0; trial < 4; ++trial) {
+    const Vec6 flange0 = t::rand6(g, vec6(0.3, 0.3, 0.3, 0.5, 0.5, 0.5));
+    FollowerController c = active(flange0);
+    FreeSpace arm{flange0};
+    const Vec6 offset = t::rand6(g, vec6(0.01, 0.01, 0.01, 0.05, 0.05, 0.05));
+    const Vec6 target = pose_compose(c.tcp_pose_0(), offset);
+    const FollowerCommand &first = c.step(arm.input(target), kDt);
+    const Vec6 kp_si = FollowerParams{}.kp * kFollowerGainToSi;
+    const Vec6 e_p = -pose_between(c.tcp_pose_0(), target);
+    NEAR6(first.pose_error, e_p, 1e-15);
+    const Vec6 ki_si = FollowerParams{}.ki * kFollowerGainToSi;
+    const Vec6 gain = kp_si + ki_si * kDt;  // P plus the first step of ∫W_err dt
+    NEAR6(first.increment, -(gain.cwiseProduct(FollowerParams{}.stiffness.cwiseProduct(e_p))), 1e-12);
+    arm.flange = first.flange.pose;
+    for (int k = 0; k < 150 * 30; ++k) arm.flange = c.step(arm.input(target), kDt).flange.pose;
+    const Vec6 err = pose_between(pose_compose(arm.flange, arm.d6), target);
+    for (int i = 0; i < 3; ++i) NEAR(err[i], 0.0, 5e-5);
+    for (int i = 3; i < 6; ++i) NEAR(err[i], 0.0, 2e-4);
+  }
+}
+
+// −3 dB bandwidth of the z axis with a perfect arm and Table II gains: above
+// 3 Hz (the paper's Local figure); the response is bounded at every frequency.
+static void free_space_z_bandwidth(void **) {
+  const double amp = 0.01;
+  double bw = 0.0;
+  for (double f = 1.0; f <= 6.0; f += 0.25) {
+    FollowerController c = active(Vec6::Zero());
+    FreeSpace arm{Vec6::Zero()};
+    double ss = 0, sc = 0, n2 = 0;
+    for (int k = 0; k < 150 * 12; ++k) {
+      const double ph = 2 * 3.14159265358979 * f * k * kDt;
+      Vec6 target = c.tcp_pose_0();
+      target[2] += amp * std::sin(ph);
+      arm.flange = c.step(arm.input(target), kDt).flange.pose;
+      const double z = arm.flange[2] + arm.d6[2] - c.tcp_pose_0()[2];
+      if (k >= 150 * 4) {
+        ss += z * std::sin(ph);
+        sc += z * std::cos(ph);
+        n2 += std::sin(ph) * std::sin(ph);
+      }
+    }
+    const double gain_db = 20 * std::log10(std::hypot(ss / n2, sc / n2) / amp);
+    assert_true(gain_db < 3.0);
+    if (gain_db > -3.0) bw = f;
+  }
+  print_message("z-axis -3 dB bandwidth (perfect arm, 150 Hz): %.2f Hz\n", bw);
+  assert_true(bw >= 3.0);
+}
+
+// Contact: target 8 mm beyond a rigid plate. At steady state the measured
+// normal force equals K_z·(z − z_d) (the paper's F/z_err = K = 500 N/m), the
+// impact does not overshoot, and the wrench error vanishes. With ki = 0 the
+// relation is exact after 10 s; with Table II's ki the integral's slow trim
+// (time constant ≈ 12 s, README.md) leaves < 1 % after 10 s.
+static void contact_steady_state_stiffness(void **) {
+  for (bool with_ki : {false, true}) {
+    for (double K : {500.0, 300.0, 800.0}) {
+      FollowerParams p;
+      p.stiffness[2] = K;
+      if (!with_ki) p.ki.setZero();
+      Plate plate{0.167301 + 0.020};
+      FollowerController c = active(Vec6::Zero(), p);
+      Vec6 target = c.tcp_pose_0();
+      target[2] = plate.plate_z + 0.008;
+      const double z_err = plate.plate_z - target[2];  // X − X_d = −8 mm
+      FollowerCommand cmd;
+      double peak = 0.0;
+      for (int k = 0; k < 150 * 10; ++k) {
+        plate.measure();
+        peak = std::max(peak, -plate.wrench[2]);
+        FollowerInput in;
+        in.flange = FrameState::at(plate.flange);
+        in.delta6 = FrameState::at(plate.d6);
+        in.wrench = plate.wrench;
+        in.tcp_target = target;
+        cmd = c.step(in, kDt);
+        assert_true(cmd.ok());
+        plate.flange = cmd.flange.pose;
+      }
+      plate.measure();
+      const double tol = with_ki ? 0.01 : 1e-4;
+      NEAR(plate.wrench[2], K * z_err, tol * K * 0.008);
+      NEAR(cmd.wrench_error[2], 0.0, tol * K * 0.008);
+      NEAR(plate.wrench[2] / z_err, K, tol * K);
+      print_message("ki %s, K = %.0f N/m: F_z = %.4f N at z_err = %.4f m (ratio %.2f N/m, peak %.3f N)\n",
+                    with_ki ? "Table II" : "0", K, plate.wrench[2], z_err, plate.wrench[2] / z_err, peak);
+      assert_true(peak <= 1.03 * K * 0.008);  // no overshoot at impact (beyond the slow trim)
+    }
+  }
+}
+
+static void stale_target_is_held(void **) {
+  FollowerController c = active(Vec6::Zero());
+  FreeSpace arm{Vec6::Zero()};
+  Vec6 target = c.tcp_pose_0();
+  target[0] += 0.005;
+  c.step(arm.input(target), kDt);
+  FollowerInput in = arm.input(target + vec6(0.5, 0, 0, 0, 0, 0));
+  in.target_fresh = false;
+  in.tcp_target[1] = NAN;  // ignored while stale
+  const FollowerCommand &cmd = c.step(in, kDt);
+  assert_true(cmd.ok());
+  assert_true(cmd.target_held);
+  NEAR6(cmd.tcp_target, target, 0);
+  in.target_fresh = true;
+  in.tcp_target = target;
+  assert_false(c.step(in, kDt).target_held);
+}
+
+static void faults_hold_last_command(void **) {
+  FollowerController c = active(Vec6::Zero());
+  FreeSpace arm{Vec6::Zero()};
+  Vec6 target = c.tcp_pose_0();
+  target[2] += 0.01;
+  for (int k = 0; k < 5; ++k) arm.flange = c.step(arm.input(target), kDt).flange.pose;
+  const FollowerCommand before = c.last();
+  FollowerInput bad = arm.input(target);
+  bad.wrench[3] = NAN;
+  const FollowerCommand &f = c.step(bad, kDt);
+  assert_int_equal(static_cast<int>(f.fault), static_cast<int>(Fault::NonFiniteInput));
+  NEAR6(f.flange.pose, before.flange.pose, 0);
+  NEAR6(f.flange.twist, Vec6::Zero(), 0);
+  assert_int_equal(static_cast<int>(c.step(arm.input(target), kDt).fault), static_cast<int>(Fault::NonFiniteInput));
+  NEAR6(c.last().flange.pose, before.flange.pose, 0);
+
+  struct Case {
+    FollowerInput in;
+    double dt;
+    Fault f;
+  };
+  FollowerInput nan_flange = arm.input(target), nan_d6 = arm.input(target), nan_target = arm.input(target),
+                big = arm.input(target), far = arm.input(target), good = arm.input(target);
+  nan_flange.flange.twist[0] = NAN;
+  nan_d6.delta6.pose[4] = INFINITY;
+  nan_target.tcp_target[0] = NAN;
+  big.wrench[2] = -100.0;
+  far.tcp_target[0] += 2.0;
+  const Case cases[] = {{nan_flange, kDt, Fault::NonFiniteInput}, {nan_d6, kDt, Fault::NonFiniteInput},
+                        {nan_target, kDt, Fault::NonFiniteInput}, {big, kDt, Fault::InputOutOfRange},
+                        {far, kDt, Fault::InputOutOfRange},       {good, -1.0, Fault::BadTimeStep},
+                        {good, 0.5, Fault::BadTimeStep}};
+  for (const Case &cs : cases) {
+    FollowerController d = active(Vec6::Zero());
+    d.step(good, kDt);
+    const FollowerCommand held = d.last();
+    const FollowerCommand &r = d.step(cs.in, cs.dt);
+    assert_int_equal(static_cast<int>(r.fault), static_cast<int>(cs.f));
+    NEAR6(r.flange.pose, held.flange.pose, 0);
+    const FollowerCommand &off = d.deactivate();
+    NEAR6(off.flange.pose, held.flange.pose, 0);
+    assert_int_equal(static_cast<int>(d.step(good, kDt).fault), static_cast<int>(Fault::NotActive));
+    assert_true(d.activate(FrameState::at(Vec6::Zero()), FrameState::at(neutral_pose())));
+    assert_true(d.step(good, kDt).ok());
+  }
+}
+
+static void configure_rejects_bad_params(void **) {
+  FollowerController c;
+  FollowerParams p;
+  p.stiffness[0] = -1.0;
+  EXPECT_PARAM(c.configure(p), "stiffness[0]");
+  p = FollowerParams{};
+  p.damping[4] = NAN;
+  EXPECT_PARAM(c.configure(p), "damping[4]");
+  p = FollowerParams{};
+  p.tau_v_s = -0.01;
+  EXPECT_PARAM(c.configure(p), "tau_v_s");
+  p = FollowerParams{};
+  p.kp[5] = -20.0;
+  EXPECT_PARAM(c.configure(p), "kp[5]");
+  p = FollowerParams{};
+  p.ki[1] = INFINITY;
+  EXPECT_PARAM(c.configure(p), "ki[1]");
+  p = FollowerParams{};
+  p.max_step[2] = 0.0;
+  EXPECT_PARAM(c.configure(p), "max_step[2]");
+  p = FollowerParams{};
+  p.max_target_distance_m = 0.0;
+  EXPECT_PARAM(c.configure(p), "max_target_distance_m");
+  p = FollowerParams{};
+  p.dt_max_s = NAN;
+  EXPECT_PARAM(c.configure(p), "dt_max_s");
+  assert_int_equal(static_cast<int>(c.state()), static_cast<int>(Lifecycle::Unconfigured));
+  assert_false(c.activate(FrameState{}, FrameState::at(kNeutral)));
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(defaults_are_table_ii),
+      cmocka_unit_test(at_rest_commands_measured_flange),
+      cmocka_unit_test(free_space_tracks_target),
+      cmocka_unit_test(free_space_z_bandwidth),
+      cmocka_unit_test(contact_steady_state_stiffness),
+      cmocka_unit_test(stale_target_is_held),
+      cmocka_unit_test(faults_hold_last_command),
+      cmocka_unit_test(configure_rejects_bad_params),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
