@@ -123,10 +123,13 @@ static void free_space_tracks_target(void **) {
 // −3 dB bandwidth of the z axis with a perfect arm and Table II gains: above
 // 3 Hz (the paper's Local figure); the response is bounded at every frequency.
 static void free_space_z_bandwidth(void **) {
+ for (bool per_step : {false, true}) {
   const double amp = 0.01;
   double bw = 0.0;
+  FollowerParams p;
+  p.ki_per_step = per_step;
   for (double f = 1.0; f <= 6.0; f += 0.25) {
-    FollowerController c = active(Vec6::Zero());
+    FollowerController c = active(Vec6::Zero(), p);
     FreeSpace arm{Vec6::Zero()};
     double ss = 0, sc = 0, n2 = 0;
     for (int k = 0; k < 150 * 12; ++k) {
@@ -145,8 +148,10 @@ static void free_space_z_bandwidth(void **) {
     assert_true(gain_db < 3.0);
     if (gain_db > -3.0) bw = f;
   }
-  print_message("z-axis -3 dB bandwidth (perfect arm, 150 Hz): %.2f Hz\n", bw);
+  print_message("z-axis -3 dB bandwidth (perfect arm, 150 Hz, ki %s): %.2f Hz\n",
+                per_step ? "per step" : "on integral", bw);
   assert_true(bw >= 3.0);
+ }
 }
 
 // Contact: target 8 mm beyond a rigid plate. At steady state the measured
@@ -155,11 +160,13 @@ static void free_space_z_bandwidth(void **) {
 // relation is exact after 10 s; with Table II's ki the integral's slow trim
 // (time constant ≈ 12 s, README.md) leaves < 1 % after 10 s.
 static void contact_steady_state_stiffness(void **) {
-  for (bool with_ki : {false, true}) {
+  for (int mode = 0; mode < 3; ++mode) {  // ki = 0, Table II ki on ∫dt, Table II ki per step
+    const bool with_ki = mode > 0;
     for (double K : {500.0, 300.0, 800.0}) {
       FollowerParams p;
       p.stiffness[2] = K;
       if (!with_ki) p.ki.setZero();
+      p.ki_per_step = mode == 2;
       Plate plate{0.167301 + 0.020};
       FollowerController c = active(Vec6::Zero(), p);
       Vec6 target = c.tcp_pose_0();
@@ -180,13 +187,16 @@ static void contact_steady_state_stiffness(void **) {
         plate.flange = cmd.flange.pose;
       }
       plate.measure();
-      const double tol = with_ki ? 0.01 : 1e-4;
+      const double tol = mode == 1 ? 0.01 : 1e-4;
       NEAR(plate.wrench[2], K * z_err, tol * K * 0.008);
       NEAR(cmd.wrench_error[2], 0.0, tol * K * 0.008);
       NEAR(plate.wrench[2] / z_err, K, tol * K);
+      static const char *names[] = {"0", "Table II on integral", "Table II per step"};
       print_message("ki %s, K = %.0f N/m: F_z = %.4f N at z_err = %.4f m (ratio %.2f N/m, peak %.3f N)\n",
-                    with_ki ? "Table II" : "0", K, plate.wrench[2], z_err, plate.wrench[2] / z_err, peak);
-      assert_true(peak <= 1.03 * K * 0.008);  // no overshoot at impact (beyond the slow trim)
+                    names[mode], K, plate.wrench[2], z_err, plate.wrench[2] / z_err, peak);
+      // No overshoot at impact (beyond the slow trim) in the default reading;
+      // the per-step reading overshoots (README.md, "Units of kp and ki").
+      if (mode < 2) assert_true(peak <= 1.03 * K * 0.008);
     }
   }
 }
