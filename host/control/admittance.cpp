@@ -15,7 +15,8 @@ bool euler_increment(const double w[3], double dt, double phi[3]) {
     for (int i = 0; i < 3; ++i) y[i] = s == 0 ? 0.0 : c[s] * dt * k[s - 1][i];
     if (se3_euler_rates_from_omega(y, w, SE3_GIMBAL_MIN_COS, k[s]) != SE3_OK) return false;
   }
-  for (int i = 0; i < 3; ++i) phi[i] = dt / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+  for (int i = 0; i < 3; ++i)
+    phi[i] = dt / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
   return true;
 }
 }  // namespace

@@ -13,7 +13,9 @@ Vec6 follower_target(const Vec6 &follower_tcp_pose_0, const Vec6 &leader_increme
   return pose_compose(follower_tcp_pose_0, leader_increment);
 }
 
-Vec6 haptic_reference(const Vec6 &follower_external_wrench) { return -follower_external_wrench; }
+Vec6 haptic_reference(const Vec6 &follower_external_wrench) {
+  return -follower_external_wrench;
+}
 
 }  // namespace control
 }  // namespace d6

@@ -22,7 +22,8 @@ ParamError FollowerParams::validate() const {
 }
 
 ParamError FollowerController::configure(const FollowerParams &p) {
-  if (state_ == Lifecycle::Active) return ParamError::bad("lifecycle", "configure() while active; deactivate() first");
+  if (state_ == Lifecycle::Active)
+    return ParamError::bad("lifecycle", "configure() while active; deactivate() first");
   ParamError e = p.validate();
   if (!e.ok()) return e;
   PidParams pp;
@@ -42,7 +43,8 @@ ParamError FollowerController::configure(const FollowerParams &p) {
   return e;
 }
 
-bool FollowerController::activate(const FrameState &flange_measured, const FrameState &delta6_measured) {
+bool FollowerController::activate(const FrameState &flange_measured,
+                                  const FrameState &delta6_measured) {
   if (state_ == Lifecycle::Unconfigured) return false;
   if (!flange_measured.finite() || !delta6_measured.finite()) return false;
   const Vec6 x0 = pose_compose(flange_measured.pose, delta6_measured.pose);

@@ -18,8 +18,8 @@
 /// advance compresses the Delta6 by Δ and changes the measured wrench by
 /// −K_d6·Δ = −K_d6·kp·W_err, i.e. W_err shrinks by the factor (1 − K_d6·kp)
 /// per step (K_d6: the Delta6's Cartesian stiffness at neutral, from the
-/// model: 326 N/m in x and y, 636 N/m in z, 0.639 N·m/rad per rotation axis). The paper does not state the units
-/// of kp, ki; its numbers are consistent with **mm/N and mrad/(N·m)** (10⁻³ SI),
+/// model: 326 N/m in x and y, 636 N/m in z, 0.639 N·m/rad per rotation axis). The paper does not
+/// state the units of kp, ki; its numbers are consistent with **mm/N and mrad/(N·m)** (10⁻³ SI),
 /// per control step, and ki on the time integral (mm/(N·s), mrad/(N·m·s)):
 /// then the free-space loop gain per step kp·K is 0.03–0.125 (z: −3 dB near
 /// 3 Hz at 150 Hz, as the paper reports), the damping term kp·B/dt ≤ 0.6
@@ -73,7 +73,7 @@ struct FollowerParams {
   Vec6 max_input_wrench = vec6(60.0, 60.0, 60.0, 2.0, 2.0, 2.0);
   /// Target positions farther than this from the current TCP are faults, m (> 0).
   double max_target_distance_m = 1.0;
-  double dt_max_s = 0.1;             ///< largest accepted step, s (> 0)
+  double dt_max_s = 0.1;  ///< largest accepted step, s (> 0)
 
   /// Ok, or the first offending field: "stiffness[i]", "damping[i]", "tau_v_s",
   /// "kp[i]", "ki[i]", "kd[i]", "max_step[i]", "integral_limit[i]",
@@ -83,10 +83,10 @@ struct FollowerParams {
 
 /// Inputs of one follower step (all measured, latest samples).
 struct FollowerInput {
-  FrameState flange;                 ///< ᴳχ^F_M: measured flange state (arm)
-  FrameState delta6;                 ///< ᴹχ^F_T: measured Delta6 state (d6_fk of θ)
-  Vec6 wrench = Vec6::Zero();        ///< ᵀW^F: measured Delta6 external wrench, TCP frame
-  Vec6 tcp_target = Vec6::Zero();    ///< X^F_d in G (coupling.hpp: follower_target())
+  FrameState flange;               ///< ᴳχ^F_M: measured flange state (arm)
+  FrameState delta6;               ///< ᴹχ^F_T: measured Delta6 state (d6_fk of θ)
+  Vec6 wrench = Vec6::Zero();      ///< ᵀW^F: measured Delta6 external wrench, TCP frame
+  Vec6 tcp_target = Vec6::Zero();  ///< X^F_d in G (coupling.hpp: follower_target())
   /// False when the watchdog says the teleop stream is stale: hold the last
   /// fresh target. Before the first fresh target the target is X^F_0.
   bool target_fresh = true;
@@ -94,19 +94,21 @@ struct FollowerInput {
 
 /// Output of one follower step.
 struct FollowerCommand {
-  FrameState flange;                  ///< ᴳχ̂^F_M: next-tick flange target
-  Vec6 delta6_target = Vec6::Zero();  ///< ᴹX̂^F_T
-  Vec6 tcp_pose = Vec6::Zero();       ///< X^F: measured TCP pose in G
-  Vec6 tcp_target = Vec6::Zero();     ///< X^F_d actually used (held when stale)
-  Vec6 pose_error = Vec6::Zero();     ///< e_p (m, rad; TCP frame)
-  Vec6 velocity_error = Vec6::Zero(); ///< ĕ_v (m/s, rad/s)
-  Vec6 wrench_reference = Vec6::Zero(); ///< W^F_d
-  Vec6 wrench_error = Vec6::Zero();   ///< W_err = W − W_d
-  Vec6 increment = Vec6::Zero();      ///< Δ (m, rad; TCP frame) after limits
-  Vec6 wrench_external = Vec6::Zero(); ///< W^F_ext (= measured W) to stream to the leader
-  unsigned saturated_mask = 0;        ///< bit i: axis i hit max_step
-  bool target_held = false;           ///< stale target: holding the last fresh one
-  Fault fault = Fault::None;          ///< latched fault; command is the held safe one
+  /// ᴳχ̂^F_M: next-tick flange target pose (eq. 6); twist = the measured TCP
+  /// twist transported to the flange (no feed-forward of Δ), accel 0.
+  FrameState flange;
+  Vec6 delta6_target = Vec6::Zero();     ///< ᴹX̂^F_T
+  Vec6 tcp_pose = Vec6::Zero();          ///< X^F: measured TCP pose in G
+  Vec6 tcp_target = Vec6::Zero();        ///< X^F_d actually used (held when stale)
+  Vec6 pose_error = Vec6::Zero();        ///< e_p (m, rad; TCP frame)
+  Vec6 velocity_error = Vec6::Zero();    ///< ĕ_v (m/s, rad/s)
+  Vec6 wrench_reference = Vec6::Zero();  ///< W^F_d
+  Vec6 wrench_error = Vec6::Zero();      ///< W_err = W − W_d
+  Vec6 increment = Vec6::Zero();         ///< Δ (m, rad; TCP frame) after limits
+  Vec6 wrench_external = Vec6::Zero();   ///< W^F_ext (= measured W) to stream to the leader
+  unsigned saturated_mask = 0;           ///< bit i: axis i hit max_step
+  bool target_held = false;              ///< stale target: holding the last fresh one
+  Fault fault = Fault::None;             ///< latched fault; command is the held safe one
   bool ok() const { return fault == Fault::None; }
 };
 

@@ -11,7 +11,8 @@ InverseForceMapParams::InverseForceMapParams() {
 }
 
 ParamError InverseForceMapParams::validate() const {
-  if (d6_params_validate(&delta6) != D6_OK) return ParamError::bad("delta6", "d6_params_validate failed");
+  if (d6_params_validate(&delta6) != D6_OK)
+    return ParamError::bad("delta6", "d6_params_validate failed");
   if (solver.max_iterations < 1 || solver.max_iterations > 1000)
     return ParamError::bad("solver.max_iterations", "must be in [1, 1000]");
   ParamError e = detail::check_positive("solver.tol_force_n", solver.tol_force_n);
@@ -55,8 +56,8 @@ const RenderTarget &InverseForceMap::solve(const Vec6 &wrench_tcp) {
   double theta[6];
   Vec6 pose;
   d6_solver_info_t info{0, 0.0};
-  const d6_status_t st = d6_inverse_wrench(&params_.delta6, w.data(), last_.theta_rad.data(), &params_.solver,
-                                           theta, pose.data(), &info);
+  const d6_status_t st = d6_inverse_wrench(&params_.delta6, w.data(), last_.theta_rad.data(),
+                                           &params_.solver, theta, pose.data(), &info);
   last_.status = st;
   last_.iterations = info.iterations;
   last_.saturated = saturated;

@@ -22,8 +22,8 @@ namespace control {
 
 /// Parameters of the inverse mapping.
 struct InverseForceMapParams {
-  d6_params_t delta6;          ///< sensor model; d6_params_default() (k_s = 0.639236 N·m/rad)
-  d6_solver_opts_t solver;     ///< Newton bounds; d6_solver_opts_default()
+  d6_params_t delta6;       ///< sensor model; d6_params_default() (k_s = 0.639236 N·m/rad)
+  d6_solver_opts_t solver;  ///< Newton bounds; d6_solver_opts_default()
   /// Per-axis saturation of the wrench to render: N (x y z), N·m (roll pitch yaw), > 0.
   Vec6 max_render_wrench = vec6(10.0, 10.0, 10.0, 0.25, 0.25, 0.25);
 
@@ -35,13 +35,13 @@ struct InverseForceMapParams {
 
 /// Result of one mapping.
 struct RenderTarget {
-  std::array<double, 6> theta_rad{};  ///< θ* (SDK joint angles), rad
-  Vec6 delta6_pose = Vec6::Zero();    ///< FK(θ*): target TCP pose in the flange frame
-  Vec6 wrench_rendered = Vec6::Zero();///< the wrench actually rendered (after saturation / hold)
-  d6_status_t status = D6_OK;         ///< solver status of this call
-  int iterations = 0;                 ///< Newton steps taken this call
-  bool saturated = false;             ///< max_render_wrench clipped an axis
-  bool held = false;                  ///< solver failed; previous solution kept
+  std::array<double, 6> theta_rad{};    ///< θ* (SDK joint angles), rad
+  Vec6 delta6_pose = Vec6::Zero();      ///< FK(θ*): target TCP pose in the flange frame
+  Vec6 wrench_rendered = Vec6::Zero();  ///< the wrench actually rendered (after saturation / hold)
+  d6_status_t status = D6_OK;           ///< solver status of this call
+  int iterations = 0;                   ///< Newton steps taken this call
+  bool saturated = false;               ///< max_render_wrench clipped an axis
+  bool held = false;                    ///< solver failed; previous solution kept
 };
 
 /// Warm-started inverse force mapping. Pure: state (last solution) in the object.

@@ -25,7 +25,8 @@ ParamError LeaderParams::validate() const {
 }
 
 ParamError LeaderController::configure(const LeaderParams &p) {
-  if (state_ == Lifecycle::Active) return ParamError::bad("lifecycle", "configure() while active; deactivate() first");
+  if (state_ == Lifecycle::Active)
+    return ParamError::bad("lifecycle", "configure() while active; deactivate() first");
   ParamError e = p.validate();
   if (!e.ok()) return e;
   Notch6 notch;
@@ -42,7 +43,8 @@ ParamError LeaderController::configure(const LeaderParams &p) {
   return e;
 }
 
-bool LeaderController::activate(const FrameState &flange_measured, const FrameState &delta6_measured) {
+bool LeaderController::activate(const FrameState &flange_measured,
+                                const FrameState &delta6_measured) {
   if (state_ == Lifecycle::Unconfigured) return false;
   if (!flange_measured.finite() || !delta6_measured.finite()) return false;
   tcp_pose_0_ = pose_compose(flange_measured.pose, delta6_measured.pose);

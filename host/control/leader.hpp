@@ -26,13 +26,13 @@ namespace control {
 
 /// All leader parameters. Defaults: paper Table II where it gives a value.
 struct LeaderParams {
-  AdmittanceParams admittance{};      ///< B^L = [60 60 100 0.3 0.3 0.2], max_twist
-  NotchParams notch{};                ///< f_s = 150 Hz, f0 = 1 Hz, κ = 1.2, λ = 0.27
-  InverseForceMapParams render{};     ///< Delta6 model, solver, max_render_wrench
+  AdmittanceParams admittance{};   ///< B^L = [60 60 100 0.3 0.3 0.2], max_twist
+  NotchParams notch{};             ///< f_s = 150 Hz, f0 = 1 Hz, κ = 1.2, λ = 0.27
+  InverseForceMapParams render{};  ///< Delta6 model, solver, max_render_wrench
   /// Inputs beyond this per-axis magnitude are treated as sensor/link faults:
   /// N (x y z), N·m (roll pitch yaw). Well beyond Delta6's ±15 N / ±0.4 N·m.
   Vec6 max_input_wrench = vec6(60.0, 60.0, 60.0, 2.0, 2.0, 2.0);
-  double dt_max_s = 0.1;              ///< largest accepted step, s (> 0)
+  double dt_max_s = 0.1;  ///< largest accepted step, s (> 0)
 
   /// Ok, or the first offending field, prefixed: "admittance.damping[2]",
   /// "notch.lambda[0]", "render.max_render_wrench[3]", "max_input_wrench[1]", "dt_max_s".
@@ -53,17 +53,17 @@ struct LeaderInput {
 
 /// Output of one leader step.
 struct LeaderCommand {
-  FrameState flange;            ///< ᴳχ̂^L_M: next-tick flange target (pose, twist; accel 0)
-  FrameState tcp_desired;       ///< χ^L_d: admittance-consistent desired TCP state in G
-  Vec6 delta6_target = Vec6::Zero();   ///< ᴹX̂^L_T: target Delta6 pose (TCP in flange frame)
+  FrameState flange;       ///< ᴳχ̂^L_M: next-tick flange target (pose, twist; accel 0)
+  FrameState tcp_desired;  ///< χ^L_d: admittance-consistent desired TCP state in G
+  Vec6 delta6_target = Vec6::Zero();  ///< ᴹX̂^L_T: target Delta6 pose (TCP in flange frame)
   std::array<double, 6> delta6_theta_rad{};  ///< θ* of the target
   Vec6 reference_filtered = Vec6::Zero();    ///< W̆_d after fallback and notch
   Vec6 wrench_rendered = Vec6::Zero();       ///< what the target deflection renders
-  bool reference_zeroed = false;  ///< fallback active this step (stale reference)
-  bool render_saturated = false;  ///< max_render_wrench clipped the reference
-  bool render_held = false;       ///< inverse mapping failed; previous target kept
-  bool twist_clamped = false;     ///< admittance max_twist limited an axis
-  Fault fault = Fault::None;      ///< latched fault; command is the held safe one
+  bool reference_zeroed = false;             ///< fallback active this step (stale reference)
+  bool render_saturated = false;             ///< max_render_wrench clipped the reference
+  bool render_held = false;                  ///< inverse mapping failed; previous target kept
+  bool twist_clamped = false;                ///< admittance max_twist limited an axis
+  Fault fault = Fault::None;                 ///< latched fault; command is the held safe one
   bool ok() const { return fault == Fault::None; }
 };
 

@@ -15,7 +15,8 @@ ParamError NotchParams::validate() const {
   if (!e.ok()) return e;
   for (int i = 0; i < 6; ++i) {
     if (!(std::isfinite(f0_hz[i]) && f0_hz[i] > 0.0 && f0_hz[i] < 0.5 * sample_rate_hz))
-      return ParamError::bad("f0_hz[" + std::to_string(i) + "]", "must be in (0, sample_rate_hz/2)");
+      return ParamError::bad("f0_hz[" + std::to_string(i) + "]",
+                             "must be in (0, sample_rate_hz/2)");
   }
   e = detail::check_positive("kappa", kappa);
   if (!e.ok()) return e;

@@ -22,10 +22,10 @@ namespace control {
 
 /// Parameters of the 6-D notch. Defaults: paper Table II (all axes).
 struct NotchParams {
-  double sample_rate_hz = 150.0;             ///< f_s = f^L_admt, Hz (> 0)
-  Vec6 f0_hz = Vec6::Constant(1.0);          ///< notch centre f0 per axis, Hz, 0 < f0 < f_s/2
-  Vec6 kappa = Vec6::Constant(1.2);          ///< sharpness κ per axis (RBJ Q), > 0
-  Vec6 lambda = Vec6::Constant(0.27);        ///< depth λ per axis, in [0, 1]
+  double sample_rate_hz = 150.0;       ///< f_s = f^L_admt, Hz (> 0)
+  Vec6 f0_hz = Vec6::Constant(1.0);    ///< notch centre f0 per axis, Hz, 0 < f0 < f_s/2
+  Vec6 kappa = Vec6::Constant(1.2);    ///< sharpness κ per axis (RBJ Q), > 0
+  Vec6 lambda = Vec6::Constant(0.27);  ///< depth λ per axis, in [0, 1]
 
   /// Ok, or the offending field ("sample_rate_hz", "f0_hz[i]", "kappa[i]", "lambda[i]").
   ParamError validate() const;

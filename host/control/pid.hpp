@@ -18,7 +18,10 @@ class LowPass6 {
   explicit LowPass6(double tau_s = 0.0) : tau_s_(tau_s) {}
   void set_tau(double tau_s) { tau_s_ = tau_s; }
   double tau() const { return tau_s_; }
-  void reset() { primed_ = false; y_.setZero(); }
+  void reset() {
+    primed_ = false;
+    y_.setZero();
+  }
   const Vec6 &step(const Vec6 &x, double dt_s);
   const Vec6 &value() const { return y_; }
 
@@ -30,12 +33,12 @@ class LowPass6 {
 
 /// PID parameters, SI (output unit per error unit, per step).
 struct PidParams {
-  Vec6 kp = Vec6::Zero();                  ///< proportional gain, ≥ 0
-  Vec6 ki = Vec6::Zero();                  ///< integral gain (on ∫e dt), ≥ 0
-  Vec6 kd = Vec6::Zero();                  ///< derivative gain (on de/dt), ≥ 0
-  Vec6 output_limit = Vec6::Constant(1.0); ///< |u_i| ≤ output_limit_i, > 0
-  Vec6 integral_limit = Vec6::Constant(1.0); ///< |ki_i·I_i| ≤ integral_limit_i, ≥ 0
-  double derivative_tau_s = 0.0;           ///< low-pass on the derivative, s, ≥ 0
+  Vec6 kp = Vec6::Zero();                     ///< proportional gain, ≥ 0
+  Vec6 ki = Vec6::Zero();                     ///< integral gain (on ∫e dt), ≥ 0
+  Vec6 kd = Vec6::Zero();                     ///< derivative gain (on de/dt), ≥ 0
+  Vec6 output_limit = Vec6::Constant(1.0);    ///< |u_i| ≤ output_limit_i, > 0
+  Vec6 integral_limit = Vec6::Constant(1.0);  ///< |ki_i·I_i| ≤ integral_limit_i, ≥ 0
+  double derivative_tau_s = 0.0;              ///< low-pass on the derivative, s, ≥ 0
 
   /// Ok, or "kp[i]", "ki[i]", "kd[i]", "output_limit[i]", "integral_limit[i]", "derivative_tau_s".
   ParamError validate() const;

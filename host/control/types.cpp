@@ -12,7 +12,9 @@ FrameState FrameState::at(const Vec6 &pose) {
   return s;
 }
 
-bool FrameState::finite() const { return all_finite(pose) && all_finite(twist) && all_finite(accel); }
+bool FrameState::finite() const {
+  return all_finite(pose) && all_finite(twist) && all_finite(accel);
+}
 
 se3_state_t to_se3(const FrameState &s) {
   se3_state_t o;
@@ -72,40 +74,55 @@ bool all_finite(const Vec6 &v) {
 
 const char *fault_name(Fault f) {
   switch (f) {
-    case Fault::None: return "none";
-    case Fault::NotActive: return "not-active";
-    case Fault::NonFiniteInput: return "non-finite-input";
-    case Fault::InputOutOfRange: return "input-out-of-range";
-    case Fault::BadTimeStep: return "bad-time-step";
-    case Fault::NumericalFailure: return "numerical-failure";
+    case Fault::None:
+      return "none";
+    case Fault::NotActive:
+      return "not-active";
+    case Fault::NonFiniteInput:
+      return "non-finite-input";
+    case Fault::InputOutOfRange:
+      return "input-out-of-range";
+    case Fault::BadTimeStep:
+      return "bad-time-step";
+    case Fault::NumericalFailure:
+      return "numerical-failure";
   }
   return "unknown";
 }
 
 const char *lifecycle_name(Lifecycle s) {
   switch (s) {
-    case Lifecycle::Unconfigured: return "unconfigured";
-    case Lifecycle::Inactive: return "inactive";
-    case Lifecycle::Active: return "active";
+    case Lifecycle::Unconfigured:
+      return "unconfigured";
+    case Lifecycle::Inactive:
+      return "inactive";
+    case Lifecycle::Active:
+      return "active";
   }
   return "unknown";
 }
 
-std::string ParamError::message() const { return ok() ? std::string("ok") : parameter + ": " + reason; }
+std::string ParamError::message() const {
+  return ok() ? std::string("ok") : parameter + ": " + reason;
+}
 
 namespace detail {
 
-static std::string idx(const std::string &name, int i) { return name + "[" + std::to_string(i) + "]"; }
+static std::string idx(const std::string &name, int i) {
+  return name + "[" + std::to_string(i) + "]";
+}
 
 ParamError check_positive(const std::string &name, const Vec6 &v) {
   for (int i = 0; i < 6; ++i)
-    if (!(std::isfinite(v[i]) && v[i] > 0.0)) return ParamError::bad(idx(name, i), "must be finite and > 0");
+    if (!(std::isfinite(v[i]) && v[i] > 0.0))
+      return ParamError::bad(idx(name, i), "must be finite and > 0");
   return ParamError::none();
 }
 
 ParamError check_nonnegative(const std::string &name, const Vec6 &v) {
   for (int i = 0; i < 6; ++i)
-    if (!(std::isfinite(v[i]) && v[i] >= 0.0)) return ParamError::bad(idx(name, i), "must be finite and >= 0");
+    if (!(std::isfinite(v[i]) && v[i] >= 0.0))
+      return ParamError::bad(idx(name, i), "must be finite and >= 0");
   return ParamError::none();
 }
 
@@ -122,7 +139,8 @@ ParamError check_nonnegative(const std::string &name, double v) {
 ParamError check_range(const std::string &name, const Vec6 &v, double lo, double hi) {
   for (int i = 0; i < 6; ++i)
     if (!(std::isfinite(v[i]) && v[i] >= lo && v[i] <= hi))
-      return ParamError::bad(idx(name, i), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      return ParamError::bad(idx(name, i),
+                             "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return ParamError::none();
 }
 

@@ -71,11 +71,11 @@ bool all_finite(const Vec6 &v);
 /// safe command (see each controller) until it is re-activated.
 enum class Fault : std::uint8_t {
   None = 0,
-  NotActive,         ///< step() called before configure()+activate() or after deactivate()
-  NonFiniteInput,    ///< NaN or ±inf in an input
-  InputOutOfRange,   ///< an input beyond its configured physical limit
-  BadTimeStep,       ///< dt not in (0, dt_max_s]
-  NumericalFailure   ///< internal computation produced a non-finite value
+  NotActive,        ///< step() called before configure()+activate() or after deactivate()
+  NonFiniteInput,   ///< NaN or ±inf in an input
+  InputOutOfRange,  ///< an input beyond its configured physical limit
+  BadTimeStep,      ///< dt not in (0, dt_max_s]
+  NumericalFailure  ///< internal computation produced a non-finite value
 };
 /// Short name of a fault ("none", "not-active", "non-finite-input", ...).
 const char *fault_name(Fault f);
@@ -89,7 +89,9 @@ struct ParamError {
   /// "parameter: reason", or "ok".
   std::string message() const;
   static ParamError none() { return {}; }
-  static ParamError bad(std::string param, std::string why) { return {std::move(param), std::move(why)}; }
+  static ParamError bad(std::string param, std::string why) {
+    return {std::move(param), std::move(why)};
+  }
 };
 
 /// Controller lifecycle, as in cartesian_controllers / ROS 2 lifecycle nodes:

@@ -31,10 +31,10 @@ struct WatchdogParams {
 
 /// What poll() reports.
 struct WatchdogStatus {
-  bool fresh = false;          ///< a sample arrived within the timeout
-  bool timed_out = false;      ///< this poll made the stream stale (edge)
-  bool recovered = false;      ///< fresh again after a timeout (edge)
-  double age_s = 0.0;          ///< time since the last accepted arrival (∞ → 1e300 before any)
+  bool fresh = false;      ///< a sample arrived within the timeout
+  bool timed_out = false;  ///< this poll made the stream stale (edge)
+  bool recovered = false;  ///< fresh again after a timeout (edge)
+  double age_s = 0.0;      ///< time since the last accepted arrival (∞ → 1e300 before any)
 };
 
 namespace detail {
@@ -63,7 +63,8 @@ class LatestSampleHold {
 
   /// Offers a received sample with its sequence number, the sender's stamp and
   /// the local arrival time. Returns true if it became the held sample.
-  bool offer(const T &value, std::uint64_t seq, std::int64_t sender_stamp_ns, std::int64_t arrival_ns) {
+  bool offer(const T &value, std::uint64_t seq, std::int64_t sender_stamp_ns,
+             std::int64_t arrival_ns) {
     if (has_ && seq <= seq_) {
       ++rejected_;
       return false;
@@ -96,8 +97,8 @@ class LatestSampleHold {
   std::int64_t sender_stamp_ns() const { return stamp_ns_; }
   std::int64_t arrival_ns() const { return arrival_ns_; }
   std::uint64_t accepted() const { return accepted_; }
-  std::uint64_t rejected() const { return rejected_; }    ///< old/duplicate sequence numbers
-  std::uint64_t timeouts() const { return timeouts_; }    ///< fresh → stale transitions
+  std::uint64_t rejected() const { return rejected_; }  ///< old/duplicate sequence numbers
+  std::uint64_t timeouts() const { return timeouts_; }  ///< fresh → stale transitions
 
  private:
   WatchdogParams params_;

@@ -6,8 +6,10 @@ namespace d6 {
 namespace netem {
 
 std::string LinkParams::invalid_field() const {
-  if (!(std::isfinite(delay_mean_s) && delay_mean_s >= 0.0 && delay_mean_s < 1e4)) return "delay_mean_s";
-  if (!(std::isfinite(delay_std_s) && delay_std_s >= 0.0 && delay_std_s < 1e4)) return "delay_std_s";
+  if (!(std::isfinite(delay_mean_s) && delay_mean_s >= 0.0 && delay_mean_s < 1e4))
+    return "delay_mean_s";
+  if (!(std::isfinite(delay_std_s) && delay_std_s >= 0.0 && delay_std_s < 1e4))
+    return "delay_std_s";
   if (!(std::isfinite(loss_probability) && loss_probability >= 0.0 && loss_probability <= 1.0))
     return "loss_probability";
   return {};
@@ -46,7 +48,9 @@ std::uint64_t splitmix64(std::uint64_t &x) {
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
   return z ^ (z >> 31);
 }
-inline std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+inline std::uint64_t rotl(std::uint64_t x, int k) {
+  return (x << k) | (x >> (64 - k));
+}
 constexpr double kTwoPi = 6.28318530717958647692;
 }  // namespace
 
@@ -67,7 +71,9 @@ std::uint64_t Rng::next_u64() {
   return result;
 }
 
-double Rng::uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
+double Rng::uniform() {
+  return static_cast<double>(next_u64() >> 11) * 0x1.0p-53;
+}
 
 double Rng::normal() {
   if (has_spare_) {

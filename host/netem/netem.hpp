@@ -32,7 +32,7 @@ struct LinkParams {
   /// true: each packet keeps its own delay and may overtake (like Linux netem
   /// with jitter); false: FIFO, a packet never arrives before its predecessor.
   bool allow_reordering = true;
-  std::uint64_t seed = 1;         ///< RNG seed
+  std::uint64_t seed = 1;  ///< RNG seed
 
   /// Empty string if valid, else the offending field name
   /// ("delay_mean_s", "delay_std_s", "loss_probability").
@@ -41,7 +41,7 @@ struct LinkParams {
 
 /// A named condition of Table I.
 struct Profile {
-  const char *name;         ///< "local", "good", "fair", "poor"
+  const char *name;  ///< "local", "good", "fair", "poor"
   double delay_mean_s;
   double delay_std_s;
   double loss_probability;

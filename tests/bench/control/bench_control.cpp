@@ -9,8 +9,8 @@
 #include "control/follower.hpp"
 #include "control/leader.hpp"
 #include "control/notch.hpp"
-#include "netem/netem.hpp"
 #include "d6_bench.h"
+#include "netem/netem.hpp"
 
 using namespace d6::control;
 
@@ -104,8 +104,8 @@ int main(void) {
     in.wrench_hand = reference(k - 10) + vec6(0.2, 0.1, 0.3, 0.005, 0.0, -0.005);
     leader.in.push_back(in);
   }
-  d6_bench_report("leader_step_ns", d6_bench_median_ns(leader_step, &leader, kBatch, kRepeats), "ns", kBatch,
-                  kRepeats);
+  d6_bench_report("leader_step_ns", d6_bench_median_ns(leader_step, &leader, kBatch, kRepeats),
+                  "ns", kBatch, kRepeats);
 
   // Follower: a 10 mm, 1.5 Hz z target with the flange where it would be.
   static FollowerCtx follower;
@@ -116,14 +116,16 @@ int main(void) {
   for (int k = 0; k < kSeq; ++k) {
     const double s = std::sin(2 * kPi * 1.5 * k * kDt);
     FollowerInput in;
-    in.flange = FrameState::at(flange0 + vec6(0, 0, 0.009 * std::sin(2 * kPi * 1.5 * (k - 3) * kDt), 0, 0, 0));
+    in.flange = FrameState::at(
+        flange0 + vec6(0, 0, 0.009 * std::sin(2 * kPi * 1.5 * (k - 3) * kDt), 0, 0, 0));
     in.delta6 = FrameState::at(neutral + vec6(0.0002 * s, 0, 0.0003 * s, 0.001 * s, 0, 0));
     in.wrench = vec6(0.1 * s, 0, 0.2 * s, 0.001 * s, 0, 0);
     in.tcp_target = pose_compose(x0, vec6(0, 0, 0.01 * s, 0, 0, 0.02 * s));
     follower.in.push_back(in);
   }
-  d6_bench_report("follower_step_ns", d6_bench_median_ns(follower_step, &follower, kBatch, kRepeats), "ns",
-                  kBatch, kRepeats);
+  d6_bench_report("follower_step_ns",
+                  d6_bench_median_ns(follower_step, &follower, kBatch, kRepeats), "ns", kBatch,
+                  kRepeats);
 
   // Components of the leader step.
   static NotchCtx notch;
@@ -134,12 +136,13 @@ int main(void) {
     notch.in.push_back(reference(k));
     render.in.push_back(reference(k));
   }
-  d6_bench_report("notch6_step_ns", d6_bench_median_ns(notch_step, &notch, kBatch, kRepeats), "ns", kBatch,
-                  kRepeats);
-  d6_bench_report("inverse_force_map_warm_ns", d6_bench_median_ns(render_step, &render, kBatch, kRepeats), "ns",
+  d6_bench_report("notch6_step_ns", d6_bench_median_ns(notch_step, &notch, kBatch, kRepeats), "ns",
                   kBatch, kRepeats);
-  static NetemCtx net;
-  d6_bench_report("netem_transmit_ns", d6_bench_median_ns(netem_step, &net, kBatch, kRepeats), "ns", kBatch,
+  d6_bench_report("inverse_force_map_warm_ns",
+                  d6_bench_median_ns(render_step, &render, kBatch, kRepeats), "ns", kBatch,
                   kRepeats);
+  static NetemCtx net;
+  d6_bench_report("netem_transmit_ns", d6_bench_median_ns(netem_step, &net, kBatch, kRepeats), "ns",
+                  kBatch, kRepeats);
   return 0;
 }

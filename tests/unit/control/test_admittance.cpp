@@ -1,7 +1,6 @@
 // Leader admittance (eq. 2): integrates W/B in translation and rotation.
-#include "test_util.hpp"
-
 #include "control/admittance.hpp"
+#include "test_util.hpp"
 
 using namespace d6::control;
 

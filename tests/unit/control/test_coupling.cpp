@@ -1,8 +1,7 @@
 // Teleop coupling: the follower moves with the leader (translation, rotation);
 // the haptic reference is the reaction of the follower's external wrench.
-#include "test_util.hpp"
-
 #include "control/coupling.hpp"
+#include "test_util.hpp"
 
 using namespace d6::control;
 

@@ -1,8 +1,7 @@
 // Follower impedance controller: free-space tracking, steady-state contact
 // stiffness (F = K·z_err), target hold, faults, parameter validation.
-#include "test_util.hpp"
-
 #include "control/follower.hpp"
+#include "test_util.hpp"
 
 using namespace d6::control;
 
@@ -111,7 +110,8 @@ static void free_space_tracks_target(void **) {
     NEAR6(first.pose_error, e_p, 1e-15);
     const Vec6 ki_si = FollowerParams{}.ki * kFollowerGainToSi;
     const Vec6 gain = kp_si + ki_si * kDt;  // P plus the first step of ∫W_err dt
-    NEAR6(first.increment, -(gain.cwiseProduct(FollowerParams{}.stiffness.cwiseProduct(e_p))), 1e-12);
+    NEAR6(first.increment, -(gain.cwiseProduct(FollowerParams{}.stiffness.cwiseProduct(e_p))),
+          1e-12);
     arm.flange = first.flange.pose;
     for (int k = 0; k < 150 * 30; ++k) arm.flange = c.step(arm.input(target), kDt).flange.pose;
     const Vec6 err = pose_between(pose_compose(arm.flange, arm.d6), target);
@@ -123,35 +123,35 @@ static void free_space_tracks_target(void **) {
 // −3 dB bandwidth of the z axis with a perfect arm and Table II gains: above
 // 3 Hz (the paper's Local figure); the response is bounded at every frequency.
 static void free_space_z_bandwidth(void **) {
- for (bool per_step : {false, true}) {
-  const double amp = 0.01;
-  double bw = 0.0;
-  FollowerParams p;
-  p.ki_per_step = per_step;
-  for (double f = 1.0; f <= 6.0; f += 0.25) {
-    FollowerController c = active(Vec6::Zero(), p);
-    FreeSpace arm{Vec6::Zero()};
-    double ss = 0, sc = 0, n2 = 0;
-    for (int k = 0; k < 150 * 12; ++k) {
-      const double ph = 2 * 3.14159265358979 * f * k * kDt;
-      Vec6 target = c.tcp_pose_0();
-      target[2] += amp * std::sin(ph);
-      arm.flange = c.step(arm.input(target), kDt).flange.pose;
-      const double z = arm.flange[2] + arm.d6[2] - c.tcp_pose_0()[2];
-      if (k >= 150 * 4) {
-        ss += z * std::sin(ph);
-        sc += z * std::cos(ph);
-        n2 += std::sin(ph) * std::sin(ph);
+  for (bool per_step : {false, true}) {
+    const double amp = 0.01;
+    double bw = 0.0;
+    FollowerParams p;
+    p.ki_per_step = per_step;
+    for (double f = 1.0; f <= 6.0; f += 0.25) {
+      FollowerController c = active(Vec6::Zero(), p);
+      FreeSpace arm{Vec6::Zero()};
+      double ss = 0, sc = 0, n2 = 0;
+      for (int k = 0; k < 150 * 12; ++k) {
+        const double ph = 2 * 3.14159265358979 * f * k * kDt;
+        Vec6 target = c.tcp_pose_0();
+        target[2] += amp * std::sin(ph);
+        arm.flange = c.step(arm.input(target), kDt).flange.pose;
+        const double z = arm.flange[2] + arm.d6[2] - c.tcp_pose_0()[2];
+        if (k >= 150 * 4) {
+          ss += z * std::sin(ph);
+          sc += z * std::cos(ph);
+          n2 += std::sin(ph) * std::sin(ph);
+        }
       }
+      const double gain_db = 20 * std::log10(std::hypot(ss / n2, sc / n2) / amp);
+      assert_true(gain_db < 3.0);
+      if (gain_db > -3.0) bw = f;
     }
-    const double gain_db = 20 * std::log10(std::hypot(ss / n2, sc / n2) / amp);
-    assert_true(gain_db < 3.0);
-    if (gain_db > -3.0) bw = f;
+    print_message("z-axis -3 dB bandwidth (perfect arm, 150 Hz, ki %s): %.2f Hz\n",
+                  per_step ? "per step" : "on integral", bw);
+    assert_true(bw >= 3.0);
   }
-  print_message("z-axis -3 dB bandwidth (perfect arm, 150 Hz, ki %s): %.2f Hz\n",
-                per_step ? "per step" : "on integral", bw);
-  assert_true(bw >= 3.0);
- }
 }
 
 // Contact: target 8 mm beyond a rigid plate. At steady state the measured
@@ -192,8 +192,9 @@ static void contact_steady_state_stiffness(void **) {
       NEAR(cmd.wrench_error[2], 0.0, tol * K * 0.008);
       NEAR(plate.wrench[2] / z_err, K, tol * K);
       static const char *names[] = {"0", "Table II on integral", "Table II per step"};
-      print_message("ki %s, K = %.0f N/m: F_z = %.4f N at z_err = %.4f m (ratio %.2f N/m, peak %.3f N)\n",
-                    names[mode], K, plate.wrench[2], z_err, plate.wrench[2] / z_err, peak);
+      print_message(
+          "ki %s, K = %.0f N/m: F_z = %.4f N at z_err = %.4f m (ratio %.2f N/m, peak %.3f N)\n",
+          names[mode], K, plate.wrench[2], z_err, plate.wrench[2] / z_err, peak);
       // No overshoot at impact (beyond the slow trim) in the default reading;
       // the per-step reading overshoots (README.md, "Units of kp and ki").
       if (mode < 2) assert_true(peak <= 1.03 * K * 0.008);
@@ -232,7 +233,8 @@ static void faults_hold_last_command(void **) {
   assert_int_equal(static_cast<int>(f.fault), static_cast<int>(Fault::NonFiniteInput));
   NEAR6(f.flange.pose, before.flange.pose, 0);
   NEAR6(f.flange.twist, Vec6::Zero(), 0);
-  assert_int_equal(static_cast<int>(c.step(arm.input(target), kDt).fault), static_cast<int>(Fault::NonFiniteInput));
+  assert_int_equal(static_cast<int>(c.step(arm.input(target), kDt).fault),
+                   static_cast<int>(Fault::NonFiniteInput));
   NEAR6(c.last().flange.pose, before.flange.pose, 0);
 
   struct Case {
@@ -240,17 +242,19 @@ static void faults_hold_last_command(void **) {
     double dt;
     Fault f;
   };
-  FollowerInput nan_flange = arm.input(target), nan_d6 = arm.input(target), nan_target = arm.input(target),
-                big = arm.input(target), far = arm.input(target), good = arm.input(target);
+  FollowerInput nan_flange = arm.input(target), nan_d6 = arm.input(target),
+                nan_target = arm.input(target), big = arm.input(target), far = arm.input(target),
+                good = arm.input(target);
   nan_flange.flange.twist[0] = NAN;
   nan_d6.delta6.pose[4] = INFINITY;
   nan_target.tcp_target[0] = NAN;
   big.wrench[2] = -100.0;
   far.tcp_target[0] += 2.0;
-  const Case cases[] = {{nan_flange, kDt, Fault::NonFiniteInput}, {nan_d6, kDt, Fault::NonFiniteInput},
-                        {nan_target, kDt, Fault::NonFiniteInput}, {big, kDt, Fault::InputOutOfRange},
-                        {far, kDt, Fault::InputOutOfRange},       {good, -1.0, Fault::BadTimeStep},
-                        {good, 0.5, Fault::BadTimeStep}};
+  const Case cases[] = {
+      {nan_flange, kDt, Fault::NonFiniteInput}, {nan_d6, kDt, Fault::NonFiniteInput},
+      {nan_target, kDt, Fault::NonFiniteInput}, {big, kDt, Fault::InputOutOfRange},
+      {far, kDt, Fault::InputOutOfRange},       {good, -1.0, Fault::BadTimeStep},
+      {good, 0.5, Fault::BadTimeStep}};
   for (const Case &cs : cases) {
     FollowerController d = active(Vec6::Zero());
     d.step(good, kDt);

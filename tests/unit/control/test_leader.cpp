@@ -1,7 +1,6 @@
 // Leader admittance controller: lifecycle, rendering, fallback, faults.
-#include "test_util.hpp"
-
 #include "control/leader.hpp"
+#include "test_util.hpp"
 
 using namespace d6::control;
 
@@ -143,12 +142,10 @@ static void faults_hold_last_command(void **) {
   nan_ref.wrench_reference[4] = INFINITY;
   big.wrench_hand[0] = 100.0;
   ok.wrench_hand = vec6(1, 1, 1, 0, 0, 0);
-  const Case cases[] = {{nan_hand, kDt, Fault::NonFiniteInput},
-                        {nan_ref, kDt, Fault::NonFiniteInput},
-                        {big, kDt, Fault::InputOutOfRange},
-                        {ok, 0.0, Fault::BadTimeStep},
-                        {ok, NAN, Fault::BadTimeStep},
-                        {ok, 1.0, Fault::BadTimeStep}};
+  const Case cases[] = {
+      {nan_hand, kDt, Fault::NonFiniteInput}, {nan_ref, kDt, Fault::NonFiniteInput},
+      {big, kDt, Fault::InputOutOfRange},     {ok, 0.0, Fault::BadTimeStep},
+      {ok, NAN, Fault::BadTimeStep},          {ok, 1.0, Fault::BadTimeStep}};
   for (const Case &cs : cases) {
     LeaderController c = active_leader(vec6(0.1, 0.2, 0.3, 0, 0, 0));
     for (int k = 0; k < 10; ++k) c.step(ok, kDt);
@@ -167,7 +164,8 @@ static void faults_hold_last_command(void **) {
     const LeaderCommand &d = c.deactivate();
     NEAR6(d.flange.pose, before.flange.pose, 0);
     assert_int_equal(static_cast<int>(c.step(ok, kDt).fault), static_cast<int>(Fault::NotActive));
-    assert_true(c.activate(FrameState::at(Vec6::Zero()), FrameState::at(vec6(0, 0, 0.167301, 0, 0, 0))));
+    assert_true(
+        c.activate(FrameState::at(Vec6::Zero()), FrameState::at(vec6(0, 0, 0.167301, 0, 0, 0))));
     assert_true(c.step(ok, kDt).ok());
   }
 }

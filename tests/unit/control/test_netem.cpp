@@ -7,10 +7,10 @@
 #include "netem/netem.hpp"
 
 // After the C++ headers: cmocka.h defines a fail() macro.
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
-#include <setjmp.h>
 extern "C" {
 #include <cmocka.h>
 }
@@ -54,12 +54,14 @@ Stats run(const LinkParams &p, int n) {
 static void table_i_profiles(void **) {
   assert_int_equal(profiles().size(), 4);
   const char *names[] = {"local", "good", "fair", "poor"};
-  const double mean[] = {0, 0.040, 0.080, 0.120}, sd[] = {0, 0.010, 0.020, 0.040}, loss[] = {0, 0, 0.005, 0.01};
+  const double mean[] = {0, 0.040, 0.080, 0.120}, sd[] = {0, 0.010, 0.020, 0.040},
+               loss[] = {0, 0, 0.005, 0.01};
   for (int i = 0; i < 4; ++i) {
     const auto p = profile_by_name(names[i]);
     assert_true(p.has_value());
     assert_string_equal(p->name, names[i]);
-    assert_true(p->delay_mean_s == mean[i] && p->delay_std_s == sd[i] && p->loss_probability == loss[i]);
+    assert_true(p->delay_mean_s == mean[i] && p->delay_std_s == sd[i] &&
+                p->loss_probability == loss[i]);
   }
   assert_false(profile_by_name("Poor").has_value());
   assert_false(profile_by_name("").has_value());
@@ -70,8 +72,8 @@ static void table_i_profiles(void **) {
 static void statistics_match_profiles(void **) {
   for (const Profile &pr : profiles()) {
     const Stats st = run(pr.link(1234), 200000);
-    print_message("%-5s mean %.2f ms std %.2f ms loss %.3f %%\n", pr.name, st.mean_s * 1e3, st.std_s * 1e3,
-                  st.loss * 100);
+    print_message("%-5s mean %.2f ms std %.2f ms loss %.3f %%\n", pr.name, st.mean_s * 1e3,
+                  st.std_s * 1e3, st.loss * 100);
     assert_true(std::fabs(st.mean_s - pr.delay_mean_s) < 5e-4);
     assert_true(std::fabs(st.std_s - pr.delay_std_s) < 5e-4);
     assert_true(std::fabs(st.loss - pr.loss_probability) < 1e-3);
@@ -85,7 +87,8 @@ static void seeded_determinism(void **) {
   Link a(kPoor.link(42)), b(kPoor.link(42)), c(kPoor.link(43));
   int differ = 0;
   for (int i = 0; i < 10000; ++i) {
-    const Fate fa = a.transmit(i * kPeriodNs), fb = b.transmit(i * kPeriodNs), fc = c.transmit(i * kPeriodNs);
+    const Fate fa = a.transmit(i * kPeriodNs), fb = b.transmit(i * kPeriodNs),
+               fc = c.transmit(i * kPeriodNs);
     assert_true(fa.lost == fb.lost);
     assert_true(fa.arrival_ns == fb.arrival_ns);
     if (fa.lost != fc.lost || fa.arrival_ns != fc.arrival_ns) ++differ;
@@ -130,7 +133,8 @@ static void ordering(void **) {
     }
   }
   for (std::size_t i = 1; i < arrivals.size(); ++i) assert_true(arrivals[i - 1] <= arrivals[i]);
-  assert_true(received + static_cast<int>(line.in_flight()) == sent - static_cast<int>(line.link().lost()));
+  assert_true(received + static_cast<int>(line.in_flight()) ==
+              sent - static_cast<int>(line.link().lost()));
   DelayLine<int> zero(kLocal.link(1));
   for (int i = 0; i < 5; ++i) assert_true(zero.send(i, 100));
   for (int i = 0; i < 5; ++i) {
@@ -165,10 +169,8 @@ static void invalid_params_are_named(void **) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(table_i_profiles),
-      cmocka_unit_test(statistics_match_profiles),
-      cmocka_unit_test(seeded_determinism),
-      cmocka_unit_test(ordering),
+      cmocka_unit_test(table_i_profiles),         cmocka_unit_test(statistics_match_profiles),
+      cmocka_unit_test(seeded_determinism),       cmocka_unit_test(ordering),
       cmocka_unit_test(invalid_params_are_named),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1,7 +1,6 @@
 // 6-D biquad notch: frequency response measured by simulation.
-#include "test_util.hpp"
-
 #include "control/notch.hpp"
+#include "test_util.hpp"
 
 using namespace d6::control;
 
@@ -103,7 +102,8 @@ static void response_matches_theory_off_centre(void **) {
   Notch6 n;
   assert_true(n.configure(p).ok());
   for (int axis = 0; axis < 6; ++axis)
-    for (double f : {0.25, 0.5, 1.5, 3.0, 7.5}) NEAR(measured_gain(n, axis, f), n.gain(axis, f), 2e-3);
+    for (double f : {0.25, 0.5, 1.5, 3.0, 7.5})
+      NEAR(measured_gain(n, axis, f), n.gain(axis, f), 2e-3);
   // Away from f0 the notch passes: at 7.5 Hz axis 0 (f0 = 1 Hz) is within 2 %.
   assert_true(std::fabs(n.gain(0, 7.5) - 1.0) < 0.02);
   // Axes are independent: a sine on axis 2 leaves the others at zero.

@@ -1,7 +1,6 @@
 // 6-D PID: gains, integral, derivative, output limits, anti-windup; low-pass.
-#include "test_util.hpp"
-
 #include "control/pid.hpp"
+#include "test_util.hpp"
 
 using namespace d6::control;
 

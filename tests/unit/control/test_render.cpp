@@ -1,7 +1,6 @@
 // Delta6 inverse force mapping: the target deflection renders the wrench.
-#include "test_util.hpp"
-
 #include "control/inverse_force_map.hpp"
+#include "test_util.hpp"
 
 using namespace d6::control;
 

@@ -2,6 +2,11 @@
 // Shared helpers for the control unit tests (CMocka from C++).
 // C++ and library headers first: cmocka.h defines a fail() macro that
 // collides with std::basic_ios::fail().
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,11 +22,6 @@
 #include "control/pid.hpp"
 #include "control/types.hpp"
 #include "control/watchdog.hpp"
-
-#include <stdarg.h>
-#include <stddef.h>
-#include <stdint.h>
-#include <setjmp.h>
 extern "C" {
 #include <cmocka.h>
 }
@@ -31,30 +31,30 @@ namespace t {
 using d6::control::Vec6;
 
 /// Fails the test with a message when |a − b| > tol.
-#define NEAR(a, b, tol)                                                                      \
-  do {                                                                                       \
-    const double na_ = (a), nb_ = (b), nt_ = (tol);                                          \
-    if (!(std::fabs(na_ - nb_) <= nt_)) {                                                    \
-      print_error("%s:%d: |%s - %s| = |%.12g - %.12g| = %.3g > %.3g\n", __FILE__, __LINE__,  \
-                  #a, #b, na_, nb_, std::fabs(na_ - nb_), nt_);                              \
-      fail();                                                                                \
-    }                                                                                        \
+#define NEAR(a, b, tol)                                                                         \
+  do {                                                                                          \
+    const double na_ = (a), nb_ = (b), nt_ = (tol);                                             \
+    if (!(std::fabs(na_ - nb_) <= nt_)) {                                                       \
+      print_error("%s:%d: |%s - %s| = |%.12g - %.12g| = %.3g > %.3g\n", __FILE__, __LINE__, #a, \
+                  #b, na_, nb_, std::fabs(na_ - nb_), nt_);                                     \
+      fail();                                                                                   \
+    }                                                                                           \
   } while (0)
 
-#define NEAR6(a, b, tol)                               \
-  do {                                                 \
-    const Vec6 va_ = (a), vb_ = (b);                   \
+#define NEAR6(a, b, tol)                                          \
+  do {                                                            \
+    const Vec6 va_ = (a), vb_ = (b);                              \
     for (int k_ = 0; k_ < 6; ++k_) NEAR(va_[k_], vb_[k_], (tol)); \
   } while (0)
 
-#define EXPECT_PARAM(err, name)                                                           \
-  do {                                                                                    \
-    const d6::control::ParamError e_ = (err);                                             \
-    if (e_.parameter != std::string(name)) {                                              \
-      print_error("%s:%d: expected rejection of '%s', got '%s'\n", __FILE__, __LINE__,    \
-                  std::string(name).c_str(), e_.message().c_str());                       \
-      fail();                                                                             \
-    }                                                                                     \
+#define EXPECT_PARAM(err, name)                                                        \
+  do {                                                                                 \
+    const d6::control::ParamError e_ = (err);                                          \
+    if (e_.parameter != std::string(name)) {                                           \
+      print_error("%s:%d: expected rejection of '%s', got '%s'\n", __FILE__, __LINE__, \
+                  std::string(name).c_str(), e_.message().c_str());                    \
+      fail();                                                                          \
+    }                                                                                  \
   } while (0)
 
 /// Uniform random 6-vector with per-axis half ranges.
@@ -82,7 +82,8 @@ inline Eigen::Matrix3d expso3(const Eigen::Vector3d &w) {
   Eigen::Matrix3d K;
   K << 0, -w[2], w[1], w[2], 0, -w[0], -w[1], w[0], 0;
   if (th < 1e-14) return Eigen::Matrix3d::Identity() + K;
-  return Eigen::Matrix3d::Identity() + std::sin(th) / th * K + (1 - std::cos(th)) / (th * th) * K * K;
+  return Eigen::Matrix3d::Identity() + std::sin(th) / th * K +
+         (1 - std::cos(th)) / (th * th) * K * K;
 }
 
 /// Rotation angle between two rotation matrices.

@@ -1,9 +1,8 @@
 // Latest-sample hold and watchdog; controller fallbacks driven by it.
-#include "test_util.hpp"
-
 #include "control/follower.hpp"
 #include "control/leader.hpp"
 #include "control/watchdog.hpp"
+#include "test_util.hpp"
 
 using namespace d6::control;
 
