@@ -202,6 +202,48 @@ static void contact_steady_state_stiffness(void **) {
   }
 }
 
+// 6-D contact: the TCP clamped in a vise (pose fixed in G), the target offset
+// in all six axes. At steady state the measured Delta6 wrench is W = K ⊙ e_p
+// with e_p = −vec(T(X)⁻¹·T(X_d)) — the impedance relation in every axis,
+// translation and rotation.
+static void clamped_steady_state_is_k_times_error(void **) {
+  std::mt19937_64 g(52);
+  const d6_params_t m = model();
+  for (int mode = 0; mode < 2; ++mode) {
+    for (int trial = 0; trial < 3; ++trial) {
+      FollowerParams p;
+      if (mode == 0) p.ki.setZero();
+      const Vec6 flange0 = t::rand6(g, vec6(0.3, 0.3, 0.3, 0.5, 0.5, 0.5));
+      FollowerController c = active(flange0, p);
+      const Vec6 tcp = c.tcp_pose_0();
+      const Vec6 target =
+          pose_compose(tcp, t::rand6(g, vec6(0.005, 0.005, 0.005, 0.05, 0.05, 0.05)));
+      const Vec6 e_p = -pose_between(tcp, target);
+      const Vec6 w_expect = p.stiffness.cwiseProduct(e_p);
+      Vec6 flange = flange0, w = Vec6::Zero(), d6 = neutral_pose();
+      for (int k = 0; k < 150 * 15; ++k) {
+        d6 = pose_between(flange, tcp);
+        double th[6];
+        assert_int_equal(d6_ik(&m, d6.data(), th), D6_OK);
+        assert_int_equal(d6_wrench(&m, th, w.data(), nullptr), D6_OK);
+        FollowerInput in;
+        in.flange = FrameState::at(flange);
+        in.delta6 = FrameState::at(d6);
+        in.wrench = w;
+        in.tcp_target = target;
+        const FollowerCommand &cmd = c.step(in, kDt);
+        assert_true(cmd.ok());
+        NEAR6(cmd.pose_error, e_p, 1e-9);  // the TCP does not move
+        flange = cmd.flange.pose;
+      }
+      for (int i = 0; i < 6; ++i) {
+        const double tol = (mode == 0 ? 1e-6 : 0.01) * std::fabs(w_expect[i]) + 1e-9;
+        NEAR(w[i], w_expect[i], tol);
+      }
+    }
+  }
+}
+
 static void stale_target_is_held(void **) {
   FollowerController c = active(Vec6::Zero());
   FreeSpace arm{Vec6::Zero()};
@@ -307,6 +349,7 @@ int main(void) {
       cmocka_unit_test(free_space_tracks_target),
       cmocka_unit_test(free_space_z_bandwidth),
       cmocka_unit_test(contact_steady_state_stiffness),
+      cmocka_unit_test(clamped_steady_state_is_k_times_error),
       cmocka_unit_test(stale_target_is_held),
       cmocka_unit_test(faults_hold_last_command),
       cmocka_unit_test(configure_rejects_bad_params),
