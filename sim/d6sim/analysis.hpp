@@ -1,0 +1,31 @@
+#pragma once
+/// @file analysis.hpp
+/// Signal analysis for the experiments: first-harmonic (lock-in) estimation of
+/// gain and phase at a known frequency, −3 dB bandwidth by interpolation, and
+/// phase → delay.
+#include <complex>
+#include <vector>
+
+namespace d6sim {
+
+/// Complex amplitude of the component of y at f_hz: (2/N)·Σ y·e^{−jωt} over
+/// the samples (t, y); use a whole number of periods.
+std::complex<double> first_harmonic(const std::vector<double> &t_s, const std::vector<double> &y, double f_hz);
+
+struct BodePoint {
+  double f_hz = 0;
+  double gain_db = 0;
+  double phase_deg = 0;  ///< unwrapped across the sweep, lag negative
+};
+
+/// Unwraps phase_deg in place along increasing frequency, starting from the
+/// branch (−360°, 0°] … assuming the first point lags by less than 180°.
+void unwrap_phase(std::vector<BodePoint> &pts);
+/// Linear interpolation of gain/phase at f (clamped to the measured range).
+double interp_gain_db(const std::vector<BodePoint> &pts, double f_hz);
+double interp_phase_deg(const std::vector<BodePoint> &pts, double f_hz);
+/// The lowest frequency at which the gain falls below g_ref − 3 dB (g_ref: the
+/// gain of the first point), by linear interpolation in log f; −1 if never.
+double bandwidth_3db_hz(const std::vector<BodePoint> &pts);
+
+}  // namespace d6sim

@@ -1,0 +1,69 @@
+#include "world/compliance.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace d6sim {
+
+SpringState spring_state(const d6_params_t &p, const double rel_pose[6]) {
+  SpringState s;
+  s.status = d6_ik(&p, rel_pose, s.theta_rad);
+  if (s.status != D6_OK) return s;
+  double w[6];
+  s.status = d6_wrench(&p, s.theta_rad, w, nullptr);
+  if (s.status != D6_OK) return s;
+  for (int i = 0; i < 6; ++i) s.wrench_tcp[i] = w[i];
+  return s;
+}
+
+Vec6 neutral_pose(const d6_params_t &p) {
+  const double zero[D6_JOINTS] = {0, 0, 0, 0, 0, 0};
+  double pose[6];
+  if (d6_fk(&p, zero, pose) != D6_OK) throw std::runtime_error("delta6: FK(0) failed");
+  Vec6 v;
+  for (int i = 0; i < 6; ++i) v[i] = pose[i];
+  return v;
+}
+
+Encoders::Encoders(const d6_params_t &p, double noise_counts, uint32_t seed)
+    : p_(p), noise_(noise_counts), rng_(seed) {
+  if (!std::isfinite(noise_counts) || noise_counts < 0.0)
+    throw std::invalid_argument("delta6.encoder_noise_counts must be >= 0");
+}
+
+void Encoders::counts(const double theta_rad[D6_JOINTS], int32_t out[D6_JOINTS]) {
+  constexpr double kPerTurn = 16384.0;  // the physical 14-bit encoder
+  for (int i = 0; i < D6_JOINTS; ++i) {
+    double c = p_.joint_sign[i] * theta_rad[i] / (2.0 * M_PI) * kPerTurn;
+    if (noise_ > 0.0) c += noise_ * gauss_(rng_);
+    long q = std::lround(c);
+    // The raw angle wraps every turn; the firmware's difference is signed 14-bit.
+    q = ((q % 16384) + 16384) % 16384;
+    if (q >= 8192) q -= 16384;
+    out[i] = static_cast<int32_t>(q);
+  }
+}
+
+WrenchSample DoubleModelPipeline::process(int64_t t_ns, const int32_t counts[D6_JOINTS]) {
+  WrenchSample s;
+  s.t_ns = t_ns;
+  double theta[D6_JOINTS], w[6], pose[6];
+  d6_theta_from_counts(&p_, counts, theta);
+  const d6_status_t st = d6_wrench(&p_, theta, w, pose);
+  s.status = st;
+  s.valid = st == D6_OK;
+  if (s.valid) {
+    for (int i = 0; i < 6; ++i) {
+      s.wrench_tcp[i] = w[i];
+      s.pose_rel[i] = pose[i];
+    }
+  }
+  return s;
+}
+
+std::unique_ptr<SensingPipeline> make_sensing(const std::string &name, const d6_params_t &p) {
+  if (name == "double") return std::make_unique<DoubleModelPipeline>(p);
+  throw std::invalid_argument("delta6.sensing: unknown pipeline '" + name + "' (known: double)");
+}
+
+}  // namespace d6sim
