@@ -1,0 +1,5 @@
+# Unit tests of the simulation: arm servo model, Delta6 compliance and sensing,
+# contact, hand, config loader, analysis helpers.
+d6_add_test(NAME test_sim_arm SOURCES test_sim_arm.cpp LIBS sim_world)
+d6_add_test(NAME test_sim_compliance SOURCES test_sim_compliance.cpp LIBS sim_world)
+d6_add_test(NAME test_sim_config SOURCES test_sim_config.cpp LIBS d6sim_core)

@@ -1,0 +1,116 @@
+// Config loader: the shipped params.yaml has Table II's values; --set
+// overrides by dotted name and 6-vector component; unknown names and bad
+// values are errors that name the key; malformed YAML is an error.
+#include <string>
+
+#include "d6sim/config.hpp"
+// CMocka last: its fail() macro clashes with the standard library headers.
+#include "cmocka_cxx.hpp"
+
+using d6sim::ConfigError;
+using d6sim::Params;
+
+static std::string error_of(Params &p, const std::string &a) {
+  try {
+    p.set(a);
+  } catch (const ConfigError &e) {
+    return e.what();
+  }
+  return "";
+}
+
+static void test_defaults_are_table_ii(void **state) {
+  (void)state;
+  Params p = Params::load_file(D6SIM_DEFAULT_PARAMS);
+  assert_true(p.vec6("leader.B")[2] == 100.0);
+  assert_true(p.vec6("follower.K")[2] == 500.0);
+  assert_true(p.vec6("follower.kp")[2] == 0.25);
+  assert_true(p.num("rates.f_admt_hz") == 150.0);
+  assert_true(p.num("rates.f_tele_hz") == 50.0);
+  assert_true(p.num("leader.notch.lambda") == 0.27);
+  assert_true(p.flag("leader.notch.enabled"));
+  assert_true(p.num("network.poor.delay_mean_ms") == 120.0);
+  assert_true(p.num("network.fair.loss_pct") == 0.5);
+  const auto nets = p.children("network");
+  assert_int_equal(nets.size(), 4);
+}
+
+static void test_set_overrides(void **state) {
+  (void)state;
+  Params p = Params::load_file(D6SIM_DEFAULT_PARAMS);
+  p.set("leader.B.z=60");
+  assert_true(p.vec6("leader.B")[2] == 60.0);
+  assert_true(p.vec6("leader.B")[0] == 60.0);
+  p.set("leader.B.yaw=0.5");
+  assert_true(p.vec6("leader.B")[5] == 0.5);
+  p.set("leader.notch.enabled=false");
+  assert_false(p.flag("leader.notch.enabled"));
+  p.set("experiments.leader_bode.freqs_hz=[0.5, 1.5]");
+  assert_int_equal(p.list("experiments.leader_bode.freqs_hz").size(), 2);
+  p.set("follower.K=1,2,3,4,5,6");
+  assert_true(p.vec6("follower.K")[5] == 6.0);
+  p.set("delta6.variant=double-springs-roll-pitch");
+  assert_string_equal(p.str("delta6.variant").c_str(), "double-springs-roll-pitch");
+  assert_int_equal(p.overrides().size(), 6);
+}
+
+static void test_errors_name_the_key(void **state) {
+  (void)state;
+  Params p = Params::load_file(D6SIM_DEFAULT_PARAMS);
+  std::string e = error_of(p, "leader.B.w=60");
+  assert_true(e.find("leader.B.w") != std::string::npos);
+  e = error_of(p, "leader.nothing=1");
+  assert_true(e.find("unknown parameter 'leader.nothing'") != std::string::npos);
+  e = error_of(p, "leader.B.z=abc");
+  assert_true(e.find("leader.B.z") != std::string::npos && e.find("abc") != std::string::npos);
+  e = error_of(p, "leader.notch.enabled=maybe");
+  assert_true(e.find("leader.notch.enabled") != std::string::npos);
+  e = error_of(p, "follower.K=1,2,3");
+  assert_true(e.find("follower.K") != std::string::npos);
+  e = error_of(p, "rates.f_admt_hz=nan");
+  assert_true(e.find("rates.f_admt_hz") != std::string::npos);
+  e = error_of(p, "rates.f_admt_hz=1e999");
+  assert_true(e.find("rates.f_admt_hz") != std::string::npos);
+  e = error_of(p, "novalue");
+  assert_true(e.find("name=value") != std::string::npos);
+  // Values are untouched by a failed set.
+  assert_true(p.vec6("leader.B")[2] == 100.0);
+  bool threw = false;
+  try {
+    (void)p.num("leader.B");  // a list asked as a number
+  } catch (const ConfigError &err) {
+    threw = std::string(err.what()).find("leader.B") != std::string::npos;
+  }
+  assert_true(threw);
+}
+
+static void test_malformed_yaml(void **state) {
+  (void)state;
+  const char *bad[] = {"a: [1, 2", "a: {b: [x, 1]}", "- 1\n- 2", "a.b: 1", "a: ~"};
+  for (const char *y : bad) {
+    bool threw = false;
+    try {
+      Params::load_string(y);
+    } catch (const ConfigError &) {
+      threw = true;
+    }
+    assert_true(threw);
+  }
+  bool threw = false;
+  try {
+    Params::load_file("/nonexistent/params.yaml");
+  } catch (const ConfigError &e) {
+    threw = std::string(e.what()).find("/nonexistent/params.yaml") != std::string::npos;
+  }
+  assert_true(threw);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_defaults_are_table_ii),
+      cmocka_unit_test(test_set_overrides),
+      cmocka_unit_test(test_errors_name_the_key),
+      cmocka_unit_test(test_malformed_yaml),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
