@@ -37,6 +37,7 @@ leader:
     a_max_mps2: 5.0
     w_max_radps: 3.14
     alpha_max_radps2: 20.0
+    state_report: measured  # measured | commanded flange pose in the arm's state
 
 follower:
   K: [300, 300, 500, 2.4, 2.4, 1.2]   # K^F (Table II)
@@ -54,6 +55,7 @@ follower:
     a_max_mps2: 13.0
     w_max_radps: 2.5
     alpha_max_radps2: 25.0
+    state_report: measured
 
 hand:                     # operator hand impedance (bilateral runs)
   k_npm: 300
@@ -72,31 +74,31 @@ plate:
   stiffness_npm: 200000
   damping_nspm: 200
 
-experiments:
-  leader_bode:
-    amplitude_n: 1.0
-    freqs_hz: [0.3, 0.5, 0.7, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0, 4.0, 5.0]
-    settle_s: 2.0
-    cycles: 5
-    min_measure_s: 2.0
-  follower_bode:
-    amplitude_m: 0.010
-    freqs_hz: [0.3, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0]
-    settle_s: 2.0
-    cycles: 5
-    min_measure_s: 2.0
-  collision:
-    plate_depth_m: 0.192
-    target_depth_m: 0.200
-    velocity_mps: 0.05
-    hold_s: 3.0
-  bilateral:
-    plate_depth_m: 0.030      # below X^F_0 along the tool z axis
-    press_force_n: 3.0        # the operator aims at ~3 N normal contact
-    drag_m: 0.05              # lateral drag along x
-    approach_s: 2.0
-    press_s: 1.5
-    drag_s: 2.5
-    lift_s: 1.5
-    rest_s: 1.0
-    repeats: 3
+# Experiment set-ups (Sec. V). Each experiment reads its own section.
+leader_bode:
+  amplitude_n: 1.0
+  freqs_hz: [0.3, 0.5, 0.7, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0, 4.0, 5.0]
+  settle_s: 2.0
+  cycles: 5
+  min_measure_s: 2.0
+follower_bode:
+  amplitude_m: 0.010
+  freqs_hz: [0.3, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0]
+  settle_s: 2.0
+  cycles: 5
+  min_measure_s: 2.0
+collision:
+  plate_depth_m: 0.192
+  target_depth_m: 0.200
+  velocity: 0.05            # m/s; the paper uses 0.05 and 0.2
+  hold_s: 3.0
+bilateral:
+  plate_depth_m: 0.030      # below X^F_0 along the tool z axis
+  press_force_n: 3.0        # the operator aims at ~3 N normal contact
+  drag_m: 0.05              # lateral drag along x
+  approach_s: 2.0
+  press_s: 1.5
+  drag_s: 2.5
+  lift_s: 1.5
+  rest_s: 1.0
+  repeats: 3

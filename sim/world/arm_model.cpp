@@ -23,7 +23,7 @@ void validate(const ArmProfile &p) {
 }
 
 ArmServo::ArmServo(const ArmProfile &profile, const Vec6 &pose0)
-    : prof_(profile), pose_(pose0), vel_(Vec6::Zero()), ref_(pose0), latest_cmd_(pose0) {
+    : prof_(profile), pose_(pose0), vel_(Vec6::Zero()), ref_(pose0), latest_cmd_(pose0), sampled_cmd_(pose0) {
   validate(prof_);
   period_ns_ = static_cast<int64_t>(std::llround(1e9 / prof_.f_c_hz));
   delay_ns_ = static_cast<int64_t>(std::llround(prof_.delay_s * 1e9));
@@ -39,6 +39,7 @@ void ArmServo::step(int64_t t_ns, double dt_s) {
   // Sample the held command at f_c; each sample reaches the servo after the delay.
   while (next_sample_ns_ <= t_ns) {
     fifo_.push_back({next_sample_ns_ + delay_ns_, latest_cmd_});
+    sampled_cmd_ = latest_cmd_;
     next_sample_ns_ += period_ns_;
     ++sampled_;
   }
@@ -60,7 +61,6 @@ void ArmServo::step(int64_t t_ns, double dt_s) {
     pose_[i] += v * dt_s;
     vel_[i] = v;
   }
-  (void)0;
 }
 
 }  // namespace d6sim

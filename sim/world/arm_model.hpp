@@ -31,6 +31,10 @@ struct ArmProfile {
   double a_max_mps2 = 10.0;       ///< translational acceleration limit
   double w_max_radps = 3.0;       ///< rotational rate limit (per Euler component)
   double alpha_max_radps2 = 30.0; ///< rotational acceleration limit
+  /// What the arm's state interface reports as the flange pose: false = the
+  /// measured pose (encoders); true = the last command it accepted (the
+  /// interpolator's setpoint, as e.g. libfranka's O_T_EE_c/O_T_EE_d).
+  bool report_commanded = false;
 };
 
 /// Throws std::invalid_argument naming the first bad field.
@@ -50,6 +54,8 @@ class ArmServo {
   void step(int64_t t_ns, double dt_s);
 
   const Vec6 &pose() const { return pose_; }
+  /// The flange pose the arm's state interface reports (see ArmProfile::report_commanded).
+  const Vec6 &reported_pose() const { return prof_.report_commanded ? sampled_cmd_ : pose_; }
   /// Euler-rate vector d/dt pose (linear velocity and XYZ Euler rates).
   const Vec6 &rate() const { return vel_; }
   /// The reference the servo currently tracks (after sampling and delay).
@@ -63,7 +69,7 @@ class ArmServo {
     Vec6 pose;
   };
   ArmProfile prof_;
-  Vec6 pose_, vel_, ref_, latest_cmd_;
+  Vec6 pose_, vel_, ref_, latest_cmd_, sampled_cmd_;
   std::deque<Pending> fifo_;
   int64_t period_ns_;
   int64_t delay_ns_;

@@ -1,0 +1,520 @@
+#include "d6sim/experiments.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <sstream>
+
+#include "d6sim/analysis.hpp"
+#include "d6sim/session.hpp"
+#include "world/hand.hpp"
+
+namespace d6sim {
+
+namespace {
+
+void common_metrics(Metrics &m, const std::string &name, const Params &p, const RunOptions &o) {
+  m.str("experiment", name);
+  m.str("net", o.net);
+  m.num("seed", static_cast<double>(o.seed));
+  std::string ov = "[";
+  for (size_t i = 0; i < p.overrides().size(); ++i) ov += (i ? ", \"" : "\"") + p.overrides()[i] + "\"";
+  m.raw("overrides", ov + "]");
+}
+
+std::string path(const RunOptions &o, const std::string &f) { return o.out_dir + "/" + f; }
+
+/// Measurement window for frequency f: a whole number of periods, at least
+/// `cycles` and at least min_s long.
+double window_s(double f, double cycles, double min_s) {
+  const double T = 1.0 / f;
+  return std::max(cycles, std::ceil(min_s / T)) * T;
+}
+
+/// Peak of a sampled Bode gain curve, refined by a parabola through the
+/// maximum and its neighbours in log f.
+void bode_peak(const std::vector<BodePoint> &b, double &g_pk, double &f_pk) {
+  size_t k = 0;
+  for (size_t i = 1; i < b.size(); ++i)
+    if (b[i].gain_db > b[k].gain_db) k = i;
+  g_pk = b[k].gain_db;
+  f_pk = b[k].f_hz;
+  if (k == 0 || k + 1 >= b.size()) return;
+  const double x0 = std::log(b[k - 1].f_hz), x1 = std::log(b[k].f_hz), x2 = std::log(b[k + 1].f_hz);
+  const double y0 = b[k - 1].gain_db, y1 = b[k].gain_db, y2 = b[k + 1].gain_db;
+  const double d = (x0 - x1) * (x0 - x2) * (x1 - x2);
+  const double A = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / d;
+  const double B = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / d;
+  if (A >= 0) return;
+  const double xv = -B / (2 * A);
+  if (xv < x0 || xv > x2) return;
+  const double C = y1 - A * x1 * x1 - B * x1;
+  g_pk = A * xv * xv + B * xv + C;
+  f_pk = std::exp(xv);
+}
+
+void bode_metrics(Metrics &m, const std::vector<BodePoint> &b) {
+  std::vector<double> f, g, ph;
+  for (const auto &x : b) {
+    f.push_back(x.f_hz);
+    g.push_back(x.gain_db);
+    ph.push_back(x.phase_deg);
+  }
+  m.arr("freq_hz", f);
+  m.arr("gain_db", g);
+  m.arr("phase_deg", ph);
+}
+
+void write_bode_csv(const std::string &file, const std::vector<BodePoint> &b) {
+  Trace t({"freq_hz", "gain_db", "phase_deg"});
+  for (const auto &x : b) t.row({x.f_hz, x.gain_db, x.phase_deg});
+  t.write(file);
+}
+
+void bode_plot(const RunOptions &o, const std::string &title) {
+  if (!o.plots) return;
+  Panel g{"gain (dB)", {{path(o, "bode.csv"), 1, 2, "gain", "linespoints"}}, true, ""};
+  Panel ph{"phase (deg)", {{path(o, "bode.csv"), 1, 3, "phase", "linespoints"}}, true, ""};
+  plot_png(path(o, "bode.png"), title, "frequency (Hz)", {g, ph});
+}
+
+}  // namespace
+
+// ------------------------------------------------------------ leader-bode
+
+Metrics run_leader_bode(const Params &p, const RunOptions &o) {
+  const std::string e = "leader_bode.";
+  const double amp = p.num(e + "amplitude_n");
+  const double settle = p.num(e + "settle_s"), cycles = p.num(e + "cycles"), min_s = p.num(e + "min_measure_s");
+  std::vector<double> freqs = p.list(e + "freqs_hz");
+  std::sort(freqs.begin(), freqs.end());
+  if (freqs.empty() || freqs.front() <= 0) throw ConfigError(e + "freqs_hz: need positive frequencies");
+  std::vector<BodePoint> bode;
+  // The frequency closest to 1.5 Hz also gives the time-domain trace (Fig. 10 bottom).
+  size_t k15 = 0;
+  for (size_t i = 0; i < freqs.size(); ++i)
+    if (std::fabs(freqs[i] - 1.5) < std::fabs(freqs[k15] - 1.5)) k15 = i;
+  uint64_t lost = 0, sent = 0, faults = 0;
+  for (size_t i = 0; i < freqs.size(); ++i) {
+    const double f = freqs[i];
+    SessionConfig sc;
+    sc.leader = true;
+    sc.leader_clamped = true;
+    sc.net = o.net;
+    sc.seed = o.seed * 1000 + i;
+    Session s(p, sc);
+    // The follower side injects W^F_ext = −A·sin so that the leader reference
+    // ᵀW^L_d = −W^F_ext (coupling.hpp) is +A·sin along tool z.
+    s.follower_wrench_source = [=](double t) {
+      Vec6 w = Vec6::Zero();
+      w[2] = -amp * std::sin(2 * M_PI * f * t);
+      return w;
+    };
+    const double t1 = settle + window_s(f, cycles, min_s);
+    std::vector<double> tt, ref, meas;
+    Trace tr({"t_s", "reference_n", "received_n", "filtered_n", "measured_n", "flange_z_mm"});
+    while (s.t_s() < t1 - 1e-9) {
+      s.step();
+      const double t = s.t_s();
+      if (t > settle + 1e-9) {
+        tt.push_back(t);
+        ref.push_back(amp * std::sin(2 * M_PI * f * t));
+        meas.push_back(s.leader()->sample().wrench_tcp[2]);
+      }
+      if (i == k15 && (s.world().t_ns() % 5000000) == 0)
+        tr.row({t, amp * std::sin(2 * M_PI * f * t), -s.leader_reference_held()[2],
+                s.leader_ctl().last().reference_filtered[2], s.leader()->sample().wrench_tcp[2],
+                1e3 * (s.leader()->flange_pose()[2])});
+    }
+    const auto H = first_harmonic(tt, meas, f) / first_harmonic(tt, ref, f);
+    bode.push_back({f, 20 * std::log10(std::abs(H)), std::arg(H) * 180 / M_PI});
+    if (i == k15) tr.write(path(o, "time_1p5hz.csv"));
+    lost += s.packets_lost();
+    sent += s.packets_sent();
+    faults += s.leader_faults();
+  }
+  unwrap_phase(bode);
+  Metrics m;
+  common_metrics(m, "leader-bode", p, o);
+  m.num("B_z", p.vec6("leader.B")[2]);
+  m.num("notch_enabled", p.flag("leader.notch.enabled") ? 1 : 0);
+  bode_metrics(m, bode);
+  double gpk, fpk;
+  bode_peak(bode, gpk, fpk);
+  m.num("peak_gain_db", gpk);
+  m.num("peak_freq_hz", fpk);
+  m.num("gain_db_at_1p5hz", interp_gain_db(bode, 1.5));
+  m.num("phase_deg_at_1p5hz", interp_phase_deg(bode, 1.5));
+  m.num("delay_ms_at_1p5hz", -interp_phase_deg(bode, 1.5) / (360.0 * 1.5) * 1e3);
+  m.num("bandwidth_3db_hz", bandwidth_3db_hz(bode));
+  m.num("time_trace_freq_hz", freqs[k15]);
+  m.num("packets_sent", static_cast<double>(sent));
+  m.num("packets_lost", static_cast<double>(lost));
+  m.num("controller_faults", static_cast<double>(faults));
+  write_bode_csv(path(o, "bode.csv"), bode);
+  if (o.plots) {
+    bode_plot(o, "leader admittance z: measured W^L vs injected reference (net " + o.net + ")");
+    const std::string c = path(o, "time_1p5hz.csv");
+    plot_png(path(o, "time_1p5hz.png"), "leader, 1.5 Hz excitation (net " + o.net + ")", "t (s)",
+             {{"F_z (N)",
+               {{c, 1, 2, "injected reference", "lines"},
+                {c, 1, 3, "received (after network)", "lines"},
+                {c, 1, 5, "measured W^L_z", "lines"}},
+               false,
+               ""}});
+  }
+  return m;
+}
+
+// ------------------------------------------------------------ follower-bode
+
+Metrics run_follower_bode(const Params &p, const RunOptions &o) {
+  const std::string e = "follower_bode.";
+  const double amp = p.num(e + "amplitude_m");
+  const double settle = p.num(e + "settle_s"), cycles = p.num(e + "cycles"), min_s = p.num(e + "min_measure_s");
+  std::vector<double> freqs = p.list(e + "freqs_hz");
+  std::sort(freqs.begin(), freqs.end());
+  if (freqs.empty() || freqs.front() <= 0) throw ConfigError(e + "freqs_hz: need positive frequencies");
+  size_t k15 = 0;
+  for (size_t i = 0; i < freqs.size(); ++i)
+    if (std::fabs(freqs[i] - 1.5) < std::fabs(freqs[k15] - 1.5)) k15 = i;
+  std::vector<BodePoint> bode;
+  uint64_t lost = 0, sent = 0, faults = 0;
+  for (size_t i = 0; i < freqs.size(); ++i) {
+    const double f = freqs[i];
+    SessionConfig sc;
+    sc.follower = true;
+    sc.net = o.net;
+    sc.seed = o.seed * 1000 + i;
+    Session s(p, sc);
+    s.leader_motion_source = [=](double t) {
+      Vec6 dx = Vec6::Zero();
+      dx[2] = amp * std::sin(2 * M_PI * f * t);
+      return dx;
+    };
+    const double z0 = s.follower()->tcp_pose()[2];
+    const double t1 = settle + window_s(f, cycles, min_s);
+    std::vector<double> tt, ref, meas;
+    Trace tr({"t_s", "reference_mm", "received_mm", "tcp_z_mm"});
+    while (s.t_s() < t1 - 1e-9) {
+      s.step();
+      const double t = s.t_s();
+      const double z = s.follower()->tcp_pose()[2] - z0;
+      if (t > settle + 1e-9) {
+        tt.push_back(t);
+        ref.push_back(amp * std::sin(2 * M_PI * f * t));
+        meas.push_back(z);
+      }
+      if (i == k15 && (s.world().t_ns() % 5000000) == 0)
+        tr.row({t, 1e3 * amp * std::sin(2 * M_PI * f * t), 1e3 * s.follower_increment_held()[2], 1e3 * z});
+    }
+    const auto H = first_harmonic(tt, meas, f) / first_harmonic(tt, ref, f);
+    bode.push_back({f, 20 * std::log10(std::abs(H)), std::arg(H) * 180 / M_PI});
+    if (i == k15) tr.write(path(o, "time_1p5hz.csv"));
+    lost += s.packets_lost();
+    sent += s.packets_sent();
+    faults += s.follower_faults();
+  }
+  unwrap_phase(bode);
+  Metrics m;
+  common_metrics(m, "follower-bode", p, o);
+  bode_metrics(m, bode);
+  m.num("bandwidth_3db_hz", bandwidth_3db_hz(bode));
+  m.num("gain_db_at_1p5hz", interp_gain_db(bode, 1.5));
+  m.num("phase_deg_at_1p5hz", interp_phase_deg(bode, 1.5));
+  m.num("delay_ms_at_1p5hz", -interp_phase_deg(bode, 1.5) / (360.0 * 1.5) * 1e3);
+  m.num("time_trace_freq_hz", freqs[k15]);
+  m.num("packets_sent", static_cast<double>(sent));
+  m.num("packets_lost", static_cast<double>(lost));
+  m.num("controller_faults", static_cast<double>(faults));
+  write_bode_csv(path(o, "bode.csv"), bode);
+  if (o.plots) {
+    bode_plot(o, "follower impedance z: TCP vs leader-side reference (net " + o.net + ")");
+    const std::string c = path(o, "time_1p5hz.csv");
+    plot_png(path(o, "time_1p5hz.png"), "follower, 1.5 Hz reference (net " + o.net + ")", "t (s)",
+             {{"z (mm)",
+               {{c, 1, 2, "leader-side reference", "lines"},
+                {c, 1, 3, "received (after network)", "lines"},
+                {c, 1, 4, "follower TCP", "lines"}},
+               false,
+               ""}});
+  }
+  return m;
+}
+
+// ------------------------------------------------------------ collision
+
+Metrics run_collision(const Params &p, const RunOptions &o) {
+  const std::string e = "collision.";
+  const double plate = p.num(e + "plate_depth_m"), target = p.num(e + "target_depth_m");
+  const double v = p.num(e + "velocity");
+  const double hold = p.num(e + "hold_s");
+  if (!(v > 0)) throw ConfigError(e + "velocity must be > 0");
+  if (!(target > plate) || !(plate > 0)) throw ConfigError(e + "target_depth_m must exceed plate_depth_m > 0");
+  SessionConfig sc;
+  sc.follower = true;
+  sc.follower_plate_depth_m = plate;
+  sc.net = o.net;
+  sc.seed = o.seed;
+  Session s(p, sc);
+  const Vec6 x0 = s.follower_tcp0();
+  const double t0 = 0.5;
+  s.follower_local_target = [=](double t) {
+    Vec6 x = x0;
+    x[2] += std::clamp(v * (t - t0), 0.0, target);
+    return x;
+  };
+  const double K = p.vec6("follower.K")[2], B = p.vec6("follower.B")[2];
+  const double t_end = t0 + target / v + hold;
+  Trace tr({"t_s", "z_d_mm", "z_mm", "z_err_mm", "F_meas_n", "F_ref_n", "F_err_n", "F_contact_n"});
+  std::vector<double> T, zerr, fmeas, fref, fcont;
+  double t_contact = -1;
+  while (s.t_s() < t_end - 1e-9) {
+    s.step();
+    const double t = s.t_s();
+    const double zd = s.follower_local_target(t)[2] - x0[2];
+    const double z = s.follower()->tcp_pose()[2] - x0[2];
+    const auto &c = s.follower_ctl().last();
+    // Signs along the descent direction: z_err = z_d − z, forces as pushed onto the plate.
+    const double Fm = -s.follower()->sample().wrench_tcp[2];
+    const double Fr = -c.wrench_reference[2];
+    const double Fc = -s.follower()->contact_wrench()[2];
+    if (t_contact < 0 && Fc > 0.05) t_contact = t;
+    T.push_back(t);
+    zerr.push_back(zd - z);
+    fmeas.push_back(Fm);
+    fref.push_back(Fr);
+    fcont.push_back(Fc);
+    if (s.world().t_ns() % 2000000 == 0)
+      tr.row({t, 1e3 * zd, 1e3 * z, 1e3 * (zd - z), Fm, Fr, -c.wrench_error[2], Fc});
+  }
+  auto mean_over = [&](const std::vector<double> &y, double a, double b) {
+    double sum = 0;
+    int n = 0;
+    for (size_t i = 0; i < T.size(); ++i)
+      if (T[i] >= a && T[i] <= b) sum += y[i], ++n;
+    return n ? sum / n : NAN;
+  };
+  const double tc_nominal = t0 + plate / v;
+  const double tc = t_contact > 0 ? t_contact : tc_nominal;
+  // Pre-contact plateau: the second half of the free descent.
+  const double pa = t0 + 0.5 * (tc - t0), pb = tc - 0.05;
+  const double pre_ref = mean_over(fref, pa, pb);
+  const double pre_zerr = mean_over(zerr, pa, pb);
+  const double steady_f = mean_over(fmeas, t_end - 1.0, t_end);
+  const double steady_z = mean_over(zerr, t_end - 1.0, t_end);
+  double fmax = 0;
+  for (size_t i = 0; i < T.size(); ++i)
+    if (T[i] >= tc) fmax = std::max(fmax, fmeas[i]);
+  // Settling of the force error after impact: first time |F − F_ss| stays within 5 %.
+  double t_settle = NAN;
+  for (size_t i = T.size(); i-- > 0;) {
+    if (T[i] < tc) break;
+    if (std::fabs(fmeas[i] - steady_f) > 0.05 * std::fabs(steady_f)) {
+      t_settle = T[i] - tc;
+      break;
+    }
+  }
+  Metrics m;
+  common_metrics(m, "collision", p, o);
+  m.num("velocity_mps", v);
+  m.num("contact_time_s", t_contact);
+  m.num("precontact_force_n", pre_ref);
+  m.num("precontact_z_err_m", pre_zerr);
+  m.num("precontact_force_pred_n", K * pre_zerr + B * v);
+  m.num("precontact_force_pred_k_only_n", K * pre_zerr);
+  m.num("precontact_force_measured_n", mean_over(fmeas, pa, pb));
+  m.num("steady_force_n", steady_f);
+  m.num("steady_z_err_m", steady_z);
+  m.num("stiffness_recovered_npm", steady_f / steady_z);
+  m.num("stiffness_error_pct", 100.0 * (steady_f / steady_z - K) / K);
+  m.num("force_overshoot_n", std::max(0.0, fmax - steady_f));
+  m.num("force_settle_5pct_s", t_settle);
+  m.num("controller_faults", static_cast<double>(s.follower_faults()));
+  m.num("ik_failures", static_cast<double>(s.follower()->ik_failures()));
+  tr.write(path(o, "collision.csv"));
+  if (o.plots) {
+    const std::string c = path(o, "collision.csv");
+    std::ostringstream title;
+    title << "follower collision at " << v << " m/s";
+    plot_png(path(o, "collision.png"), title.str(), "t (s)",
+             {{"z (mm)", {{c, 1, 2, "z_d", "lines"}, {c, 1, 3, "z", "lines"}}, false, ""},
+              {"z_err (mm)", {{c, 1, 4, "z_err = z_d - z", "lines"}}, false, ""},
+              {"force along descent (N)",
+               {{c, 1, 5, "measured (Delta6)", "lines"},
+                {c, 1, 6, "impedance reference K e_p + B e_v", "lines"},
+                {c, 1, 7, "force error", "lines"}},
+               false,
+               ""}});
+  }
+  return m;
+}
+
+// ------------------------------------------------------------ bilateral
+
+Metrics run_bilateral(const Params &p, const RunOptions &o) {
+  const std::string e = "bilateral.";
+  const double plate = p.num(e + "plate_depth_m"), press = p.num(e + "press_force_n"), drag = p.num(e + "drag_m");
+  const double ta = p.num(e + "approach_s"), tp = p.num(e + "press_s"), td = p.num(e + "drag_s"),
+               tl = p.num(e + "lift_s"), trest = p.num(e + "rest_s");
+  const int reps = static_cast<int>(p.num(e + "repeats"));
+  if (reps < 1 || reps > 20) throw ConfigError(e + "repeats must be in 1..20");
+  HandParams hp;
+  hp.k_npm = p.num("hand.k_npm");
+  hp.b_nspm = p.num("hand.b_nspm");
+  hp.k_rot_nm_per_rad = p.num("hand.k_rot_nm_per_rad");
+  hp.b_rot_nms_per_rad = p.num("hand.b_rot_nms_per_rad");
+  if (!(hp.k_npm > 0)) throw ConfigError("hand.k_npm must be > 0");
+  SessionConfig sc;
+  sc.leader = true;
+  sc.follower = true;
+  sc.follower_plate_depth_m = plate;
+  sc.net = o.net;
+  sc.seed = o.seed;
+  Session s(p, sc);
+  // The operator's hand target: down to where, with the hand's own stiffness
+  // in series with the follower's K_z, the static contact force is press_force;
+  // hold, drag along x, lift, come back; repeated.
+  const double Kz = p.vec6("follower.K")[2];
+  const double depth = plate + press * (1.0 / hp.k_npm + 1.0 / Kz);
+  std::vector<Trajectory::Waypoint> w;
+  const Vec6 x0 = s.leader()->tcp_pose();
+  auto at = [&](double dx, double dz) {
+    Vec6 v = x0;
+    v[0] += dx;
+    v[2] += dz;
+    return v;
+  };
+  double t = 0.5;
+  w.push_back({0.0, at(0, 0)});
+  w.push_back({t, at(0, 0)});
+  struct Window {
+    double a, b;
+  };
+  std::vector<Window> drags;
+  for (int r = 0; r < reps; ++r) {
+    w.push_back({t += ta, at(0, depth)});
+    w.push_back({t += tp, at(0, depth)});
+    const double d0 = t;
+    w.push_back({t += td, at(drag, depth)});
+    drags.push_back({d0 + 0.3 * td, t});
+    w.push_back({t += tl, at(drag, 0)});
+    w.push_back({t += trest, at(0, 0)});
+  }
+  const Trajectory hand(w);
+  const double t_end = hand.duration_s() + 0.5;
+  Vec6 fhand = Vec6::Zero();
+  s.before_step = [&](Session &ss) {
+    const double tt = ss.t_s();
+    fhand = hand_wrench(hp, hand.pose(tt), hand.rate(tt), ss.leader()->tcp_pose(), ss.leader()->tcp_twist());
+    ss.leader()->set_external_wrench(fhand);
+  };
+  const Vec6 xf0 = s.follower()->tcp_pose();
+  Trace tr({"t_s", "dz_L_mm", "dz_F_mm", "dx_L_mm", "dx_F_mm", "F_hand_z_n", "W_L_z_n", "F_ext_F_z_n", "P_sum_w",
+            "E_sum_j", "P_hand_w", "P_env_w"});
+  double E = 0, Emin = 0, Ein = 0;
+  std::vector<double> T, fext, wl, fc;
+  const double dt = s.world().dt_s();
+  while (s.t_s() < t_end - 1e-9) {
+    s.step();
+    const double tt = s.t_s();
+    const Vec6 vl = s.leader()->tcp_twist(), vf = s.follower()->tcp_twist();
+    const double Ph = fhand.dot(vl);
+    const double Pe = s.follower()->contact_wrench().dot(vf);
+    E += (Ph + Pe) * dt;
+    Ein += Ph * dt;
+    Emin = std::min(Emin, E);
+    const double Fext = s.follower()->sample().wrench_tcp[2];
+    const double WL = s.leader()->sample().wrench_tcp[2];
+    T.push_back(tt);
+    fext.push_back(Fext);
+    wl.push_back(WL);
+    fc.push_back(-s.follower()->contact_wrench()[2]);
+    if (s.world().t_ns() % 10000000 == 0)
+      tr.row({tt, 1e3 * (s.leader()->tcp_pose()[2] - x0[2]), 1e3 * (s.follower()->tcp_pose()[2] - xf0[2]),
+              1e3 * (s.leader()->tcp_pose()[0] - x0[0]), 1e3 * (s.follower()->tcp_pose()[0] - xf0[0]), fhand[2], WL,
+              Fext, Ph + Pe, E, Ph, Pe});
+  }
+  // Contact samples: the plate force above 0.5 N for at least 0.3 s.
+  double sum = 0, se = 0;
+  int n = 0;
+  double in_contact_since = -1;
+  for (size_t i = 0; i < T.size(); ++i) {
+    if (fc[i] > 0.5) {
+      if (in_contact_since < 0) in_contact_since = T[i];
+      if (T[i] - in_contact_since >= 0.3) {
+        sum += -fext[i];
+        se += (fext[i] + wl[i]) * (fext[i] + wl[i]);  // F^F_ext vs −W^L (hand) along z
+        ++n;
+      }
+    } else {
+      in_contact_since = -1;
+    }
+  }
+  // Oscillation amplitude of the follower's contact force in each drag window.
+  std::vector<double> osc;
+  for (const auto &win : drags) {
+    double mu = 0, m2 = 0;
+    int k = 0;
+    for (size_t i = 0; i < T.size(); ++i)
+      if (T[i] >= win.a && T[i] <= win.b) mu += fext[i], m2 += fext[i] * fext[i], ++k;
+    if (k > 1) {
+      mu /= k;
+      osc.push_back(std::sqrt(std::max(0.0, m2 / k - mu * mu)));
+    }
+  }
+  Metrics m;
+  common_metrics(m, "bilateral", p, o);
+  m.num("E_sum_min_j", Emin);
+  m.num("E_sum_final_j", E);
+  m.num("E_hand_in_j", Ein);
+  m.num("P_sum_avg_w", E / T.back());
+  m.num("contact_force_mean_n", n ? sum / n : NAN);
+  m.num("force_tracking_rmse_n", n ? std::sqrt(se / n) : NAN);
+  m.num("contact_samples", n);
+  m.arr("drag_force_osc_std_n", osc);
+  m.num("osc_growth_ratio", osc.size() >= 2 && osc.front() > 0 ? osc.back() / osc.front() : NAN);
+  m.num("hand_depth_m", depth);
+  m.num("packets_sent", static_cast<double>(s.packets_sent()));
+  m.num("packets_lost", static_cast<double>(s.packets_lost()));
+  m.num("leader_faults", static_cast<double>(s.leader_faults()));
+  m.num("follower_faults", static_cast<double>(s.follower_faults()));
+  m.num("ik_failures", static_cast<double>(s.leader()->ik_failures() + s.follower()->ik_failures()));
+  tr.write(path(o, "bilateral.csv"));
+  if (o.plots) {
+    const std::string c = path(o, "bilateral.csv");
+    plot_png(path(o, "bilateral.png"), "bilateral contact, drag, lift x" + std::to_string(reps) + " (net " + o.net + ")",
+             "t (s)",
+             {{"z (mm)", {{c, 1, 2, "dz^L", "lines"}, {c, 1, 3, "dz^F", "lines"}}, false, ""},
+              {"force z (N)",
+               {{c, 1, 7, "-F^L_hand (= -W^L_z)", "lines"}, {c, 1, 8, "F^F_ext,z", "lines"}},
+               false,
+               ""}});
+    // −W^L: gnuplot expression column
+    plot_png(path(o, "energy.png"), "power and energy (net " + o.net + ")", "t (s)",
+             {{"P_sum (W)", {{c, 1, 9, "P_sum", "lines"}}, false, ""},
+              {"E_sum (J)", {{c, 1, 10, "E_sum", "lines"}}, false, ""}});
+  }
+  return m;
+}
+
+// ------------------------------------------------------------ registry
+
+const std::vector<ExperimentInfo> &experiments() {
+  static const std::vector<ExperimentInfo> list = {
+      {"leader-bode", "Fig. 9-10", "clamped leader, 1 N z reference injected on the follower side, swept", run_leader_bode},
+      {"follower-bode", "Fig. 12", "free-space follower, 10 mm z sine relayed from the leader side, swept",
+       run_follower_bode},
+      {"collision", "Fig. 13-14", "follower descends onto a plate 192 mm below X0, target 200 mm", run_collision},
+      {"bilateral", "Fig. 15-16", "hand drives leader: 3 N contact, drag, lift, three times", run_bilateral},
+  };
+  return list;
+}
+
+const ExperimentInfo *find_experiment(const std::string &name) {
+  for (const auto &x : experiments())
+    if (name == x.name) return &x;
+  return nullptr;
+}
+
+}  // namespace d6sim

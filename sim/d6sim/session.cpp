@@ -1,0 +1,256 @@
+#include "d6sim/session.hpp"
+
+#include <cmath>
+
+namespace d6sim {
+
+namespace ctl = d6::control;
+
+d6_params_t delta6_params(const Params &p) {
+  d6_params_t d;
+  d6_params_default(&d);
+  d.k_s_nm_per_rad = p.num("delta6.k_s_nm_per_rad");
+  if (d6_variant_from_name(p.str("delta6.variant").c_str(), &d.variant) != D6_OK)
+    throw ConfigError("bad value '" + p.str("delta6.variant") +
+                      "' for delta6.variant: expected original or double-springs-roll-pitch");
+  if (d6_params_validate(&d) != D6_OK) throw ConfigError("delta6.k_s_nm_per_rad: invalid Delta6 parameters");
+  return d;
+}
+
+static ArmProfile arm_profile(const Params &p, const std::string &side) {
+  const std::string a = side + ".arm.";
+  ArmProfile ap;
+  ap.name = p.str(a + "profile");
+  ap.f_c_hz = p.num("rates.f_c_hz");
+  ap.delay_s = p.num(a + "delay_s");
+  ap.bandwidth_hz = p.num(a + "bandwidth_hz");
+  ap.damping_ratio = p.num(a + "damping_ratio");
+  ap.v_max_mps = p.num(a + "v_max_mps");
+  ap.a_max_mps2 = p.num(a + "a_max_mps2");
+  ap.w_max_radps = p.num(a + "w_max_radps");
+  ap.alpha_max_radps2 = p.num(a + "alpha_max_radps2");
+  const std::string rep = p.str(a + "state_report");
+  if (rep != "measured" && rep != "commanded")
+    throw ConfigError("bad value '" + rep + "' for " + a + "state_report: expected measured or commanded");
+  ap.report_commanded = rep == "commanded";
+  try {
+    validate(ap);
+  } catch (const std::invalid_argument &e) {
+    throw ConfigError(side + ".arm: " + e.what());
+  }
+  return ap;
+}
+
+RigConfig rig_config(const Params &p, const std::string &side, uint32_t seed) {
+  RigConfig c;
+  c.name = side;
+  c.arm = arm_profile(p, side);
+  c.compliance.d6 = delta6_params(p);
+  c.compliance.damping_lin_ns_per_m = p.num("delta6.damping_lin_ns_per_m");
+  c.compliance.damping_ang_nms_per_rad = p.num("delta6.damping_ang_nms_per_rad");
+  c.tcp_mass_kg = p.num("delta6.tcp_mass_kg");
+  c.tcp_inertia_kgm2 = p.num("delta6.tcp_inertia_kgm2");
+  c.tip_radius_m = p.num("delta6.tip_radius_m");
+  c.sensing = p.str("delta6.sensing");
+  c.encoder_noise_counts = p.num("delta6.encoder_noise_counts");
+  c.seed = seed;
+  return c;
+}
+
+ctl::LeaderParams leader_params(const Params &p) {
+  ctl::LeaderParams lp;
+  lp.admittance.damping = p.vec6("leader.B");
+  lp.notch.sample_rate_hz = p.num("rates.f_admt_hz");
+  lp.notch.f0_hz = Vec6::Constant(p.num("leader.notch.f0_hz"));
+  lp.notch.kappa = Vec6::Constant(p.num("leader.notch.kappa"));
+  lp.notch.lambda = Vec6::Constant(p.flag("leader.notch.enabled") ? p.num("leader.notch.lambda") : 0.0);
+  lp.render.delta6 = delta6_params(p);
+  const ctl::ParamError e = lp.validate();
+  if (!e.ok()) throw ConfigError("leader: " + e.message());
+  return lp;
+}
+
+ctl::FollowerParams follower_params(const Params &p) {
+  ctl::FollowerParams fp;
+  fp.stiffness = p.vec6("follower.K");
+  fp.damping = p.vec6("follower.B");
+  fp.tau_v_s = p.num("follower.tau_v_s");
+  fp.kp = p.vec6("follower.kp");
+  fp.ki = p.vec6("follower.ki");
+  fp.kd = p.vec6("follower.kd");
+  const ctl::ParamError e = fp.validate();
+  if (!e.ok()) throw ConfigError("follower: " + e.message());
+  return fp;
+}
+
+d6::netem::LinkParams link_params(const Params &p, const std::string &net, uint64_t seed) {
+  const std::string k = "network." + net;
+  if (!p.has(k + ".delay_mean_ms"))
+    throw ConfigError("unknown network condition '" + net + "' (known: local good fair poor)");
+  d6::netem::LinkParams l;
+  l.delay_mean_s = 1e-3 * p.num(k + ".delay_mean_ms");
+  l.delay_std_s = 1e-3 * p.num(k + ".delay_std_ms");
+  l.loss_probability = 1e-2 * p.num(k + ".loss_pct");
+  l.allow_reordering = true;
+  l.seed = seed;
+  const std::string bad = l.invalid_field();
+  if (!bad.empty()) throw ConfigError(k + ": invalid " + bad);
+  return l;
+}
+
+PlateConfig plate_config(const Params &p, double z_m) {
+  PlateConfig c;
+  c.z_m = z_m;
+  c.mu = p.num("plate.mu");
+  c.stiffness_npm = p.num("plate.stiffness_npm");
+  c.damping_nspm = p.num("plate.damping_nspm");
+  return c;
+}
+
+static int64_t period_ns(const Params &p, const std::string &key) {
+  const double f = p.num(key);
+  if (!(f > 0) || f > 1e4) throw ConfigError("bad value for " + key + ": must be in (0, 10000] Hz");
+  return static_cast<int64_t>(std::llround(1e9 / f));
+}
+
+Session::Session(const Params &p, const SessionConfig &c)
+    : world_(1.0 / p.num("rates.f_physics_hz")),
+      l2f_(link_params(p, c.net, 2 * c.seed + 1)),
+      f2l_(link_params(p, c.net, 2 * c.seed + 2)) {
+  fc_period_ns_ = period_ns(p, "rates.f_c_hz");
+  loop_l_ns_ = period_ns(p, "rates.f_admt_hz");
+  loop_f_ns_ = period_ns(p, "rates.f_impd_hz");
+  tele_ns_ = period_ns(p, "rates.f_tele_hz");
+  dt_l_ = 1.0 / p.num("rates.f_admt_hz");
+  dt_f_ = 1.0 / p.num("rates.f_impd_hz");
+  if (c.leader) {
+    leader_ = &world_.add_rig(rig_config(p, "leader", static_cast<uint32_t>(3 * c.seed + 1)));
+    if (c.leader_clamped) leader_->clamp();
+    const ctl::ParamError e = lctl_.configure(leader_params(p));
+    if (!e.ok()) throw ConfigError("leader: " + e.message());
+  }
+  if (c.follower) {
+    follower_ = &world_.add_rig(rig_config(p, "follower", static_cast<uint32_t>(3 * c.seed + 2)));
+    const ctl::ParamError e = fctl_.configure(follower_params(p));
+    if (!e.ok()) throw ConfigError("follower: " + e.message());
+    if (c.follower_plate_depth_m)
+      follower_->add_plate(plate_config(p, follower_->tcp_pose()[2] + *c.follower_plate_depth_m));
+  }
+  publish_arm_states();
+  if (leader_ && !lctl_.activate(lflange_meas_, delta6_state(*leader_)))
+    throw std::runtime_error("leader controller refused to activate");
+  if (follower_ && !fctl_.activate(fflange_meas_, delta6_state(*follower_)))
+    throw std::runtime_error("follower controller refused to activate");
+}
+
+ctl::FrameState Session::flange_state(const Rig &r) {
+  ctl::FrameState s;
+  s.pose = r.arm().reported_pose();
+  const Vec3 w = omega_from_rates(s.pose.tail<3>(), r.arm().rate().tail<3>());
+  s.twist << r.arm().rate().head<3>(), w;
+  return s;
+}
+
+ctl::FrameState Session::delta6_state(const Rig &r) {
+  ctl::FrameState s;
+  s.pose = r.sample().valid ? r.sample().pose_rel : neutral_pose(r.config().compliance.d6);
+  return s;
+}
+
+Vec6 Session::leader_tcp_measured() const {
+  return leader_ ? pose_compose(lflange_meas_.pose, delta6_state(*leader_).pose) : Vec6::Zero();
+}
+Vec6 Session::follower_tcp_measured() const {
+  return follower_ ? pose_compose(fflange_meas_.pose, delta6_state(*follower_).pose) : Vec6::Zero();
+}
+
+uint64_t Session::packets_lost() const { return l2f_.link().lost() + f2l_.link().lost(); }
+uint64_t Session::packets_sent() const { return l2f_.link().sent() + f2l_.link().sent(); }
+
+void Session::publish_arm_states() {
+  if (leader_) lflange_meas_ = flange_state(*leader_);
+  if (follower_) fflange_meas_ = flange_state(*follower_);
+}
+
+void Session::leader_tick() {
+  ctl::LeaderInput in;
+  in.wrench_hand = leader_->sample().valid ? leader_->sample().wrench_tcp : Vec6::Zero();
+  const ctl::WatchdogStatus ws = lref_.poll(world_.t_ns());
+  in.wrench_reference = lref_.has_sample() ? ctl::haptic_reference(lref_.value()) : Vec6::Zero();
+  in.reference_fresh = ws.fresh;
+  const ctl::LeaderCommand &cmd = lctl_.step(in, dt_l_);
+  if (!cmd.ok()) ++lfaults_;
+  leader_->arm().command(cmd.flange.pose);
+}
+
+void Session::follower_tick() {
+  ctl::FollowerInput in;
+  in.flange = fflange_meas_;
+  in.delta6 = delta6_state(*follower_);
+  in.wrench = follower_->sample().valid ? follower_->sample().wrench_tcp : Vec6::Zero();
+  if (follower_local_target) {
+    in.tcp_target = follower_local_target(t_s());
+    in.target_fresh = true;
+  } else {
+    const ctl::WatchdogStatus ws = fdx_.poll(world_.t_ns());
+    in.tcp_target = ctl::follower_target(fctl_.tcp_pose_0(), fdx_.value());
+    in.target_fresh = ws.fresh;
+  }
+  const ctl::FollowerCommand &cmd = fctl_.step(in, dt_f_);
+  if (!cmd.ok()) ++ffaults_;
+  fext_last_ = cmd.wrench_external;
+  follower_->arm().command(cmd.flange.pose);
+}
+
+void Session::tele_tick() {
+  const int64_t now = world_.t_ns();
+  // Leader → server → follower: ΔX^L.
+  if (leader_motion_source || leader_) {
+    const Vec6 dx = leader_motion_source ? leader_motion_source(t_s())
+                                         : ctl::leader_increment(lctl_.tcp_pose_0(), leader_tcp_measured());
+    l2f_.send({++seq_l2f_, now, dx}, now);
+  }
+  // Follower → server → leader: W^F_ext.
+  if (follower_wrench_source || follower_) {
+    const Vec6 w = follower_wrench_source ? follower_wrench_source(t_s()) : fext_last_;
+    f2l_.send({++seq_f2l_, now, w}, now);
+  }
+}
+
+void Session::deliver() {
+  const int64_t now = world_.t_ns();
+  TeleMsg m;
+  int64_t arr = 0;
+  while (l2f_.receive(now, m, &arr)) fdx_.offer(m.value, m.seq, m.stamp_ns, arr);
+  while (f2l_.receive(now, m, &arr)) lref_.offer(m.value, m.seq, m.stamp_ns, arr);
+}
+
+void Session::step() {
+  if (before_step) before_step(*this);
+  world_.step();
+  const int64_t now = world_.t_ns();
+  if (now >= next_fc_) {
+    publish_arm_states();
+    while (next_fc_ <= now) next_fc_ += fc_period_ns_;
+  }
+  if (now >= next_tele_) {
+    tele_tick();
+    while (next_tele_ <= now) next_tele_ += tele_ns_;
+  }
+  deliver();
+  if (leader_ && now >= next_l_) {
+    leader_tick();
+    while (next_l_ <= now) next_l_ += loop_l_ns_;
+  }
+  if (follower_ && now >= next_f_) {
+    follower_tick();
+    while (next_f_ <= now) next_f_ += loop_f_ns_;
+  }
+}
+
+void Session::run_until(double t_s_end) {
+  const int64_t end = static_cast<int64_t>(std::llround(t_s_end * 1e9));
+  while (world_.t_ns() < end) step();
+}
+
+}  // namespace d6sim
