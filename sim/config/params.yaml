@@ -30,9 +30,9 @@ leader:
     lambda: 0.27
   arm:                    # UFactory Lite6-like position servo (calibrated, see sim/README.md)
     profile: lite6
-    delay_s: 0.045
-    bandwidth_hz: 6.0
-    damping_ratio: 0.8
+    delay_s: 0.0125          # calibrated (calibration section below)
+    bandwidth_hz: 2.5        # calibrated
+    damping_ratio: 1.0       # assumed: a critically damped position servo
     v_max_mps: 0.5
     a_max_mps2: 5.0
     w_max_radps: 3.14
@@ -48,6 +48,8 @@ follower:
   kd: [0, 0, 0, 0, 0, 0]               # k_d (not given in Table II)
   arm:                    # Franka FR3-like position servo (not calibrated: set from specs)
     profile: fr3
+    # The follower reports the flange pose it was last commanded (the WOS
+    # interpolator's / libfranka's commanded pose); see sim/README.md.
     delay_s: 0.010
     bandwidth_hz: 15.0
     damping_ratio: 1.0
@@ -55,7 +57,7 @@ follower:
     a_max_mps2: 13.0
     w_max_radps: 2.5
     alpha_max_radps2: 25.0
-    state_report: measured
+    state_report: commanded
 
 hand:                     # operator hand impedance (bilateral runs)
   k_npm: 300
@@ -102,3 +104,15 @@ bilateral:
   lift_s: 1.5
   rest_s: 1.0
   repeats: 3
+
+# The one calibration (sim/README.md): the Lite6 servo's transport delay and
+# bandwidth (damping ratio fixed above) are fitted on the leader Bode plot with
+# B_z = 60, notch off, local (Fig. 9: "a gain peak of ~10 dB near 1.5 Hz").
+# Every other result is a prediction. `d6sim experiment calibrate-leader`.
+calibration:
+  B_z: 60
+  target_peak_db: 10.0
+  target_peak_hz: 1.5
+  delay_s: [0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06]
+  bandwidth_hz: [1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0]
+  freqs_hz: [0.7, 0.9, 1.1, 1.3, 1.5, 1.7, 2.0, 2.4, 2.8, 3.3]

@@ -32,5 +32,6 @@ Metrics run_leader_bode(const Params &p, const RunOptions &o);
 Metrics run_follower_bode(const Params &p, const RunOptions &o);
 Metrics run_collision(const Params &p, const RunOptions &o);
 Metrics run_bilateral(const Params &p, const RunOptions &o);
+Metrics run_calibrate_leader(const Params &p, const RunOptions &o);
 
 }  // namespace d6sim

@@ -50,6 +50,8 @@ static void summary(const std::string &name, const Metrics &m) {
   else if (name == "collision")
     keys = {"precontact_force_n", "precontact_force_pred_n", "steady_force_n", "steady_z_err_m",
             "stiffness_recovered_npm", "force_overshoot_n"};
+  else if (name == "calibrate-leader")
+    keys = {"best_delay_s", "best_bandwidth_hz", "best_peak_gain_db", "best_peak_freq_hz", "params_match"};
   else
     keys = {"E_sum_min_j", "E_sum_final_j", "P_sum_avg_w", "contact_force_mean_n", "force_tracking_rmse_n",
             "osc_growth_ratio"};
