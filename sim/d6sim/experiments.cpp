@@ -267,7 +267,7 @@ Metrics run_collision(const Params &p, const RunOptions &o) {
   const double K = p.vec6("follower.K")[2], B = p.vec6("follower.B")[2];
   const double t_end = t0 + target / v + hold;
   Trace tr({"t_s", "z_d_mm", "z_mm", "z_err_mm", "F_meas_n", "F_ref_n", "F_err_n", "F_contact_n"});
-  std::vector<double> T, zerr, fmeas, fref, fcont;
+  std::vector<double> T, zerr, zerr_m, fmeas, fref, fcont;
   double t_contact = -1;
   while (s.t_s() < t_end - 1e-9) {
     s.step();
@@ -282,6 +282,7 @@ Metrics run_collision(const Params &p, const RunOptions &o) {
     if (t_contact < 0 && Fc > 0.05) t_contact = t;
     T.push_back(t);
     zerr.push_back(zd - z);
+    zerr_m.push_back(zd - (s.follower_tcp_measured()[2] - x0[2]));  // as the arm's state reports it
     fmeas.push_back(Fm);
     fref.push_back(Fr);
     fcont.push_back(Fc);
@@ -300,7 +301,7 @@ Metrics run_collision(const Params &p, const RunOptions &o) {
   // Pre-contact plateau: the second half of the free descent.
   const double pa = t0 + 0.5 * (tc - t0), pb = tc - 0.05;
   const double pre_ref = mean_over(fref, pa, pb);
-  const double pre_zerr = mean_over(zerr, pa, pb);
+  const double pre_zerr = mean_over(zerr_m, pa, pb);
   const double steady_f = mean_over(fmeas, t_end - 1.0, t_end);
   const double steady_z = mean_over(zerr, t_end - 1.0, t_end);
   double fmax = 0;
@@ -321,6 +322,7 @@ Metrics run_collision(const Params &p, const RunOptions &o) {
   m.num("contact_time_s", t_contact);
   m.num("precontact_force_n", pre_ref);
   m.num("precontact_z_err_m", pre_zerr);
+  m.num("precontact_z_err_true_m", mean_over(zerr, pa, pb));
   m.num("precontact_force_pred_n", K * pre_zerr + B * v);
   m.num("precontact_force_pred_k_only_n", K * pre_zerr);
   m.num("precontact_force_measured_n", mean_over(fmeas, pa, pb));
