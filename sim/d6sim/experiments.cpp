@@ -489,10 +489,10 @@ Metrics run_bilateral(const Params &p, const RunOptions &o) {
              "t (s)",
              {{"z (mm)", {{c, 1, 2, "dz^L", "lines"}, {c, 1, 3, "dz^F", "lines"}}, false, ""},
               {"force z (N)",
-               {{c, 1, 7, "-F^L_hand (= -W^L_z)", "lines"}, {c, 1, 8, "F^F_ext,z", "lines"}},
+               {{c, 1, 7, "-F^L_{hand,z} (leader Delta6)", "lines", 1, "(-$7)"},
+                {c, 1, 8, "F^F_{ext,z} (follower Delta6)", "lines"}},
                false,
                ""}});
-    // −W^L: gnuplot expression column
     plot_png(path(o, "energy.png"), "power and energy (net " + o.net + ")", "t (s)",
              {{"P_sum (W)", {{c, 1, 9, "P_sum", "lines"}}, false, ""},
               {"E_sum (J)", {{c, 1, 10, "E_sum", "lines"}}, false, ""}});

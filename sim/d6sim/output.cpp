@@ -112,7 +112,8 @@ bool plot_png(const std::string &png, const std::string &title, const std::strin
       g << "plot ";
       for (size_t c = 0; c < p.curves.size(); ++c) {
         const Curve &cv = p.curves[c];
-        g << (c ? ", " : "") << "'" << cv.csv << "' using " << cv.xcol << ":" << cv.ycol << " with " << cv.style
+        g << (c ? ", " : "") << "'" << cv.csv << "' using " << cv.xcol << ":"
+          << (cv.yexpr.empty() ? std::to_string(cv.ycol) : cv.yexpr) << " with " << cv.style
           << " title '" << cv.title << "'" << (cv.axis == 2 ? " axes x1y2" : "");
       }
       g << "\n";

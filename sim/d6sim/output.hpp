@@ -47,6 +47,7 @@ struct Curve {
   std::string title;
   std::string style = "lines";
   int axis = 1;  ///< 1 or 2 (y2)
+  std::string yexpr;  ///< gnuplot expression instead of ycol, e.g. "(-$7)"
 };
 struct Panel {
   std::string ylabel;

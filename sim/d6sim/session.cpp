@@ -176,7 +176,7 @@ void Session::leader_tick() {
   ctl::LeaderInput in;
   in.wrench_hand = leader_->sample().valid ? leader_->sample().wrench_tcp : Vec6::Zero();
   const ctl::WatchdogStatus ws = lref_.poll(world_.t_ns());
-  in.wrench_reference = lref_.has_sample() ? ctl::haptic_reference(lref_.value()) : Vec6::Zero();
+  in.wrench_reference = ctl::haptic_reference(leader_reference_held());
   in.reference_fresh = ws.fresh;
   const ctl::LeaderCommand &cmd = lctl_.step(in, dt_l_);
   if (!cmd.ok()) ++lfaults_;
@@ -193,7 +193,7 @@ void Session::follower_tick() {
     in.target_fresh = true;
   } else {
     const ctl::WatchdogStatus ws = fdx_.poll(world_.t_ns());
-    in.tcp_target = ctl::follower_target(fctl_.tcp_pose_0(), fdx_.value());
+    in.tcp_target = ctl::follower_target(fctl_.tcp_pose_0(), follower_increment_held());
     in.target_fresh = ws.fresh;
   }
   const ctl::FollowerCommand &cmd = fctl_.step(in, dt_f_);

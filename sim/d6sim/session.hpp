@@ -71,8 +71,9 @@ class Session {
   Vec6 leader_tcp_measured() const;
   Vec6 follower_tcp_measured() const;
   /// The held teleop samples at the receivers.
-  const Vec6 &leader_reference_held() const { return lref_.value(); }
-  const Vec6 &follower_increment_held() const { return fdx_.value(); }
+  /// (Zero before the first sample: LatestSampleHold<Eigen> leaves its value uninitialised.)
+  Vec6 leader_reference_held() const { return lref_.has_sample() ? lref_.value() : Vec6::Zero(); }
+  Vec6 follower_increment_held() const { return fdx_.has_sample() ? fdx_.value() : Vec6::Zero(); }
   /// The initial TCP poses captured at activation (X^L_0, X^F_0).
   const Vec6 &leader_tcp0() const { return lctl_.tcp_pose_0(); }
   const Vec6 &follower_tcp0() const { return fctl_.tcp_pose_0(); }

@@ -45,8 +45,8 @@ static void test_set_overrides(void **state) {
   assert_true(p.vec6("leader.B")[5] == 0.5);
   p.set("leader.notch.enabled=false");
   assert_false(p.flag("leader.notch.enabled"));
-  p.set("experiments.leader_bode.freqs_hz=[0.5, 1.5]");
-  assert_int_equal(p.list("experiments.leader_bode.freqs_hz").size(), 2);
+  p.set("leader_bode.freqs_hz=[0.5, 1.5]");
+  assert_int_equal(p.list("leader_bode.freqs_hz").size(), 2);
   p.set("follower.K=1,2,3,4,5,6");
   assert_true(p.vec6("follower.K")[5] == 6.0);
   p.set("delta6.variant=double-springs-roll-pitch");

@@ -1,0 +1,76 @@
+// Follower-side claims (paper Sec. V-C, Fig. 12-14), short runs.
+// Where the simulation disagrees with the paper (sim/README.md), the bound is
+// the simulation's own prediction band, stated next to the paper's number.
+// - bandwidth: local > 2 Hz (paper > 3 Hz), contracting under poor (paper 2.2 Hz);
+// - combined delay at 1.5 Hz under good: 110-230 ms (paper ~185 ms);
+// - collision at 0.05 and 0.2 m/s: pre-contact reference force ~ K z_err
+//   (+ B z'_d in the paper), steady F/z_err within 15 % of K = 500 N/m after a
+//   3 s hold (paper: within measurement uncertainty; the sim's integral
+//   unwinds slowly, README), no force overshoot beyond 0.3 N, no faults.
+#include <cmath>
+
+#include "sim_test_util.hpp"
+// CMocka last: its fail() macro clashes with the standard library headers.
+#include "../../unit/sim/cmocka_cxx.hpp"
+
+using d6sim::Metrics;
+
+static void test_follower_bode(void **state) {
+  (void)state;
+  d6sim::Params p = d6test::params();
+  p.set("follower_bode.freqs_hz=[0.5, 1.5, 2.0, 2.5, 3.0]");
+  p.set("follower_bode.settle_s=1.0");
+  p.set("follower_bode.cycles=3");
+  p.set("follower_bode.min_measure_s=1.0");
+  const Metrics ml = d6sim::run_follower_bode(p, d6test::options("fb", "local"));
+  const Metrics mg = d6sim::run_follower_bode(p, d6test::options("fb", "good"));
+  const Metrics mp = d6sim::run_follower_bode(p, d6test::options("fb", "poor"));
+  for (const auto *m : {&ml, &mg, &mp}) {
+    d6test::show("follower", *m, "bandwidth_3db_hz");
+    d6test::show("", *m, "delay_ms_at_1p5hz");
+  }
+  assert_true(ml.get("bandwidth_3db_hz") > 2.0);
+  assert_true(mp.get("bandwidth_3db_hz") > 1.5 && mp.get("bandwidth_3db_hz") <= ml.get("bandwidth_3db_hz"));
+  assert_true(mg.get("delay_ms_at_1p5hz") > 110 && mg.get("delay_ms_at_1p5hz") < 230);
+  assert_true(mp.get("delay_ms_at_1p5hz") > mg.get("delay_ms_at_1p5hz"));
+}
+
+static void check_collision(double v) {
+  d6sim::Params p = d6test::params();
+  p.set("collision.velocity", d6sim::format_double(v));
+  const Metrics m = d6sim::run_collision(p, d6test::options(v < 0.1 ? "coll005" : "coll02"));
+  d6test::show("collision", m, "precontact_force_n");
+  d6test::show("", m, "precontact_force_pred_n");
+  d6test::show("", m, "precontact_force_pred_k_only_n");
+  d6test::show("", m, "stiffness_recovered_npm");
+  d6test::show("", m, "force_overshoot_n");
+  const double K = 500.0;
+  assert_true(m.get("contact_time_s") > 0);
+  // Pre-contact plateau: the impedance reference force matches K z_err (+B z'_d) to 10 %.
+  assert_true(std::fabs(m.get("precontact_force_n") - m.get("precontact_force_pred_n")) <
+              0.1 * m.get("precontact_force_pred_n"));
+  // Persistent ~8 mm offset against the plate.
+  assert_true(std::fabs(m.get("steady_z_err_m") - 0.008) < 5e-4);
+  assert_true(std::fabs(m.get("stiffness_recovered_npm") - K) < 0.15 * K);
+  assert_true(m.get("force_overshoot_n") < 0.3);
+  assert_true(m.get("controller_faults") == 0);
+  assert_true(m.get("ik_failures") == 0);
+}
+
+static void test_collision_slow(void **state) {
+  (void)state;
+  check_collision(0.05);
+}
+static void test_collision_fast(void **state) {
+  (void)state;
+  check_collision(0.2);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_follower_bode),
+      cmocka_unit_test(test_collision_slow),
+      cmocka_unit_test(test_collision_fast),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
