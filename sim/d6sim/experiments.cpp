@@ -159,7 +159,7 @@ Metrics run_leader_bode(const Params &p, const RunOptions &o) {
              {{"F_z (N)",
                {{c, 1, 2, "injected reference", "lines"},
                 {c, 1, 3, "received (after network)", "lines"},
-                {c, 1, 5, "measured W^L_z", "lines"}},
+                {c, 1, 5, "measured leader W_z", "lines"}},
                false,
                ""}});
   }
@@ -487,10 +487,10 @@ Metrics run_bilateral(const Params &p, const RunOptions &o) {
     const std::string c = path(o, "bilateral.csv");
     plot_png(path(o, "bilateral.png"), "bilateral contact, drag, lift x" + std::to_string(reps) + " (net " + o.net + ")",
              "t (s)",
-             {{"z (mm)", {{c, 1, 2, "dz^L", "lines"}, {c, 1, 3, "dz^F", "lines"}}, false, ""},
+             {{"z (mm)", {{c, 1, 2, "dz leader", "lines"}, {c, 1, 3, "dz follower", "lines"}}, false, ""},
               {"force z (N)",
-               {{c, 1, 7, "-F^L_{hand,z} (leader Delta6)", "lines", 1, "(-$7)"},
-                {c, 1, 8, "F^F_{ext,z} (follower Delta6)", "lines"}},
+               {{c, 1, 7, "-F_hand,z (leader Delta6)", "lines", 1, "(-$7)"},
+                {c, 1, 8, "F_ext,z (follower Delta6)", "lines"}},
                false,
                ""}});
     plot_png(path(o, "energy.png"), "power and energy (net " + o.net + ")", "t (s)",

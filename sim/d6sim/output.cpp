@@ -98,7 +98,7 @@ bool plot_png(const std::string &png, const std::string &title, const std::strin
     std::ofstream g(script);
     if (!g) return false;
     const int h = hpp * static_cast<int>(panels.size()) + 60;
-    g << "set terminal pngcairo size " << width << "," << h << " font 'sans,9'\n"
+    g << "set terminal pngcairo size " << width << "," << h << " noenhanced font 'sans,9'\n"
       << "set output '" << png << "'\n"
       << "set datafile separator ','\nset key autotitle columnhead\nset grid\n"
       << "set multiplot layout " << panels.size() << ",1 title '" << title << "'\n";

@@ -42,17 +42,23 @@ class Trace {
 
 /// One curve of a plot: the CSV file, x and y column numbers (1-based), title, style.
 struct Curve {
+  Curve(std::string csv_, int xcol_, int ycol_, std::string title_, std::string style_ = "lines", int axis_ = 1,
+        std::string yexpr_ = "")
+      : csv(std::move(csv_)), xcol(xcol_), ycol(ycol_), title(std::move(title_)), style(std::move(style_)),
+        axis(axis_), yexpr(std::move(yexpr_)) {}
   std::string csv;
-  int xcol = 1, ycol = 2;
+  int xcol, ycol;
   std::string title;
-  std::string style = "lines";
-  int axis = 1;  ///< 1 or 2 (y2)
+  std::string style;
+  int axis;           ///< 1 or 2 (y2)
   std::string yexpr;  ///< gnuplot expression instead of ycol, e.g. "(-$7)"
 };
 struct Panel {
+  Panel(std::string ylabel_, std::vector<Curve> curves_, bool logx_ = false, std::string y2label_ = "")
+      : ylabel(std::move(ylabel_)), curves(std::move(curves_)), logx(logx_), y2label(std::move(y2label_)) {}
   std::string ylabel;
   std::vector<Curve> curves;
-  bool logx = false;
+  bool logx;
   std::string y2label;
 };
 /// Renders stacked panels sharing an x axis into a PNG with gnuplot. Returns
