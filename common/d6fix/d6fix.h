@@ -108,7 +108,7 @@ typedef struct {
   /// d6fix_params_init() from the base fields, never by hand.
   struct {
     d6q_mm_t t_mm;               ///< f − e
-    int64_t rf_t_mm2_q32;        ///< rf·t, Q32 mm²
+    int32_t rf_t_mm2_q12;        ///< rf·t, Q12 mm²
     int64_t re2_mm2_q32;         ///< re², Q32 mm²
   } d;
 } d6fix_params_t;
@@ -126,7 +126,7 @@ d6fix_status_t d6fix_params_check(const d6fix_params_t *p);
 /// Full-resolution outputs of one pipeline update (for the error budget and
 /// for callers that want more than the wire resolution).
 typedef struct {
-  int16_t counts[D6FIX_JOINTS];  ///< signed SDK counts: (raw − zero) mod 16384 in [−8192, 8191], sign applied
+  int16_t counts[D6FIX_JOINTS];  ///< signed SDK counts: sign·((raw − zero) mod 16384 in [−8192, 8191]), |d| ≤ 8192
   d6q_bam_t theta[D6FIX_JOINTS]; ///< joint angles, counts·2π/16383 rounded to the nearest BAM LSB
   d6q_mm_t pos_mm[3];            ///< TCP position x, y, z in the sensor base frame (z ≈ 167.3 mm at rest)
   d6q_bam_t rpy[3];              ///< intrinsic XYZ Euler angles (roll, pitch, yaw), pitch ∈ [−π/2, π/2]
@@ -157,7 +157,8 @@ typedef struct {
 /// D6FIX_ERR_INPUT if a raw or zero value exceeds 16383.
 d6fix_status_t d6fix_counts(const d6fix_params_t *p, const uint16_t raw[D6FIX_JOINTS],
                             const uint16_t zero[D6FIX_JOINTS], int16_t counts[D6FIX_JOINTS]);
-/// Angle of a signed SDK count: d·2^32/16383 rounded (≤ 0.5 LSB + 2^-10 LSB).
+/// Angle of a signed SDK count: d·2^32/16383 rounded (≤ 0.5 LSB + 2^-10 LSB);
+/// d is clamped to ±16383 (|d| ≤ 8191 gives an angle inside (−π, π)).
 d6q_bam_t d6fix_bam_from_counts(int32_t d);
 /// D6FIX_OK if every count is inside [count_min, count_max], else D6FIX_ERR_OUT_OF_RANGE.
 d6fix_status_t d6fix_check_range(const d6fix_params_t *p, const int16_t counts[D6FIX_JOINTS]);

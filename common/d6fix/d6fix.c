@@ -1,0 +1,560 @@
+/// @file d6fix.c
+/// Fixed-point Delta6 pipeline (contract and public Q formats in d6fix.h).
+/// Integer operations only. Products are int32×int32→int64 (one SMULL on a
+/// Cortex-M4), shifts are constant where the hot path allows, and there is no
+/// 64-bit division: every quotient is a normalised reciprocal (one 32-bit
+/// UDIV seed, one Newton step) times the numerator.
+///
+/// Internal formats (ranges for the parameter bounds of d6fix_params_init:
+/// rf ≤ 100 mm, re ≤ 300 mm, t = f − e ≤ 200 mm, so elbow radii r ≤ 300 mm):
+///   Q16 mm  lengths (elbow radius r_i, elbow height z_i, platform point)
+///   Q12 mm² areas  (g_j = (ρ_j − ρ_1)/2, σ-determinant, quadratic constant,
+///                   wrench denominators): |area| ≤ 2^19 mm² holds 3·300²
+///   Q28     slopes A, C of x(z), y(z) and the quadratic's a = 1 + A² + C²
+///           (|A|, |C| < 2 in the joint range; a < 8 is checked)
+///   Q32 mm² the discriminant (int64), so √ gives Q16 mm directly
+///   Q24 N/mm rod-force factors h_i = 1000·τ_i/den_i (±128 N/mm, saturated)
+#include "d6fix/d6fix.h"
+
+#include "d6fix_tables.h"
+
+#include <stddef.h>
+
+#define Q30 30
+#define SQRT3_2_Q30 929887697 /* √3/2 · 2^30, rounded */
+
+/* Joint range of d6_params_default in signed SDK counts (θ·16383/2π rounded inward). */
+#define D6FIX_DEFAULT_COUNT_MIN (-1564) /* −0.6 rad */
+#define D6FIX_DEFAULT_COUNT_MAX 1564 /* +0.6 rad */
+
+/* ---------------------------------------------------------------- helpers */
+
+static int clz32(uint32_t v) { return v ? __builtin_clz(v) : 32; }
+static int clz64(uint64_t v) { return v ? __builtin_clzll(v) : 64; }
+
+/// (a·b) >> sh, floor, as int32 (caller guarantees the range).
+static int32_t mulq(int32_t a, int32_t b, int sh) { return (int32_t)(((int64_t)a * b) >> sh); }
+
+static int32_t sat32(int64_t v, int *sat) {
+  if (v > INT32_MAX) {
+    *sat = 1;
+    return INT32_MAX;
+  }
+  if (v < -INT32_MAX) {
+    *sat = 1;
+    return -INT32_MAX;
+  }
+  return (int32_t)v;
+}
+
+/// y ≈ 2^62 / dn for dn ∈ [2^31, 2^32): y ∈ (2^30, 2^31], relative error
+/// below 2^-29 (seed 0xFFFFFFFF/(dn>>16) good to 2^-15, one Newton step).
+static uint32_t rcp_norm(uint32_t dn) {
+  uint32_t y0 = (0xFFFFFFFFu / (dn >> 16)) << 14;
+  uint64_t t = ((uint64_t)1 << 63) - (uint64_t)dn * y0; /* (2 − v·y0) in Q62 */
+  return (uint32_t)(((uint64_t)y0 * (uint32_t)(t >> 32)) >> 30);
+}
+
+/// A reciprocal 1/|d| ≈ m·2^-e, shared by several quotients with one divisor.
+typedef struct {
+  uint32_t m;
+  int e;
+  int neg;
+} rcp_t;
+
+static rcp_t rcp_make(int32_t d) {
+  rcp_t r;
+  uint32_t ad = d < 0 ? 0u - (uint32_t)d : (uint32_t)d;
+  r.neg = d < 0;
+  if (ad == 0) {
+    r.m = 0;
+    r.e = 0;
+    return r;
+  }
+  int s = clz32(ad);
+  r.m = rcp_norm(ad << s);
+  r.e = 62 - s;
+  return r;
+}
+
+/// num·2^shift·(1/d), rounded to nearest, saturated to ±INT32_MAX.
+static int32_t rcp_mul(int64_t num, rcp_t r, int shift, int *sat) {
+  int neg = (num < 0) ^ r.neg;
+  uint64_t un = num < 0 ? 0u - (uint64_t)num : (uint64_t)num;
+  if (un == 0)
+    return 0;
+  if (r.m == 0) { /* division by zero */
+    *sat = 1;
+    return neg ? -INT32_MAX : INT32_MAX;
+  }
+  int k = 32 - clz64(un); /* bits above 32 */
+  if (k < 0)
+    k = 0;
+  uint32_t n32 = (uint32_t)(un >> k);
+  uint64_t prod = (uint64_t)n32 * r.m; /* < 2^63 */
+  int ex = shift - r.e + k;            /* result = prod·2^ex */
+  uint64_t q;
+  if (ex >= 0) {
+    if (ex >= 31 || prod > ((uint64_t)INT32_MAX >> ex)) {
+      *sat = 1;
+      return neg ? -INT32_MAX : INT32_MAX;
+    }
+    q = prod << ex;
+  } else if (ex > -64) {
+    int rs = -ex;
+    q = (prod >> rs) + ((prod >> (rs - 1)) & 1u);
+  } else {
+    q = 0;
+  }
+  if (q > INT32_MAX) {
+    *sat = 1;
+    q = INT32_MAX;
+  }
+  return neg ? -(int32_t)q : (int32_t)q;
+}
+
+int32_t d6fix_div_sat(int64_t num, int32_t den, int shift, int *saturated) {
+  int sat = 0;
+  if (shift < 0)
+    shift = 0;
+  if (shift > 62)
+    shift = 62;
+  int32_t q = rcp_mul(num, rcp_make(den), shift, &sat);
+  if (sat && saturated)
+    *saturated = 1;
+  return q;
+}
+
+/* ------------------------------------------------------------ primitives */
+
+d6q_trig_t d6fix_sin(d6q_bam_t a) {
+  uint32_t u = (uint32_t)a;
+  uint32_t q = u >> 30;
+  uint32_t p = u & 0x3FFFFFFFu;
+  if (q & 1u)
+    p = 0x40000000u - p; /* sin(π/2 + x) = sin(π/2 − x) */
+  uint32_t i = p >> 20;  /* 0..1024 (1024 only when mirrored from 0) */
+  int32_t frac = (int32_t)((p >> 4) & 0xFFFFu);
+  int32_t t0 = d6fix_sin_q30_tab[i];
+  int32_t d = d6fix_sin_q30_tab[i + 1] - t0; /* 0 ≤ d < 2^21: (d>>6)·frac < 2^31 */
+  int32_t v = t0 + (((d >> 6) * frac) >> 10);
+  return (q & 2u) ? -v : v;
+}
+
+d6q_trig_t d6fix_cos(d6q_bam_t a) { return d6fix_sin((d6q_bam_t)((uint32_t)a + 0x40000000u)); }
+
+/// atan(ratio) for a Q30 ratio in [0, 2^30], binary angle in [0, 2^29].
+static uint32_t atan_q30(uint32_t ratio) {
+  if (ratio > (1u << 30))
+    ratio = 1u << 30;
+  uint32_t i = ratio >> 21; /* 0..512 */
+  int32_t frac = (int32_t)((ratio >> 5) & 0xFFFFu);
+  int32_t t0 = d6fix_atan_bam_tab[i];
+  int32_t d = d6fix_atan_bam_tab[i + 1] - t0; /* < 2^21 */
+  return (uint32_t)(t0 + (((d >> 6) * frac) >> 10));
+}
+
+d6q_bam_t d6fix_atan2(int32_t y, int32_t x) {
+  uint32_t ax = x < 0 ? 0u - (uint32_t)x : (uint32_t)x;
+  uint32_t ay = y < 0 ? 0u - (uint32_t)y : (uint32_t)y;
+  uint32_t mx = ax > ay ? ax : ay;
+  uint32_t mn = ax > ay ? ay : ax;
+  if (mx == 0)
+    return 0;
+  int s = clz32(mx);
+  mx <<= s;
+  mn <<= s;
+  uint32_t ratio = (uint32_t)(((uint64_t)mn * rcp_norm(mx)) >> 32); /* Q30 */
+  uint32_t ang = atan_q30(ratio);
+  if (ay > ax)
+    ang = 0x40000000u - ang; /* π/2 − atan(x/y) */
+  if (x < 0)
+    ang = 0x80000000u - ang; /* π − ang */
+  if (y < 0)
+    ang = 0u - ang;
+  return (d6q_bam_t)ang;
+}
+
+uint32_t d6fix_isqrt64(uint64_t x) {
+  if (x == 0)
+    return 0;
+  int n = clz64(x) & ~1;          /* even normalising shift */
+  uint64_t m = x << n;            /* [2^62, 2^64): value v = m/2^64 ∈ [1/4, 1) */
+  uint32_t mt = (uint32_t)(m >> 32);
+  /* y ≈ 1/√v in Q30: table seed (2^-8), two Newton steps y·(3 − v·y²)/2. */
+  uint32_t y = (uint32_t)d6fix_rsqrt_q15_tab[(mt >> 24) - 64] << 15;
+  for (int it = 0; it < 2; ++it) {
+    uint32_t y2 = (uint32_t)(((uint64_t)y * y) >> 31);           /* Q29, ≤ 2^31 */
+    uint32_t t = (uint32_t)(((uint64_t)mt * y2) >> 32);          /* v·y², Q29 */
+    uint32_t u = 3u * (1u << 29) - t;                            /* Q29 */
+    y = (uint32_t)(((uint64_t)y * u) >> 30);                     /* Q30 */
+  }
+  /* r ≈ √m = 2^32·√v = m_top·y; one correction step r += (m − r²)/(2r). */
+  uint64_t r = ((uint64_t)mt * y) >> 30;
+  if (r > 0xFFFFFFFFu)
+    r = 0xFFFFFFFFu;
+  int64_t e = (int64_t)(m - r * r); /* small: |e| < 2^40 */
+  r = (uint64_t)((int64_t)r + (((e >> 8) * (int64_t)y) >> 55));
+  if (r > 0xFFFFFFFFu)
+    r = 0xFFFFFFFFu;
+  uint64_t res = r >> (n / 2);
+  /* exact floor: at most a couple of steps either way */
+  while (res * res > x)
+    --res;
+  while (res < 0xFFFFFFFFu && (res + 1) * (res + 1) <= x)
+    ++res;
+  return (uint32_t)res;
+}
+
+d6q_bam_t d6fix_asin(d6q_trig_t s) {
+  if (s >= D6Q_TRIG_ONE)
+    return D6Q_BAM_QUARTER_TURN;
+  if (s <= -D6Q_TRIG_ONE)
+    return -D6Q_BAM_QUARTER_TURN;
+  uint64_t c2 = ((uint64_t)1 << 60) - (uint64_t)((int64_t)s * s); /* Q60 */
+  return d6fix_atan2(s, (int32_t)d6fix_isqrt64(c2));
+}
+
+/* ---------------------------------------------------------------- params */
+
+static int in_bounds(int32_t v, int32_t lo, int32_t hi) { return v >= lo && v <= hi; }
+
+static d6fix_status_t check_base(const d6fix_params_t *p) {
+  if (!p)
+    return D6FIX_ERR_PARAM;
+  if (!in_bounds(p->rf_mm, D6Q_MM_ONE, 100 * D6Q_MM_ONE) ||
+      !in_bounds(p->re_mm, p->rf_mm + 1, 300 * D6Q_MM_ONE) ||
+      !in_bounds(p->f_mm, 0, 200 * D6Q_MM_ONE) || !in_bounds(p->e_mm, 0, p->f_mm) ||
+      !in_bounds(p->z_offset_mm, 0, 200 * D6Q_MM_ONE))
+    return D6FIX_ERR_PARAM;
+  /* elbow radius t + rf·cos θ' must stay positive: t > rf */
+  if (p->f_mm - p->e_mm <= p->rf_mm)
+    return D6FIX_ERR_PARAM;
+  for (int i = 0; i < D6FIX_JOINTS; ++i) {
+    if (p->joint_sign[i] != 1 && p->joint_sign[i] != -1)
+      return D6FIX_ERR_PARAM;
+    if (p->k_turn[i] < 0)
+      return D6FIX_ERR_PARAM;
+    if (p->count_min[i] < -8191 || p->count_min[i] > 0 || p->count_max[i] < 0 ||
+        p->count_max[i] > 8191)
+      return D6FIX_ERR_PARAM;
+  }
+  return D6FIX_OK;
+}
+
+d6fix_status_t d6fix_params_init(d6fix_params_t *p) {
+  d6fix_status_t st = check_base(p);
+  if (st != D6FIX_OK)
+    return st;
+  p->d.t_mm = p->f_mm - p->e_mm;
+  p->d.rf_t_mm2_q12 = (int32_t)(((int64_t)p->rf_mm * p->d.t_mm) >> 20);
+  p->d.re2_mm2_q32 = (int64_t)p->re_mm * p->re_mm;
+  return D6FIX_OK;
+}
+
+d6fix_status_t d6fix_params_check(const d6fix_params_t *p) {
+  d6fix_status_t st = check_base(p);
+  if (st != D6FIX_OK)
+    return st;
+  d6fix_params_t q = *p;
+  (void)d6fix_params_init(&q);
+  if (q.d.t_mm != p->d.t_mm || q.d.rf_t_mm2_q12 != p->d.rf_t_mm2_q12 ||
+      q.d.re2_mm2_q32 != p->d.re2_mm2_q32)
+    return D6FIX_ERR_PARAM;
+  return D6FIX_OK;
+}
+
+void d6fix_params_default(d6fix_params_t *p, d6fix_variant_t variant) {
+  static const int8_t sign[D6FIX_JOINTS] = {1, 1, 1, -1, -1, -1};
+  p->rf_mm = 40 * D6Q_MM_ONE;
+  p->re_mm = 120 * D6Q_MM_ONE;
+  p->f_mm = 72 * D6Q_MM_ONE;
+  p->e_mm = 1391985;            /* 21.24 mm */
+  p->theta_offset = 357913941;  /* π/6 */
+  p->z_offset_mm = 63 * D6Q_MM_ONE;
+  for (int i = 0; i < D6FIX_JOINTS; ++i) {
+    p->k_turn[i] = 67384652;    /* 0.639236 N·m/rad · 2π */
+    p->joint_sign[i] = sign[i];
+    p->count_min[i] = D6FIX_DEFAULT_COUNT_MIN;
+    p->count_max[i] = D6FIX_DEFAULT_COUNT_MAX;
+  }
+  if (variant == D6FIX_VARIANT_DOUBLE_SPRINGS_ROLL_PITCH) {
+    p->k_turn[3] = 2 * 67384652;
+    p->k_turn[4] = 2 * 67384652;
+  }
+  (void)d6fix_params_init(p);
+}
+
+/* ------------------------------------------------------------- pipeline */
+
+d6fix_status_t d6fix_counts(const d6fix_params_t *p, const uint16_t raw[D6FIX_JOINTS],
+                            const uint16_t zero[D6FIX_JOINTS], int16_t counts[D6FIX_JOINTS]) {
+  if (!p || !raw || !zero || !counts)
+    return D6FIX_ERR_INPUT;
+  for (int i = 0; i < D6FIX_JOINTS; ++i)
+    if (raw[i] > 16383u || zero[i] > 16383u)
+      return D6FIX_ERR_INPUT;
+  for (int i = 0; i < D6FIX_JOINTS; ++i) {
+    int32_t d = ((int32_t)raw[i] - (int32_t)zero[i]) & 0x3FFF;
+    if (d >= 8192)
+      d -= 16384;
+    counts[i] = (int16_t)(p->joint_sign[i] < 0 ? -d : d);
+  }
+  return D6FIX_OK;
+}
+
+d6q_bam_t d6fix_bam_from_counts(int32_t d) {
+  if (d > 16383)
+    d = 16383;
+  if (d < -16383)
+    d = -16383;
+  /* 2^32/16383 = 262160 + 16/16383; 16/16383 ≈ 65540/2^26 */
+  uint32_t whole = (uint32_t)d * 262160u;
+  int32_t part = (d * 65540 + (1 << 25)) >> 26;
+  return (d6q_bam_t)(whole + (uint32_t)part);
+}
+
+d6fix_status_t d6fix_check_range(const d6fix_params_t *p, const int16_t counts[D6FIX_JOINTS]) {
+  for (int i = 0; i < D6FIX_JOINTS; ++i)
+    if (counts[i] < p->count_min[i] || counts[i] > p->count_max[i])
+      return D6FIX_ERR_OUT_OF_RANGE;
+  return D6FIX_OK;
+}
+
+/// Rotation R = Rz(θ6)·Rx(θ4)·Ry(θ5) and its intrinsic XYZ Euler angles.
+static void rotation(const d6q_bam_t theta[D6FIX_JOINTS], d6q_trig_t R[3][3], d6q_bam_t rpy[3]) {
+  int32_t c4 = d6fix_cos(theta[3]), s4 = d6fix_sin(theta[3]);
+  int32_t c5 = d6fix_cos(theta[4]), s5 = d6fix_sin(theta[4]);
+  int32_t c6 = d6fix_cos(theta[5]), s6 = d6fix_sin(theta[5]);
+  int32_t s4s5 = mulq(s4, s5, Q30), s4c5 = mulq(s4, c5, Q30);
+  R[0][0] = mulq(c6, c5, Q30) - mulq(s6, s4s5, Q30);
+  R[0][1] = -mulq(s6, c4, Q30);
+  R[0][2] = mulq(c6, s5, Q30) + mulq(s6, s4c5, Q30);
+  R[1][0] = mulq(s6, c5, Q30) + mulq(c6, s4s5, Q30);
+  R[1][1] = mulq(c6, c4, Q30);
+  R[1][2] = mulq(s6, s5, Q30) - mulq(c6, s4c5, Q30);
+  R[2][0] = -mulq(c4, s5, Q30);
+  R[2][1] = s4;
+  R[2][2] = mulq(c4, c5, Q30);
+  rpy[0] = d6fix_atan2(-R[1][2], R[2][2]);
+  rpy[1] = d6fix_asin(R[0][2]);
+  rpy[2] = d6fix_atan2(-R[0][1], R[0][0]);
+}
+
+/// Translation part: crank sin/cos, elbows, platform point in the delta
+/// frame (x0, y0, z0; Q16 mm). Returns D6FIX_OK, _UNREACHABLE or _SINGULAR.
+typedef struct {
+  int32_t c[3], s[3]; /* cos, sin of θ'_i, Q30 */
+  int32_t r[3], z[3]; /* elbow radius and height (delta frame), Q16 mm */
+  int32_t x0, y0, z0; /* platform point, delta frame, Q16 mm */
+} d6fix_legs_t;
+
+static d6fix_status_t translation(const d6fix_params_t *p, const d6q_bam_t theta[D6FIX_JOINTS],
+                                  d6fix_legs_t *L) {
+  int sat = 0;
+  for (int i = 0; i < 3; ++i) {
+    d6q_bam_t a = (d6q_bam_t)((uint32_t)theta[i] + (uint32_t)p->theta_offset);
+    L->c[i] = d6fix_cos(a);
+    L->s[i] = d6fix_sin(a);
+    L->r[i] = p->d.t_mm + mulq(p->rf_mm, L->c[i], Q30);
+    L->z[i] = -mulq(p->rf_mm, L->s[i], Q30);
+  }
+  const int32_t r1 = L->r[0], r2 = L->r[1], r3 = L->r[2];
+  /* Elbows E1 = (0, −r1, z1), E2 = (√3/2·r2, r2/2, z2), E3 = (−√3/2·r3, r3/2, z3).
+   * Differences of the sphere equations: (r_j·u_j − r1·u1)·p = g_j − Δz_j·z with
+   * g_j = (|E_j|² − |E1|²)/2 = rf·t·(cos θ'_j − cos θ'_1), Δz_j = z_j − z1. */
+  int32_t h1 = L->c[0] >> 1;
+  int32_t g2 = mulq(p->d.rf_t_mm2_q12, (L->c[1] >> 1) - h1, 29); /* Q12 mm² */
+  int32_t g3 = mulq(p->d.rf_t_mm2_q12, (L->c[2] >> 1) - h1, 29);
+  int32_t dz2 = L->z[1] - L->z[0], dz3 = L->z[2] - L->z[0];      /* Q16 mm */
+  int32_t m12 = (r2 >> 1) + r1, m22 = (r3 >> 1) + r1;            /* Q16 mm */
+  /* det = √3/2·(r1r2 + r1r3 + r2r3) > 0 (r_i > 0), Q12 mm² */
+  int64_t sig = (int64_t)r1 * r2 + (int64_t)r1 * r3 + (int64_t)r2 * r3; /* Q32 */
+  int32_t det = mulq(sat32(sig >> 20, &sat), SQRT3_2_Q30, Q30);
+  rcp_t rd = rcp_make(det);
+  /* x = A·z + B, y = C·z + D */
+  int32_t A = rcp_mul((int64_t)m12 * dz3 - (int64_t)m22 * dz2, rd, 8, &sat);   /* Q32/Q12→Q28 */
+  int32_t B = rcp_mul((int64_t)m22 * g2 - (int64_t)m12 * g3, rd, 0, &sat);     /* Q28/Q12→Q16 */
+  int32_t C = rcp_mul(-((int64_t)r3 * dz2 + (int64_t)r2 * dz3), rd, 8, &sat);
+  int32_t D = rcp_mul((int64_t)r3 * g2 + (int64_t)r2 * g3, rd, 0, &sat);
+  C = mulq(C, SQRT3_2_Q30, Q30);
+  D = mulq(D, SQRT3_2_Q30, Q30);
+  if (sat)
+    return D6FIX_ERR_SINGULAR;
+  /* Sphere 1: x² + (y + r1)² + (z − z1)² = re² → a·z² + 2β·z + c = 0 */
+  int32_t Dr = D + r1;
+  int64_t a64 = ((int64_t)1 << 28) + (((int64_t)A * A) >> 28) + (((int64_t)C * C) >> 28);
+  if (a64 >= ((int64_t)8 << 28))
+    return D6FIX_ERR_SINGULAR;
+  int32_t a = (int32_t)a64;                                              /* Q28 */
+  int32_t beta = mulq(A, B, 28) + mulq(C, Dr, 28) - L->z[0];              /* Q16 mm */
+  int64_t c32 = (int64_t)B * B + (int64_t)Dr * Dr + (int64_t)L->z[0] * L->z[0] -
+                p->d.re2_mm2_q32;                                         /* Q32 mm² */
+  int32_t c12 = sat32(c32 >> 20, &sat);                                  /* Q12 mm² */
+  if (sat)
+    return D6FIX_ERR_SINGULAR;
+  int64_t disc = (int64_t)beta * beta - (((int64_t)a * c12) >> 8);       /* Q32 mm² */
+  if (disc < 0)
+    return D6FIX_ERR_UNREACHABLE;
+  int64_t sq = (int64_t)d6fix_isqrt64((uint64_t)disc);                  /* Q16 mm */
+  int32_t z = d6fix_div_sat(-((int64_t)beta + sq), a, 28, &sat);          /* lower root */
+  if (sat)
+    return D6FIX_ERR_SINGULAR;
+  int64_t x = (((int64_t)A * z) >> 28) + B;
+  int64_t y = (((int64_t)C * z) >> 28) + D;
+  L->x0 = sat32(x, &sat);
+  L->y0 = sat32(y, &sat);
+  L->z0 = z;
+  return sat ? D6FIX_ERR_SINGULAR : D6FIX_OK;
+}
+
+static void legs_to_pose(const d6fix_params_t *p, const d6fix_legs_t *L, d6q_mm_t pos[3]) {
+  pos[0] = -L->y0;
+  pos[1] = L->x0;
+  pos[2] = p->z_offset_mm - L->z0;
+}
+
+d6fix_status_t d6fix_fk(const d6fix_params_t *p, const d6q_bam_t theta[D6FIX_JOINTS],
+                        d6q_mm_t pos_mm[3], d6q_bam_t rpy[3], d6q_trig_t R[3][3]) {
+  if (!p || !theta || !pos_mm || !rpy || !R)
+    return D6FIX_ERR_INPUT;
+  d6fix_legs_t L;
+  d6fix_status_t st = translation(p, theta, &L);
+  if (st != D6FIX_OK)
+    return st;
+  legs_to_pose(p, &L, pos_mm);
+  rotation(theta, R, rpy);
+  return D6FIX_OK;
+}
+
+d6fix_status_t d6fix_from_theta(const d6fix_params_t *p, const d6q_bam_t theta[D6FIX_JOINTS],
+                                d6fix_state_t *out) {
+  if (!p || !theta || !out)
+    return D6FIX_ERR_INPUT;
+  d6fix_legs_t L;
+  d6fix_status_t st = translation(p, theta, &L);
+  if (st != D6FIX_OK)
+    return st;
+  legs_to_pose(p, &L, out->pos_mm);
+  rotation(theta, out->R, out->rpy);
+  for (int i = 0; i < D6FIX_JOINTS; ++i) {
+    out->theta[i] = theta[i];
+    out->tau_nm[i] = (d6q_nm_t)(((int64_t)p->k_turn[i] * theta[i]) >> 32); /* Q24 N·m */
+  }
+  /* Rod vectors d_i = P − E_i in the sensor frame (x = −y0, y = x0, z = −z0),
+   * elbows E_i = (cos φ_i·r_i, sin φ_i·r_i, rf·sin θ'_i), φ = 0, 120°, 240°. */
+  int32_t px = -L.y0, py = L.x0, pz = -L.z0;
+  int32_t d[3][3];
+  int32_t hr2 = L.r[1] >> 1, hr3 = L.r[2] >> 1;
+  int32_t sr2 = mulq(L.r[1], SQRT3_2_Q30, Q30), sr3 = mulq(L.r[2], SQRT3_2_Q30, Q30);
+  d[0][0] = px - L.r[0];
+  d[0][1] = py;
+  d[0][2] = pz + L.z[0];
+  d[1][0] = px + hr2;
+  d[1][1] = py - sr2;
+  d[1][2] = pz + L.z[1];
+  d[2][0] = px + hr3;
+  d[2][1] = py + sr3;
+  d[2][2] = pz + L.z[2];
+  /* radial component of d_i along leg i */
+  int32_t rad[3];
+  rad[0] = d[0][0];
+  rad[1] = mulq(d[1][1], SQRT3_2_Q30, Q30) - (d[1][0] >> 1);
+  rad[2] = -mulq(d[2][1], SQRT3_2_Q30, Q30) - (d[2][0] >> 1);
+  int sat = 0;
+  int64_t F[3] = {0, 0, 0};
+  for (int i = 0; i < 3; ++i) {
+    /* Rod force on leg i: τ_i·d_i / den_i, den_i = rf·(sin θ'·radial − cos θ'·d_z)
+     * (the SDK's Fa_mag·unit vector, with the rod length cancelled). */
+    int32_t w = (int32_t)(((int64_t)L.s[i] * rad[i] - (int64_t)L.c[i] * d[i][2]) >> 30); /* Q16 */
+    int32_t den = mulq(p->rf_mm, w, 20);                                                 /* Q12 mm² */
+    int32_t h = d6fix_div_sat((int64_t)out->tau_nm[i] * 1000, den, 12, &sat); /* Q24 N/mm */
+    for (int k = 0; k < 3; ++k)
+      F[k] -= ((int64_t)h * d[i][k]) >> 24; /* Q16 N */
+  }
+  int32_t Fs[3] = {sat32(F[0], &sat), sat32(F[1], &sat), sat32(F[2], &sat)};
+  const int32_t *M = &out->tau_nm[3];
+  for (int j = 0; j < 3; ++j) {
+    int64_t fj = 0, mj = 0;
+    for (int i = 0; i < 3; ++i) {
+      fj += (int64_t)out->R[i][j] * Fs[i];
+      mj += (int64_t)out->R[i][j] * M[i];
+    }
+    out->force_n[j] = sat32(fj >> 30, &sat);
+    out->moment_nm[j] = sat32(mj >> 30, &sat);
+  }
+  return sat ? D6FIX_ERR_SINGULAR : D6FIX_OK;
+}
+
+d6fix_status_t d6fix_update(const d6fix_params_t *p, const uint16_t raw[D6FIX_JOINTS],
+                            const uint16_t zero[D6FIX_JOINTS], d6fix_state_t *out) {
+  if (!out)
+    return D6FIX_ERR_INPUT;
+  d6fix_status_t st = d6fix_counts(p, raw, zero, out->counts);
+  if (st != D6FIX_OK)
+    return st;
+  for (int i = 0; i < D6FIX_JOINTS; ++i)
+    out->theta[i] = d6fix_bam_from_counts(out->counts[i]);
+  st = d6fix_check_range(p, out->counts);
+  if (st != D6FIX_OK)
+    return st;
+  return d6fix_from_theta(p, out->theta, out);
+}
+
+/* ------------------------------------------------------------------ wire */
+
+/// round(v / 2^sh), ties away from zero.
+static int64_t rshift_round(int64_t v, int sh) {
+  int64_t half = (int64_t)1 << (sh - 1);
+  return v >= 0 ? (v + half) >> sh : -((-v + half) >> sh);
+}
+
+static int16_t to_i16(int64_t v, uint16_t bit, uint16_t *mask) {
+  if (v > INT16_MAX) {
+    *mask |= bit;
+    return INT16_MAX;
+  }
+  if (v < INT16_MIN) {
+    *mask |= bit;
+    return INT16_MIN;
+  }
+  return (int16_t)v;
+}
+
+#define RPY_25URAD_Q40 64339818 /* 2π/2^32 rad per BAM / 25 µrad, ·2^40 */
+
+uint16_t d6fix_to_wire(const d6fix_state_t *s, d6fix_wire_t *w) {
+  uint16_t m = 0;
+  for (int i = 0; i < 3; ++i) {
+    int64_t um = rshift_round((int64_t)s->pos_mm[i] * 1000, 16);
+    if (i == 2)
+      um -= D6FIX_WIRE_Z_OFFSET_UM;
+    w->pos_um[i] = to_i16(um, D6FIX_SAT_POS(i), &m);
+    w->rpy_25urad[i] = to_i16(rshift_round((int64_t)s->rpy[i] * RPY_25URAD_Q40, 40),
+                              D6FIX_SAT_RPY(i), &m);
+    w->force_mn[i] = to_i16(rshift_round((int64_t)s->force_n[i] * 1000, 16), D6FIX_SAT_FORCE(i), &m);
+    /* Q24 N·m / 25 µN·m = ·40000/2^24 = ·625/2^18 */
+    w->moment_25unm[i] = to_i16(rshift_round((int64_t)s->moment_nm[i] * 625, 18),
+                                D6FIX_SAT_MOMENT(i), &m);
+  }
+  w->sat_mask = m;
+  return m;
+}
+
+const char *d6fix_status_str(d6fix_status_t s) {
+  switch (s) {
+  case D6FIX_OK:
+    return "ok";
+  case D6FIX_ERR_INPUT:
+    return "invalid input";
+  case D6FIX_ERR_OUT_OF_RANGE:
+    return "joint angle out of range";
+  case D6FIX_ERR_UNREACHABLE:
+    return "unreachable (no kinematic solution)";
+  case D6FIX_ERR_SINGULAR:
+    return "singular or saturated";
+  case D6FIX_ERR_PARAM:
+    return "invalid parameters";
+  }
+  return "unknown status";
+}
