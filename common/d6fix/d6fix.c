@@ -5,15 +5,22 @@
 /// 64-bit division: every quotient is a normalised reciprocal (one 32-bit
 /// UDIV seed, one Newton step) times the numerator.
 ///
-/// Internal formats (ranges for the parameter bounds of d6fix_params_init:
-/// rf ≤ 100 mm, re ≤ 300 mm, t = f − e ≤ 200 mm, so elbow radii r ≤ 300 mm):
-///   Q16 mm  lengths (elbow radius r_i, elbow height z_i, platform point)
-///   Q12 mm² areas  (g_j = (ρ_j − ρ_1)/2, σ-determinant, quadratic constant,
-///                   wrench denominators): |area| ≤ 2^19 mm² holds 3·300²
-///   Q28     slopes A, C of x(z), y(z) and the quadratic's a = 1 + A² + C²
-///           (|A|, |C| < 2 in the joint range; a < 8 is checked)
-///   Q32 mm² the discriminant (int64), so √ gives Q16 mm directly
-///   Q24 N/mm rod-force factors h_i = 1000·τ_i/den_i (±128 N/mm, saturated)
+/// Internal formats, sized for the parameter bounds of d6fix_params_init
+/// (rf ≤ 80 mm, re ≤ 250 mm, rf + 5 mm ≤ t = f − e ≤ 150 mm, so elbow radii
+/// 5 mm ≤ r ≤ 230 mm and elbow heights |z| ≤ 80 mm):
+///   Q16 mm   lengths (elbow radius r_i, elbow height z_i, platform point, rod
+///            vectors): ≤ 2^15 mm
+///   Q12 mm²  areas: g_j = (ρ_j − ρ_1)/2 ≤ 2.4e4, the 2×2 determinant
+///            det = √3/2·Σr_i·r_j ∈ [65, 1.4e5], the quadratic's constant
+///            |c| ≤ re² = 6.3e4, wrench denominators ≤ rf·re = 2e4 (all < 2^19)
+///   Q14 mm², Q6 mm³  the numerators of A, C (≤ 1.1e5 mm²) and B, D
+///            (≤ 1.7e7 mm³), so each quotient is one int32×int32 product
+///   Q28      slopes A, C of x(z), y(z) and a = 1 + A² + C² (a < 8 checked)
+///   Q32 mm²  the discriminant (int64), so its √ is Q16 mm directly
+///   Q34 N·m/mm² τ_i/den_i, then Q24 N/mm for h_i = 1000·τ_i/den_i
+///            (saturated at ±128 N/mm near the rod–crank singularity)
+/// Quotients use a normalised reciprocal 1/d ≈ m·2^-e (|m| ∈ (2^30, 2^31),
+/// relative error < 2^-29) and one rounding shift.
 #include "d6fix/d6fix.h"
 
 #include "d6fix_tables.h"
@@ -175,30 +182,10 @@ d6q_bam_t d6fix_atan2(int32_t y, int32_t x) {
   return (d6q_bam_t)ang;
 }
 
+static uint32_t sqrt_approx(uint64_t x);
+
 uint32_t d6fix_isqrt64(uint64_t x) {
-  if (x == 0)
-    return 0;
-  int n = clz64(x) & ~1;          /* even normalising shift */
-  uint64_t m = x << n;            /* [2^62, 2^64): value v = m/2^64 ∈ [1/4, 1) */
-  uint32_t mt = (uint32_t)(m >> 32);
-  /* y ≈ 1/√v in Q30: table seed (2^-8), two Newton steps y·(3 − v·y²)/2. */
-  uint32_t y = (uint32_t)d6fix_rsqrt_q15_tab[(mt >> 24) - 64] << 15;
-  for (int it = 0; it < 2; ++it) {
-    uint32_t y2 = (uint32_t)(((uint64_t)y * y) >> 31);           /* Q29, ≤ 2^31 */
-    uint32_t t = (uint32_t)(((uint64_t)mt * y2) >> 32);          /* v·y², Q29 */
-    uint32_t u = 3u * (1u << 29) - t;                            /* Q29 */
-    y = (uint32_t)(((uint64_t)y * u) >> 30);                     /* Q30 */
-  }
-  /* r ≈ √m = 2^32·√v = m_top·y; one correction step r += (m − r²)/(2r). */
-  uint64_t r = ((uint64_t)mt * y) >> 30;
-  if (r > 0xFFFFFFFFu)
-    r = 0xFFFFFFFFu;
-  int64_t e = (int64_t)(m - r * r); /* small: |e| < 2^40 */
-  r = (uint64_t)((int64_t)r + (((e >> 8) * (int64_t)y) >> 55));
-  if (r > 0xFFFFFFFFu)
-    r = 0xFFFFFFFFu;
-  uint64_t res = r >> (n / 2);
-  /* exact floor: at most a couple of steps either way */
+  uint64_t res = sqrt_approx(x);
   while (res * res > x)
     --res;
   while (res < 0xFFFFFFFFu && (res + 1) * (res + 1) <= x)
@@ -222,13 +209,14 @@ static int in_bounds(int32_t v, int32_t lo, int32_t hi) { return v >= lo && v <=
 static d6fix_status_t check_base(const d6fix_params_t *p) {
   if (!p)
     return D6FIX_ERR_PARAM;
-  if (!in_bounds(p->rf_mm, D6Q_MM_ONE, 100 * D6Q_MM_ONE) ||
-      !in_bounds(p->re_mm, p->rf_mm + 1, 300 * D6Q_MM_ONE) ||
+  /* Bounds the internal Q formats are sized for (d6fix.c file comment). */
+  if (!in_bounds(p->rf_mm, D6Q_MM_ONE, 80 * D6Q_MM_ONE) ||
+      !in_bounds(p->re_mm, p->rf_mm + 1, 250 * D6Q_MM_ONE) ||
       !in_bounds(p->f_mm, 0, 200 * D6Q_MM_ONE) || !in_bounds(p->e_mm, 0, p->f_mm) ||
       !in_bounds(p->z_offset_mm, 0, 200 * D6Q_MM_ONE))
     return D6FIX_ERR_PARAM;
-  /* elbow radius t + rf·cos θ' must stay positive: t > rf */
-  if (p->f_mm - p->e_mm <= p->rf_mm)
+  /* elbow radius r = t + rf·cos θ' ≥ t − rf ≥ 5 mm; t ≤ 150 mm */
+  if (!in_bounds(p->f_mm - p->e_mm, p->rf_mm + 5 * D6Q_MM_ONE, 150 * D6Q_MM_ONE))
     return D6FIX_ERR_PARAM;
   for (int i = 0; i < D6FIX_JOINTS; ++i) {
     if (p->joint_sign[i] != 1 && p->joint_sign[i] != -1)
@@ -303,15 +291,20 @@ d6fix_status_t d6fix_counts(const d6fix_params_t *p, const uint16_t raw[D6FIX_JO
   return D6FIX_OK;
 }
 
+/// d·2^32/16383 for |d| ≤ 16383: 2^32/16383 = 262160 + 16/16383 and
+/// 16/16383 ≈ 65540/2^26 (error of the fraction < 2^-10 LSB over the range).
+static d6q_bam_t bam_from_counts(int32_t d) {
+  uint32_t whole = (uint32_t)d * 262160u;
+  int32_t part = (d * 65540 + (1 << 25)) >> 26;
+  return (d6q_bam_t)(whole + (uint32_t)part);
+}
+
 d6q_bam_t d6fix_bam_from_counts(int32_t d) {
   if (d > 16383)
     d = 16383;
   if (d < -16383)
     d = -16383;
-  /* 2^32/16383 = 262160 + 16/16383; 16/16383 ≈ 65540/2^26 */
-  uint32_t whole = (uint32_t)d * 262160u;
-  int32_t part = (d * 65540 + (1 << 25)) >> 26;
-  return (d6q_bam_t)(whole + (uint32_t)part);
+  return bam_from_counts(d);
 }
 
 d6fix_status_t d6fix_check_range(const d6fix_params_t *p, const int16_t counts[D6FIX_JOINTS]) {
@@ -321,23 +314,108 @@ d6fix_status_t d6fix_check_range(const d6fix_params_t *p, const int16_t counts[D
   return D6FIX_OK;
 }
 
+/* ------------------------------------------------- hot-path arithmetic */
+
+/// Reciprocal with a fixed exponent: ≈ 2^E/d as int32 for 2^(E−31) < d < 2^31
+/// (d > 0). Returns 0 (caller flags) if d is below that range, so that the
+/// quotient would not fit. Relative error < 2^-29 + 2^(31 − (E − log2 d)).
+static int32_t rcp_fixed(int32_t d, int E) {
+  if (d <= 0)
+    return 0;
+  int s = __builtin_clz((uint32_t)d);
+  int rs = 62 - s - E; /* 2^E/d = rcp_norm(d << s)·2^(E + s − 62) */
+  if (rs < 0)
+    return 0;
+  uint32_t m = rcp_norm((uint32_t)d << s) >> rs;
+  return m > 0x7FFFFFFFu ? 0x7FFFFFFF : (int32_t)m;
+}
+
+/// (num·rcp + 2^(S−1)) >> S as int32 for a constant S; ±INT32_MAX and *sat
+/// set when it does not fit.
+static int32_t mul_rcp(int32_t num, int32_t rcp, int S, int *sat) {
+  int64_t q = ((int64_t)num * rcp + ((int64_t)1 << (S - 1))) >> S;
+  return sat32(q, sat);
+}
+
+/// Fast √ for the pipeline: relative error below 2^-28 (a few LSB for x near
+/// 2^64, within 1 LSB for x < 2^56); d6fix_isqrt64 adds the exact-floor
+/// correction on top of it.
+static uint32_t sqrt_approx(uint64_t x) {
+  if (x == 0)
+    return 0;
+  int n = clz64(x) & ~1;
+  uint64_t m = x << n; /* [2^62, 2^64) */
+  uint32_t mt = (uint32_t)(m >> 32);
+  uint32_t y = (uint32_t)d6fix_rsqrt_q15_tab[(mt >> 24) - 64] << 15; /* 1/√v, Q30, ±2^-8 */
+  {                                                              /* one Newton step: ±2^-15 */
+    uint32_t y2 = (uint32_t)(((uint64_t)y * y) >> 31);
+    uint32_t t = (uint32_t)(((uint64_t)mt * y2) >> 32);
+    y = (uint32_t)(((uint64_t)y * (3u * (1u << 29) - t)) >> 30);
+  }
+  /* r ≈ √m, then r += (m − r²)/(2r): squares the relative error (2^-29) */
+  uint32_t r = (uint32_t)(((uint64_t)mt * y) >> 30);
+  int64_t e = (int64_t)(m - (uint64_t)r * r);
+  int64_t rr = (int64_t)r + (((e >> 24) * (int64_t)y) >> 39); /* |e| < 2^52 */
+  if (rr > 0xFFFFFFFF)
+    rr = 0xFFFFFFFF;
+  return (uint32_t)((uint64_t)rr >> (n / 2));
+}
+
+/// sin and cos of one angle (one quadrant decode, two interpolations).
+static void sincos_q30(d6q_bam_t a, int32_t *sn, int32_t *cs) {
+  uint32_t u = (uint32_t)a;
+  uint32_t q = u >> 30;
+  uint32_t p = u & 0x3FFFFFFFu;
+  uint32_t pc = 0x40000000u - p; /* π/2 − p */
+  uint32_t i = p >> 20, j = pc >> 20;
+  int32_t fi = (int32_t)((p >> 4) & 0xFFFFu), fj = (int32_t)((pc >> 4) & 0xFFFFu);
+  int32_t si = d6fix_sin_q30_tab[i], sj = d6fix_sin_q30_tab[j];
+  int32_t s0 = si + ((((d6fix_sin_q30_tab[i + 1] - si) >> 6) * fi) >> 10);
+  int32_t c0 = sj + ((((d6fix_sin_q30_tab[j + 1] - sj) >> 6) * fj) >> 10);
+  switch (q) {
+  case 0:
+    *sn = s0;
+    *cs = c0;
+    break;
+  case 1:
+    *sn = c0;
+    *cs = -s0;
+    break;
+  case 2:
+    *sn = -s0;
+    *cs = -c0;
+    break;
+  default:
+    *sn = -c0;
+    *cs = s0;
+    break;
+  }
+}
+
 /// Rotation R = Rz(θ6)·Rx(θ4)·Ry(θ5) and its intrinsic XYZ Euler angles.
 static void rotation(const d6q_bam_t theta[D6FIX_JOINTS], d6q_trig_t R[3][3], d6q_bam_t rpy[3]) {
-  int32_t c4 = d6fix_cos(theta[3]), s4 = d6fix_sin(theta[3]);
-  int32_t c5 = d6fix_cos(theta[4]), s5 = d6fix_sin(theta[4]);
-  int32_t c6 = d6fix_cos(theta[5]), s6 = d6fix_sin(theta[5]);
+  int32_t c4, s4, c5, s5, c6, s6;
+  sincos_q30(theta[3], &s4, &c4);
+  sincos_q30(theta[4], &s5, &c5);
+  sincos_q30(theta[5], &s6, &c6);
   int32_t s4s5 = mulq(s4, s5, Q30), s4c5 = mulq(s4, c5, Q30);
-  R[0][0] = mulq(c6, c5, Q30) - mulq(s6, s4s5, Q30);
+  R[0][0] = (int32_t)(((int64_t)c6 * c5 - (int64_t)s6 * s4s5) >> Q30);
   R[0][1] = -mulq(s6, c4, Q30);
-  R[0][2] = mulq(c6, s5, Q30) + mulq(s6, s4c5, Q30);
-  R[1][0] = mulq(s6, c5, Q30) + mulq(c6, s4s5, Q30);
+  R[0][2] = (int32_t)(((int64_t)c6 * s5 + (int64_t)s6 * s4c5) >> Q30);
+  R[1][0] = (int32_t)(((int64_t)s6 * c5 + (int64_t)c6 * s4s5) >> Q30);
   R[1][1] = mulq(c6, c4, Q30);
-  R[1][2] = mulq(s6, s5, Q30) - mulq(c6, s4c5, Q30);
+  R[1][2] = (int32_t)(((int64_t)s6 * s5 - (int64_t)c6 * s4c5) >> Q30);
   R[2][0] = -mulq(c4, s5, Q30);
   R[2][1] = s4;
   R[2][2] = mulq(c4, c5, Q30);
   rpy[0] = d6fix_atan2(-R[1][2], R[2][2]);
-  rpy[1] = d6fix_asin(R[0][2]);
+  /* pitch = asin(R02) = atan2(R02, √(1 − R02²)); |R02| ≤ 1 up to rounding */
+  int32_t s = R[0][2];
+  if (s > D6Q_TRIG_ONE)
+    s = D6Q_TRIG_ONE;
+  if (s < -D6Q_TRIG_ONE)
+    s = -D6Q_TRIG_ONE;
+  rpy[1] = d6fix_atan2(s, (int32_t)sqrt_approx(((uint64_t)1 << 60) - (uint64_t)((int64_t)s * s)));
   rpy[2] = d6fix_atan2(-R[0][1], R[0][0]);
 }
 
@@ -353,57 +431,64 @@ static d6fix_status_t translation(const d6fix_params_t *p, const d6q_bam_t theta
                                   d6fix_legs_t *L) {
   int sat = 0;
   for (int i = 0; i < 3; ++i) {
-    d6q_bam_t a = (d6q_bam_t)((uint32_t)theta[i] + (uint32_t)p->theta_offset);
-    L->c[i] = d6fix_cos(a);
-    L->s[i] = d6fix_sin(a);
+    sincos_q30((d6q_bam_t)((uint32_t)theta[i] + (uint32_t)p->theta_offset), &L->s[i], &L->c[i]);
     L->r[i] = p->d.t_mm + mulq(p->rf_mm, L->c[i], Q30);
     L->z[i] = -mulq(p->rf_mm, L->s[i], Q30);
   }
   const int32_t r1 = L->r[0], r2 = L->r[1], r3 = L->r[2];
   /* Elbows E1 = (0, −r1, z1), E2 = (√3/2·r2, r2/2, z2), E3 = (−√3/2·r3, r3/2, z3).
    * Differences of the sphere equations: (r_j·u_j − r1·u1)·p = g_j − Δz_j·z with
-   * g_j = (|E_j|² − |E1|²)/2 = rf·t·(cos θ'_j − cos θ'_1), Δz_j = z_j − z1. */
+   * g_j = (|E_j|² − |E1|²)/2 = rf·t·(cos θ'_j − cos θ'_1), Δz_j = z_j − z1.
+   * Bounds (d6fix_params_init): r ≤ 230 mm, |Δz| ≤ 160 mm, |g| ≤ 24000 mm². */
   int32_t h1 = L->c[0] >> 1;
   int32_t g2 = mulq(p->d.rf_t_mm2_q12, (L->c[1] >> 1) - h1, 29); /* Q12 mm² */
   int32_t g3 = mulq(p->d.rf_t_mm2_q12, (L->c[2] >> 1) - h1, 29);
   int32_t dz2 = L->z[1] - L->z[0], dz3 = L->z[2] - L->z[0];      /* Q16 mm */
-  int32_t m12 = (r2 >> 1) + r1, m22 = (r3 >> 1) + r1;            /* Q16 mm */
-  /* det = √3/2·(r1r2 + r1r3 + r2r3) > 0 (r_i > 0), Q12 mm² */
+  int32_t m12 = (r2 >> 1) + r1, m22 = (r3 >> 1) + r1;            /* Q16 mm, ≤ 345 mm */
+  /* σ = r1r2 + r1r3 + r2r3, det = √3/2·σ ∈ [65, 1.4e5] mm² in Q12, i.e.
+   * [2^18, 2^30): its reciprocal 2^49/det is an int32 (E = 49), and for C, D
+   * (which divide by σ = det/(√3/2)) it is scaled by √3/2. */
   int64_t sig = (int64_t)r1 * r2 + (int64_t)r1 * r3 + (int64_t)r2 * r3; /* Q32 */
-  int32_t det = mulq(sat32(sig >> 20, &sat), SQRT3_2_Q30, Q30);
-  rcp_t rd = rcp_make(det);
-  /* x = A·z + B, y = C·z + D */
-  int32_t A = rcp_mul((int64_t)m12 * dz3 - (int64_t)m22 * dz2, rd, 8, &sat);   /* Q32/Q12→Q28 */
-  int32_t B = rcp_mul((int64_t)m22 * g2 - (int64_t)m12 * g3, rd, 0, &sat);     /* Q28/Q12→Q16 */
-  int32_t C = rcp_mul(-((int64_t)r3 * dz2 + (int64_t)r2 * dz3), rd, 8, &sat);
-  int32_t D = rcp_mul((int64_t)r3 * g2 + (int64_t)r2 * g3, rd, 0, &sat);
-  C = mulq(C, SQRT3_2_Q30, Q30);
-  D = mulq(D, SQRT3_2_Q30, Q30);
+  int32_t det = mulq((int32_t)(sig >> 20), SQRT3_2_Q30, Q30);
+  int32_t rd = rcp_fixed(det, 49);
+  if (rd == 0)
+    return D6FIX_ERR_SINGULAR;
+  int32_t rs = mulq(rd, SQRT3_2_Q30, Q30);
+  /* x = A·z + B, y = C·z + D. Numerators: A, C in Q14 mm² (≤ 1.1e5 mm²),
+   * B, D in Q6 mm³ (≤ 1.7e7 mm³); A, C → Q28 (shift 14 + 49 − 28 − 12 = 23),
+   * B, D → Q16 mm (shift 6 + 49 − 16 − 12 = 27). */
+  int32_t An = (int32_t)(((int64_t)m12 * dz3 - (int64_t)m22 * dz2) >> 18);
+  int32_t Cn = (int32_t)(-((int64_t)r3 * dz2 + (int64_t)r2 * dz3) >> 18);
+  int32_t Bn = (int32_t)(((int64_t)m22 * g2 - (int64_t)m12 * g3) >> 22);
+  int32_t Dn = (int32_t)(((int64_t)r3 * g2 + (int64_t)r2 * g3) >> 22);
+  int32_t A = mul_rcp(An, rd, 23, &sat);
+  int32_t B = mul_rcp(Bn, rd, 27, &sat);
+  int32_t C = mul_rcp(Cn, rs, 23, &sat);
+  int32_t D = mul_rcp(Dn, rs, 27, &sat);
   if (sat)
     return D6FIX_ERR_SINGULAR;
   /* Sphere 1: x² + (y + r1)² + (z − z1)² = re² → a·z² + 2β·z + c = 0 */
   int32_t Dr = D + r1;
-  int64_t a64 = ((int64_t)1 << 28) + (((int64_t)A * A) >> 28) + (((int64_t)C * C) >> 28);
+  int64_t a64 = ((int64_t)1 << 28) + (((int64_t)A * A + (int64_t)C * C) >> 28);
   if (a64 >= ((int64_t)8 << 28))
     return D6FIX_ERR_SINGULAR;
-  int32_t a = (int32_t)a64;                                              /* Q28 */
-  int32_t beta = mulq(A, B, 28) + mulq(C, Dr, 28) - L->z[0];              /* Q16 mm */
+  int32_t a = (int32_t)a64;                                            /* Q28 */
+  int32_t beta = (int32_t)(((int64_t)A * B + (int64_t)C * Dr) >> 28) - L->z[0]; /* Q16 mm */
   int64_t c32 = (int64_t)B * B + (int64_t)Dr * Dr + (int64_t)L->z[0] * L->z[0] -
-                p->d.re2_mm2_q32;                                         /* Q32 mm² */
-  int32_t c12 = sat32(c32 >> 20, &sat);                                  /* Q12 mm² */
+                p->d.re2_mm2_q32;                                      /* Q32 mm² */
+  int32_t c12 = sat32(c32 >> 20, &sat);                                /* Q12 mm² */
   if (sat)
     return D6FIX_ERR_SINGULAR;
-  int64_t disc = (int64_t)beta * beta - (((int64_t)a * c12) >> 8);       /* Q32 mm² */
+  int64_t disc = (int64_t)beta * beta - (((int64_t)a * c12) >> 8);     /* Q32 mm² */
   if (disc < 0)
     return D6FIX_ERR_UNREACHABLE;
-  int64_t sq = (int64_t)d6fix_isqrt64((uint64_t)disc);                  /* Q16 mm */
-  int32_t z = d6fix_div_sat(-((int64_t)beta + sq), a, 28, &sat);          /* lower root */
+  int64_t num = -((int64_t)beta + sqrt_approx((uint64_t)disc));        /* Q16 mm */
+  /* a ∈ [2^28, 2^31): 2^59/a is an int32; z = num·2^28/a (shift 59 − 28) */
+  int32_t z = mul_rcp(sat32(num, &sat), rcp_fixed(a, 59), 31, &sat); /* lower root */
   if (sat)
     return D6FIX_ERR_SINGULAR;
-  int64_t x = (((int64_t)A * z) >> 28) + B;
-  int64_t y = (((int64_t)C * z) >> 28) + D;
-  L->x0 = sat32(x, &sat);
-  L->y0 = sat32(y, &sat);
+  L->x0 = sat32((((int64_t)A * z) >> 28) + B, &sat);
+  L->y0 = sat32((((int64_t)C * z) >> 28) + D, &sat);
   L->z0 = z;
   return sat ? D6FIX_ERR_SINGULAR : D6FIX_OK;
 }
@@ -427,89 +512,127 @@ d6fix_status_t d6fix_fk(const d6fix_params_t *p, const d6q_bam_t theta[D6FIX_JOI
   return D6FIX_OK;
 }
 
-d6fix_status_t d6fix_from_theta(const d6fix_params_t *p, const d6q_bam_t theta[D6FIX_JOINTS],
-                                d6fix_state_t *out) {
-  if (!p || !theta || !out)
-    return D6FIX_ERR_INPUT;
+/// Clamp of the rod-force factor h (Q24 N/mm): 2^28 = 16 N/mm.
+#define H_MAX ((int32_t)1 << 28)
+
+/// h = 1000·τ/den in Q24 N/mm (τ Q24 N·m, den Q12 mm²: 1000·τ·2^12/den),
+/// clamped to ±H_MAX (flagged), for a denominator of either sign; den = 0
+/// gives the clamp. With 1/|den| = m·2^(s−62) (s = clz|den|) and the factor
+/// 1000/1024 folded into m: h = (τ·m·1000/1024) >> (40 − s).
+static int32_t rod_factor(int32_t tau, int32_t den, int *sat) {
+  uint32_t ad = den < 0 ? 0u - (uint32_t)den : (uint32_t)den;
+  int neg = (tau < 0) != (den < 0);
+  int64_t q;
+  if (tau == 0)
+    return 0;
+  if (ad == 0) {
+    q = INT64_MAX;
+  } else {
+    int s = __builtin_clz(ad);
+    uint32_t m = rcp_norm(ad << s);
+    m -= 3u * (m >> 7); /* ·1000/1024 */
+    int64_t P = (int64_t)(tau < 0 ? -(int64_t)tau : tau) * m;
+    q = P >> (40 - s);
+  }
+  if (q > H_MAX) {
+    *sat = 1;
+    q = H_MAX;
+  }
+  return neg ? -(int32_t)q : (int32_t)q;
+}
+
+/// FK, torques and wrench; theta already in out->theta.
+static d6fix_status_t pipeline(const d6fix_params_t *p, d6fix_state_t *out) {
   d6fix_legs_t L;
-  d6fix_status_t st = translation(p, theta, &L);
+  d6fix_status_t st = translation(p, out->theta, &L);
   if (st != D6FIX_OK)
     return st;
   legs_to_pose(p, &L, out->pos_mm);
-  rotation(theta, out->R, out->rpy);
-  for (int i = 0; i < D6FIX_JOINTS; ++i) {
-    out->theta[i] = theta[i];
-    out->tau_nm[i] = (d6q_nm_t)(((int64_t)p->k_turn[i] * theta[i]) >> 32); /* Q24 N·m */
-  }
+  rotation(out->theta, out->R, out->rpy);
+  for (int i = 0; i < D6FIX_JOINTS; ++i) /* Q24 N·m = (Q24 N·m/turn · turn·2^32) >> 32 */
+    out->tau_nm[i] = (d6q_nm_t)(((int64_t)p->k_turn[i] * out->theta[i]) >> 32);
   /* Rod vectors d_i = P − E_i in the sensor frame (x = −y0, y = x0, z = −z0),
-   * elbows E_i = (cos φ_i·r_i, sin φ_i·r_i, rf·sin θ'_i), φ = 0, 120°, 240°. */
-  int32_t px = -L.y0, py = L.x0, pz = -L.z0;
-  int32_t d[3][3];
-  int32_t hr2 = L.r[1] >> 1, hr3 = L.r[2] >> 1;
-  int32_t sr2 = mulq(L.r[1], SQRT3_2_Q30, Q30), sr3 = mulq(L.r[2], SQRT3_2_Q30, Q30);
+   * elbows E_i = (cos φ_i·r_i, sin φ_i·r_i, rf·sin θ'_i), φ = 0, 120°, 240°;
+   * rad_i = component of d_i along leg i's radial direction. */
+  const int32_t px = -L.y0, py = L.x0, pz = -L.z0;
+  int32_t d[3][3], rad[3];
   d[0][0] = px - L.r[0];
   d[0][1] = py;
-  d[0][2] = pz + L.z[0];
-  d[1][0] = px + hr2;
-  d[1][1] = py - sr2;
-  d[1][2] = pz + L.z[1];
-  d[2][0] = px + hr3;
-  d[2][1] = py + sr3;
-  d[2][2] = pz + L.z[2];
-  /* radial component of d_i along leg i */
-  int32_t rad[3];
+  d[1][0] = px + (L.r[1] >> 1);
+  d[1][1] = py - mulq(L.r[1], SQRT3_2_Q30, Q30);
+  d[2][0] = px + (L.r[2] >> 1);
+  d[2][1] = py + mulq(L.r[2], SQRT3_2_Q30, Q30);
+  for (int i = 0; i < 3; ++i)
+    d[i][2] = pz + L.z[i];
   rad[0] = d[0][0];
   rad[1] = mulq(d[1][1], SQRT3_2_Q30, Q30) - (d[1][0] >> 1);
   rad[2] = -mulq(d[2][1], SQRT3_2_Q30, Q30) - (d[2][0] >> 1);
   int sat = 0;
   int64_t F[3] = {0, 0, 0};
   for (int i = 0; i < 3; ++i) {
-    /* Rod force on leg i: τ_i·d_i / den_i, den_i = rf·(sin θ'·radial − cos θ'·d_z)
-     * (the SDK's Fa_mag·unit vector, with the rod length cancelled). */
-    int32_t w = (int32_t)(((int64_t)L.s[i] * rad[i] - (int64_t)L.c[i] * d[i][2]) >> 30); /* Q16 */
-    int32_t den = mulq(p->rf_mm, w, 20);                                                 /* Q12 mm² */
-    int32_t h = d6fix_div_sat((int64_t)out->tau_nm[i] * 1000, den, 12, &sat); /* Q24 N/mm */
-    for (int k = 0; k < 3; ++k)
-      F[k] -= ((int64_t)h * d[i][k]) >> 24; /* Q16 N */
+    /* Rod force of leg i: τ_i·d_i/den_i, den_i = rf·(sin θ'·rad − cos θ'·d_z) (the
+     * SDK's Fa_mag·unit vector with the rod length cancelled), Q12 mm². The factor
+     * h = 1000·τ/den is in Q24 N/mm. Near the rod–crank singularity (den → 0) h
+     * is clamped to ±2^28 (16 N/mm; |h·d| ≤ 4000 N per leg with |d| ≤ 250 mm)
+     * and flagged, so F, Rᵀ·F (≤ √3·12000 N) and Rᵀ·M (|τ| < 64 N·m for any
+     * k_turn, θ) fit their formats without further checks. */
+    int32_t w = (int32_t)(((int64_t)L.s[i] * rad[i] - (int64_t)L.c[i] * d[i][2]) >> 30);
+    int32_t den = mulq(p->rf_mm, w, 20);
+    const int32_t nh = -rod_factor(out->tau_nm[i], den, &sat); /* F = −Σ h·d */
+    F[0] += (int64_t)nh * d[i][0];
+    F[1] += (int64_t)nh * d[i][1];
+    F[2] += (int64_t)nh * d[i][2];
   }
-  int32_t Fs[3] = {sat32(F[0], &sat), sat32(F[1], &sat), sat32(F[2], &sat)};
+  const int32_t Fs[3] = {(int32_t)(F[0] >> 24), (int32_t)(F[1] >> 24), (int32_t)(F[2] >> 24)};
   const int32_t *M = &out->tau_nm[3];
-  for (int j = 0; j < 3; ++j) {
-    int64_t fj = 0, mj = 0;
-    for (int i = 0; i < 3; ++i) {
-      fj += (int64_t)out->R[i][j] * Fs[i];
-      mj += (int64_t)out->R[i][j] * M[i];
-    }
-    out->force_n[j] = sat32(fj >> 30, &sat);
-    out->moment_nm[j] = sat32(mj >> 30, &sat);
+  for (int j = 0; j < 3; ++j) { /* F_T = Rᵀ·F, M_T = Rᵀ·M */
+    int64_t fj = (int64_t)out->R[0][j] * Fs[0] + (int64_t)out->R[1][j] * Fs[1] +
+                 (int64_t)out->R[2][j] * Fs[2];
+    int64_t mj = (int64_t)out->R[0][j] * M[0] + (int64_t)out->R[1][j] * M[1] +
+                 (int64_t)out->R[2][j] * M[2];
+    out->force_n[j] = (int32_t)(fj >> 30);
+    out->moment_nm[j] = (int32_t)(mj >> 30);
   }
   return sat ? D6FIX_ERR_SINGULAR : D6FIX_OK;
 }
 
+d6fix_status_t d6fix_from_theta(const d6fix_params_t *p, const d6q_bam_t theta[D6FIX_JOINTS],
+                                d6fix_state_t *out) {
+  if (!p || !theta || !out)
+    return D6FIX_ERR_INPUT;
+  for (int i = 0; i < D6FIX_JOINTS; ++i)
+    out->theta[i] = theta[i];
+  return pipeline(p, out);
+}
+
 d6fix_status_t d6fix_update(const d6fix_params_t *p, const uint16_t raw[D6FIX_JOINTS],
                             const uint16_t zero[D6FIX_JOINTS], d6fix_state_t *out) {
-  if (!out)
+  if (!p || !raw || !zero || !out)
     return D6FIX_ERR_INPUT;
-  d6fix_status_t st = d6fix_counts(p, raw, zero, out->counts);
-  if (st != D6FIX_OK)
-    return st;
+  uint32_t bad = 0;
   for (int i = 0; i < D6FIX_JOINTS; ++i)
-    out->theta[i] = d6fix_bam_from_counts(out->counts[i]);
-  st = d6fix_check_range(p, out->counts);
-  if (st != D6FIX_OK)
-    return st;
-  return d6fix_from_theta(p, out->theta, out);
+    bad |= (uint32_t)raw[i] | zero[i];
+  if (bad > 16383u)
+    return D6FIX_ERR_INPUT;
+  int out_of_range = 0;
+  for (int i = 0; i < D6FIX_JOINTS; ++i) {
+    int32_t d = (((int32_t)raw[i] - (int32_t)zero[i] + 8192) & 0x3FFF) - 8192;
+    d *= p->joint_sign[i];
+    out->counts[i] = (int16_t)d;
+    out->theta[i] = bam_from_counts(d); /* |d| ≤ 8192 */
+    out_of_range |= (d < p->count_min[i]) | (d > p->count_max[i]);
+  }
+  if (out_of_range)
+    return D6FIX_ERR_OUT_OF_RANGE;
+  return pipeline(p, out);
 }
 
 /* ------------------------------------------------------------------ wire */
 
-/// round(v / 2^sh), ties away from zero.
-static int64_t rshift_round(int64_t v, int sh) {
-  int64_t half = (int64_t)1 << (sh - 1);
-  return v >= 0 ? (v + half) >> sh : -((-v + half) >> sh);
-}
+/// round(v / 2^sh), ties toward +∞.
+static int64_t rshift_round(int64_t v, int sh) { return (v + ((int64_t)1 << (sh - 1))) >> sh; }
 
-static int16_t to_i16(int64_t v, uint16_t bit, uint16_t *mask) {
+static int16_t to_i16(int32_t v, uint16_t bit, uint16_t *mask) {
   if (v > INT16_MAX) {
     *mask |= bit;
     return INT16_MAX;
@@ -521,20 +644,26 @@ static int16_t to_i16(int64_t v, uint16_t bit, uint16_t *mask) {
   return (int16_t)v;
 }
 
-#define RPY_25URAD_Q40 64339818 /* 2π/2^32 rad per BAM / 25 µrad, ·2^40 */
+/* Scale factors: every product is int32×int32 → int64, and each shifted
+ * result fits int32 for any input (|v|·factor/2^shift < 2^31), so the clamp to
+ * int16 is a plain int32 compare.
+ *   pos, force: Q16 → 1e-3:  ·1000/2^16
+ *   rpy: BAM → 25 µrad:      ·(2π/2^32/25e-6)·2^36 = ·4021239 / 2^36
+ *   moment: Q24 → 25 µN·m:   ·40000/2^24 = ·625/2^18 */
+#define RPY_25URAD_Q36 4021239
 
 uint16_t d6fix_to_wire(const d6fix_state_t *s, d6fix_wire_t *w) {
   uint16_t m = 0;
   for (int i = 0; i < 3; ++i) {
-    int64_t um = rshift_round((int64_t)s->pos_mm[i] * 1000, 16);
+    int32_t um = (int32_t)rshift_round((int64_t)s->pos_mm[i] * 1000, 16);
     if (i == 2)
       um -= D6FIX_WIRE_Z_OFFSET_UM;
     w->pos_um[i] = to_i16(um, D6FIX_SAT_POS(i), &m);
-    w->rpy_25urad[i] = to_i16(rshift_round((int64_t)s->rpy[i] * RPY_25URAD_Q40, 40),
+    w->rpy_25urad[i] = to_i16((int32_t)rshift_round((int64_t)s->rpy[i] * RPY_25URAD_Q36, 36),
                               D6FIX_SAT_RPY(i), &m);
-    w->force_mn[i] = to_i16(rshift_round((int64_t)s->force_n[i] * 1000, 16), D6FIX_SAT_FORCE(i), &m);
-    /* Q24 N·m / 25 µN·m = ·40000/2^24 = ·625/2^18 */
-    w->moment_25unm[i] = to_i16(rshift_round((int64_t)s->moment_nm[i] * 625, 18),
+    w->force_mn[i] =
+        to_i16((int32_t)rshift_round((int64_t)s->force_n[i] * 1000, 16), D6FIX_SAT_FORCE(i), &m);
+    w->moment_25unm[i] = to_i16((int32_t)rshift_round((int64_t)s->moment_nm[i] * 625, 18),
                                 D6FIX_SAT_MOMENT(i), &m);
   }
   w->sat_mask = m;
