@@ -16,6 +16,10 @@
 #define D6_SQRT3_2 0.86602540378443864676
 /// Below this |cos| an Euler extraction is treated as gimbal-locked.
 #define D6_GIMBAL_EPS 1e-12
+/// Largest joint change of one Newton step (rad).
+#ifndef D6_NEWTON_MAX_STEP_RAD
+#define D6_NEWTON_MAX_STEP_RAD 0.25
+#endif
 
 /// Geometry in metres (converted from the parameter struct once per call).
 typedef struct {
@@ -826,6 +830,19 @@ d6_status_t d6_inverse_wrench(const d6_params_t *p, const double wrench_tcp[6],
       break;
     }
     ++it;
+    // Trust region: scale the step so no joint moves more than
+    // D6_NEWTON_MAX_STEP_RAD (keeps a cold start from a corner wrench from
+    // jumping to a far branch of the model).
+    double smax = 0.0;
+    for (int i = 0; i < D6_JOINTS; ++i) {
+      smax = fmax(smax, fabs(step[i]));
+    }
+    if (smax > D6_NEWTON_MAX_STEP_RAD) {
+      const double sc = D6_NEWTON_MAX_STEP_RAD / smax;
+      for (int i = 0; i < D6_JOINTS; ++i) {
+        step[i] *= sc;
+      }
+    }
     // Backtracking: take the full Newton step unless it leaves the model's
     // domain or increases the merit; halve it at most 12 times.
     double alpha = 1.0;
@@ -861,6 +878,34 @@ d6_status_t d6_inverse_wrench(const d6_params_t *p, const double wrench_tcp[6],
       break; // no descent: stalled (reported as not converged)
     }
   }
+  if (conv && merit > 0.0) {
+    // Polish: one more full Newton step (kept if it lowers the residual), so
+    // the solution is exact to rounding rather than to the tolerance.
+    double A[6][6], rhs[6], step[6];
+    for (int i = 0; i < 6; ++i) {
+      rhs[i] = -r[i];
+      for (int j = 0; j < 6; ++j) {
+        A[i][j] = Jw[i][j];
+      }
+    }
+    if (d6_solve6(A, rhs, step)) {
+      double tt[D6_JOINTS], Wt[6], pt[6], rt[6], inft, meritt;
+      int convt;
+      for (int i = 0; i < D6_JOINTS; ++i) {
+        tt[i] = th[i] + step[i];
+      }
+      if (d6_wrench_eval(p, &g, tt, Wt, NULL, pt) == D6_OK) {
+        d6_residual(Wt, wrench_tcp, &o, rt, &inft, &meritt, &convt);
+        if (meritt < merit && convt) {
+          for (int i = 0; i < 6; ++i) {
+            th[i] = tt[i];
+            pose[i] = pt[i];
+          }
+          inf = inft;
+        }
+      }
+    }
+  }
   for (int i = 0; i < D6_JOINTS; ++i) {
     theta_rad[i] = th[i];
   }
@@ -874,7 +919,15 @@ d6_status_t d6_inverse_wrench(const d6_params_t *p, const double wrench_tcp[6],
     info_or_null->residual_norm = inf;
   }
   if (conv) {
-    st = d6_check_range(p, th) == D6_OK ? D6_OK : D6_ERR_OUT_OF_RANGE;
+    // The solution is accurate to ~1e-11 rad, so a wrench produced exactly at
+    // the range boundary must not flip to out-of-range: allow D6_RANGE_SLACK_RAD.
+    st = D6_OK;
+    for (int i = 0; i < D6_JOINTS; ++i) {
+      if (th[i] < p->theta_min_rad[i] - D6_RANGE_SLACK_RAD ||
+          th[i] > p->theta_max_rad[i] + D6_RANGE_SLACK_RAD) {
+        st = D6_ERR_OUT_OF_RANGE;
+      }
+    }
   }
   return st;
 }
