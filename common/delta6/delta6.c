@@ -166,7 +166,8 @@ double d6_joint_stiffness(const d6_params_t *p, int i) {
 void d6_theta_from_counts(const d6_params_t *p, const int32_t counts[D6_JOINTS],
                           double theta_rad[D6_JOINTS]) {
   for (int i = 0; i < D6_JOINTS; ++i) {
-    theta_rad[i] = (double)p->joint_sign[i] * (((double)counts[i] / D6_COUNTS_PER_TURN_SDK) * (2.0 * D6_PI));
+    const double turns = (double)counts[i] / D6_COUNTS_PER_TURN_SDK;
+    theta_rad[i] = (double)p->joint_sign[i] * (turns * (2.0 * D6_PI));
   }
 }
 
@@ -199,8 +200,10 @@ static void d6_cross3(const double a[3], const double b[3], double out[3]) {
   out[2] = z;
 }
 
-/// Inverse of a 3x3 matrix by the adjugate; 0 if singular.
-static int d6_inv3(const double m[3][3], double inv[3][3]) {
+/// Inverse of a 3x3 matrix by the adjugate; 0 if singular. (Matrix inputs of
+/// the static helpers are not const-qualified: C99 does not convert
+/// double (*)[3] to const double (*)[3] implicitly; they are not written.)
+static int d6_inv3(double m[3][3], double inv[3][3]) {
   const double c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1];
   const double c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
   const double c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
@@ -349,7 +352,7 @@ static d6_status_t d6_trans_fk(const d6_geo_t *g, const double th[3], d6_trans_t
 }
 
 /// ∂p/∂θ (3x3) from the constraint rows: D·dp = diag(b)·dθ with D rows d_i.
-static d6_status_t d6_trans_jacobian(const d6_trans_t *s, double Jp[3][3]) {
+static d6_status_t d6_trans_jacobian(d6_trans_t *s, double Jp[3][3]) {
   double Dinv[3][3];
   if (!d6_inv3(s->d, Dinv)) {
     return D6_ERR_SINGULAR;
@@ -372,7 +375,7 @@ static d6_status_t d6_leg_ik(const d6_geo_t *g, const double pos[3], int i, doub
   const double rho2 = r * r + zz * zz;
   const double kappa = (rho2 + s * s + g->rf * g->rf - g->re * g->re) / (2.0 * g->rf);
   const double rho = sqrt(rho2);
-  if (!(rho > 0.0) || !(fabs(kappa) <= rho)) {
+  if (!isfinite(rho) || !isfinite(kappa) || !(rho > 0.0) || !(fabs(kappa) <= rho)) {
     return D6_ERR_UNREACHABLE;
   }
   const double alpha = atan2(zz, r);
@@ -409,7 +412,7 @@ static void d6_rot_zxy(const double th[D6_JOINTS], double R[3][3]) {
 
 /// Intrinsic XYZ angles of R = Rx(φ)·Ry(ϑ)·Rz(ψ), ϑ in [−π/2, π/2]; at the
 /// gimbal lock ψ = 0 (as scipy).
-static void d6_rpy_from_rot(const double R[3][3], double rpy[3]) {
+static void d6_rpy_from_rot(double R[3][3], double rpy[3]) {
   const double cp = sqrt(R[1][2] * R[1][2] + R[2][2] * R[2][2]);
   rpy[1] = atan2(R[0][2], cp);
   if (cp > D6_GIMBAL_EPS) {
@@ -418,6 +421,9 @@ static void d6_rpy_from_rot(const double R[3][3], double rpy[3]) {
   } else {
     rpy[0] = atan2(R[2][1], R[1][1]);
     rpy[2] = 0.0;
+  }
+  for (int i = 0; i < 3; ++i) {
+    rpy[i] += 0.0; // −0 → +0 (the neutral pose prints as 0, not −0)
   }
 }
 
@@ -439,7 +445,7 @@ static void d6_rot_xyz(const double rpy[3], double R[3][3]) {
 
 /// (θ4, θ5, θ6) with Rz(θ6)·Rx(θ4)·Ry(θ5) = R, θ4 in [−π/2, π/2]; at the
 /// gimbal lock θ5 = 0 (as scipy).
-static void d6_zxy_from_rot(const double R[3][3], double th456[3]) {
+static void d6_zxy_from_rot(double R[3][3], double th456[3]) {
   const double cb = sqrt(R[2][0] * R[2][0] + R[2][2] * R[2][2]);
   th456[0] = atan2(R[2][1], cb);
   if (cb > D6_GIMBAL_EPS) {
@@ -475,7 +481,7 @@ d6_status_t d6_fk(const d6_params_t *p, const double theta_rad[D6_JOINTS], doubl
   pose[1] = s.p[1];
   pose[2] = s.p[2];
   d6_rpy_from_rot(R, pose + 3);
-  return D6_OK;
+  return d6_finite(pose, 6) ? D6_OK : D6_ERR_NONFINITE;
 }
 
 d6_status_t d6_ik(const d6_params_t *p, const double pose[6], double theta_rad[D6_JOINTS]) {
@@ -503,7 +509,7 @@ d6_status_t d6_ik(const d6_params_t *p, const double pose[6], double theta_rad[D
   theta_rad[3] = zxy[0];
   theta_rad[4] = zxy[1];
   theta_rad[5] = zxy[2];
-  return D6_OK;
+  return d6_finite(theta_rad, D6_JOINTS) ? D6_OK : D6_ERR_UNREACHABLE;
 }
 
 d6_status_t d6_jacobian(const d6_params_t *p, const double theta_rad[D6_JOINTS], double J[6][6]) {
@@ -627,6 +633,9 @@ static d6_status_t d6_wrench_eval(const d6_params_t *p, const d6_geo_t *g,
   for (int r = 0; r < 3; ++r) {
     W[r] = FT[r];
     W[3 + r] = MT[r];
+  }
+  if (!d6_finite(W, 6)) {
+    return D6_ERR_NONFINITE; // θ so large that the wrench overflows
   }
   if (pose_or_null != NULL) {
     pose_or_null[0] = s.p[0];
