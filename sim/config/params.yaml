@@ -13,7 +13,7 @@ rates:
 delta6:
   k_s_nm_per_rad: 0.64    # Table II (SDK: 0.639236)
   variant: original       # original | double-springs-roll-pitch
-  sensing: double         # counts -> theta -> common/delta6 double model
+  sensing: double         # double (counts -> theta -> common/delta6) | fixed | fixed-wire (common/d6fix)
   encoder_noise_counts: 0.0
   damping_lin_ns_per_m: 2.0       # small viscous damping of the mechanism
   damping_ang_nms_per_rad: 0.002

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "d6fix/d6fix.h"
+#include "d6fix/d6fix_params.h"
+
 namespace d6sim {
 
 SpringState spring_state(const d6_params_t &p, const double rel_pose[6]) {
@@ -61,9 +64,56 @@ WrenchSample DoubleModelPipeline::process(int64_t t_ns, const int32_t counts[D6_
   return s;
 }
 
+struct FixedPointPipeline::Impl {
+  d6fix_params_t fp;
+  uint16_t zero[D6FIX_JOINTS];
+};
+
+FixedPointPipeline::FixedPointPipeline(const d6_params_t &p, bool wire) : impl_(std::make_shared<Impl>()), wire_(wire) {
+  if (d6fix_params_from_d6(&p, &impl_->fp) != D6FIX_OK)
+    throw std::invalid_argument("delta6.sensing=fixed: parameters outside the fixed-point bounds");
+  // Zero offsets as stored at the neutral pose: arbitrary magnet placements.
+  const uint16_t z[D6FIX_JOINTS] = {1234, 15000, 8191, 42, 9000, 16383};
+  for (int i = 0; i < D6FIX_JOINTS; ++i) impl_->zero[i] = z[i];
+}
+
+WrenchSample FixedPointPipeline::process(int64_t t_ns, const int32_t counts[D6_JOINTS]) {
+  WrenchSample s;
+  s.t_ns = t_ns;
+  uint16_t raw[D6FIX_JOINTS];
+  for (int i = 0; i < D6FIX_JOINTS; ++i)
+    raw[i] = static_cast<uint16_t>((static_cast<int32_t>(impl_->zero[i]) + counts[i] + 16384 * 2) % 16384);
+  d6fix_state_t st;
+  const d6fix_status_t r = d6fix_update(&impl_->fp, raw, impl_->zero, &st);
+  s.status = r;
+  s.valid = r == D6FIX_OK;
+  if (!s.valid) return s;
+  if (wire_) {
+    d6fix_wire_t w;
+    d6fix_to_wire(&st, &w);
+    for (int i = 0; i < 3; ++i) {
+      s.pose_rel[i] = 1e-6 * w.pos_um[i] + (i == 2 ? 1e-6 * D6FIX_WIRE_Z_OFFSET_UM : 0.0);
+      s.pose_rel[3 + i] = 25e-6 * w.rpy_25urad[i];
+      s.wrench_tcp[i] = 1e-3 * w.force_mn[i];
+      s.wrench_tcp[3 + i] = 25e-6 * w.moment_25unm[i];
+    }
+    s.valid = w.sat_mask == 0;
+    return s;
+  }
+  for (int i = 0; i < 3; ++i) {
+    s.pose_rel[i] = d6fix_mm_to_m(st.pos_mm[i]);
+    s.pose_rel[3 + i] = d6fix_bam_to_rad(st.rpy[i]);
+    s.wrench_tcp[i] = d6fix_n_to_n(st.force_n[i]);
+    s.wrench_tcp[3 + i] = d6fix_nm_to_nm(st.moment_nm[i]);
+  }
+  return s;
+}
+
 std::unique_ptr<SensingPipeline> make_sensing(const std::string &name, const d6_params_t &p) {
   if (name == "double") return std::make_unique<DoubleModelPipeline>(p);
-  throw std::invalid_argument("delta6.sensing: unknown pipeline '" + name + "' (known: double)");
+  if (name == "fixed") return std::make_unique<FixedPointPipeline>(p, false);
+  if (name == "fixed-wire") return std::make_unique<FixedPointPipeline>(p, true);
+  throw std::invalid_argument("delta6.sensing: unknown pipeline '" + name + "' (known: double, fixed, fixed-wire)");
 }
 
 }  // namespace d6sim

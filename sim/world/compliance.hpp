@@ -87,7 +87,26 @@ class DoubleModelPipeline : public SensingPipeline {
   d6_params_t p_;
 };
 
-/// Factory by name ("double"); throws std::invalid_argument on an unknown name.
+/// The firmware's fixed-point pipeline (common/d6fix, integer only): the
+/// signed count differences are turned back into raw 14-bit words with zero
+/// offsets, then d6fix_update (range check, angles, FK, wrench) as on the
+/// sensor MCU; outputs converted to SI. Wire quantisation is not applied
+/// (the full-resolution state is used, as delta6d would get it over CAN at
+/// 1 mN / 1 µm only after d6fix_to_wire; see `wire` below).
+class FixedPointPipeline : public SensingPipeline {
+ public:
+  /// wire: also round through the CAN wire scales (d6fix_to_wire).
+  FixedPointPipeline(const d6_params_t &p, bool wire);
+  WrenchSample process(int64_t t_ns, const int32_t counts[D6_JOINTS]) override;
+  std::string name() const override { return wire_ ? "fixed-wire" : "fixed"; }
+
+ private:
+  struct Impl;
+  std::shared_ptr<Impl> impl_;
+  bool wire_;
+};
+
+/// Factory by name ("double", "fixed", "fixed-wire"); throws std::invalid_argument on an unknown name.
 std::unique_ptr<SensingPipeline> make_sensing(const std::string &name, const d6_params_t &p);
 
 }  // namespace d6sim

@@ -12,6 +12,11 @@ using d6sim::Metrics;
 static Metrics run(const char *net) {
   d6sim::Params p = d6test::params();
   p.set("bilateral.repeats=2");
+  p.set("bilateral.approach_s=1.5");
+  p.set("bilateral.press_s=1.0");
+  p.set("bilateral.drag_s=2.0");
+  p.set("bilateral.lift_s=1.0");
+  p.set("bilateral.rest_s=0.5");
   return d6sim::run_bilateral(p, d6test::options("bil", net));
 }
 

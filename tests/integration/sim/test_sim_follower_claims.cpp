@@ -19,9 +19,9 @@ static void test_follower_bode(void **state) {
   (void)state;
   d6sim::Params p = d6test::params();
   p.set("follower_bode.freqs_hz=[0.5, 1.5, 2.0, 2.5, 3.0]");
-  p.set("follower_bode.settle_s=1.0");
+  p.set("follower_bode.settle_s=0.8");
   p.set("follower_bode.cycles=3");
-  p.set("follower_bode.min_measure_s=1.0");
+  p.set("follower_bode.min_measure_s=0.8");
   const Metrics ml = d6sim::run_follower_bode(p, d6test::options("fb", "local"));
   const Metrics mg = d6sim::run_follower_bode(p, d6test::options("fb", "good"));
   const Metrics mp = d6sim::run_follower_bode(p, d6test::options("fb", "poor"));

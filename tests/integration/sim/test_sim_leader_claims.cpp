@@ -16,9 +16,9 @@ using d6sim::Metrics;
 static d6sim::Params short_params(const char *freqs) {
   d6sim::Params p = d6test::params();
   p.set("leader_bode.freqs_hz", freqs);
-  p.set("leader_bode.settle_s=1.5");
+  p.set("leader_bode.settle_s=1.2");
   p.set("leader_bode.cycles=3");
-  p.set("leader_bode.min_measure_s=1.0");
+  p.set("leader_bode.min_measure_s=0.8");
   return p;
 }
 

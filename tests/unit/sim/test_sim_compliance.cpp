@@ -150,6 +150,50 @@ static void test_plate_contact_and_clamp(void **state) {
   assert_true(r2.sample().wrench_tcp[2] > 2.0);  // pulled away from the TCP: +z external force
 }
 
+// The fixed-point firmware pipeline behind the same interface agrees with the
+// double model within d6fix's error budget (5 µm, 0.1 mrad, 0.02 N, 0.5 mN·m);
+// through the wire scales within a wire LSB more.
+static void test_fixed_pipeline_matches_double(void **state) {
+  (void)state;
+  d6_params_t p;
+  d6_params_default(&p);
+  p.k_s_nm_per_rad = 0.64;
+  auto dbl = make_sensing("double", p), fix = make_sensing("fixed", p), wire = make_sensing("fixed-wire", p);
+  assert_string_equal(fix->name().c_str(), "fixed");
+  Encoders enc(p, 0.0, 9);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const Vec6 n = neutral_pose(p);
+  for (int k = 0; k < 300; ++k) {
+    Vec6 rel = n;
+    for (int i = 0; i < 3; ++i) rel[i] += 0.01 * u(rng);
+    for (int i = 3; i < 6; ++i) rel[i] += 0.2 * u(rng);
+    double th[6];
+    if (d6_ik(&p, rel.data(), th) != D6_OK) continue;
+    int32_t c[6];
+    enc.counts(th, c);
+    const WrenchSample a = dbl->process(0, c), b = fix->process(0, c), w = wire->process(0, c);
+    assert_true(a.valid && b.valid);
+    for (int i = 0; i < 3; ++i) {
+      assert_true(std::fabs(a.pose_rel[i] - b.pose_rel[i]) < 5e-6);
+      assert_true(std::fabs(a.pose_rel[3 + i] - b.pose_rel[3 + i]) < 1e-4);
+      assert_true(std::fabs(a.wrench_tcp[i] - b.wrench_tcp[i]) < 0.02);
+      assert_true(std::fabs(a.wrench_tcp[3 + i] - b.wrench_tcp[3 + i]) < 5e-4);
+      if (w.valid) {
+        assert_true(std::fabs(a.wrench_tcp[i] - w.wrench_tcp[i]) < 0.021);
+        assert_true(std::fabs(a.pose_rel[i] - w.pose_rel[i]) < 6e-6);
+      }
+    }
+  }
+  bool threw = false;
+  try {
+    make_sensing("analog", p);
+  } catch (const std::invalid_argument &e) {
+    threw = std::string(e.what()).find("analog") != std::string::npos;
+  }
+  assert_true(threw);
+}
+
 static void test_hand_trajectory(void **state) {
   (void)state;
   Vec6 a = Vec6::Zero(), b = Vec6::Zero();
@@ -176,6 +220,7 @@ int main(void) {
       cmocka_unit_test(test_encoders_quantise),
       cmocka_unit_test(test_free_tcp_balances_external_wrench),
       cmocka_unit_test(test_plate_contact_and_clamp),
+      cmocka_unit_test(test_fixed_pipeline_matches_double),
       cmocka_unit_test(test_hand_trajectory),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
