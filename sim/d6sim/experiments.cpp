@@ -137,6 +137,17 @@ Metrics run_leader_bode(const Params &p, const RunOptions &o) {
   Metrics m;
   common_metrics(m, "leader-bode", p, o);
   m.num("B_z", p.vec6("leader.B")[2]);
+  {
+    // The Delta6's z stiffness at neutral (central difference of d6_wrench∘d6_ik)
+    // and the admittance loop's crossover k_z/B_z (sim/README.md).
+    const d6_params_t d6 = delta6_params(p);
+    Vec6 a = neutral_pose(d6), b = a;
+    a[2] += 1e-4;
+    b[2] -= 1e-4;
+    const double kz = (spring_state(d6, a.data()).wrench_tcp[2] - spring_state(d6, b.data()).wrench_tcp[2]) / 2e-4;
+    m.num("delta6_kz_npm", kz);
+    m.num("crossover_hz", kz / p.vec6("leader.B")[2] / (2 * M_PI));
+  }
   m.num("notch_enabled", p.flag("leader.notch.enabled") ? 1 : 0);
   bode_metrics(m, bode);
   double gpk, fpk;
@@ -488,6 +499,7 @@ Metrics run_bilateral(const Params &p, const RunOptions &o) {
     plot_png(path(o, "bilateral.png"), "bilateral contact, drag, lift x" + std::to_string(reps) + " (net " + o.net + ")",
              "t (s)",
              {{"z (mm)", {{c, 1, 2, "dz leader", "lines"}, {c, 1, 3, "dz follower", "lines"}}, false, ""},
+              {"x (mm)", {{c, 1, 4, "dx leader", "lines"}, {c, 1, 5, "dx follower", "lines"}}, false, ""},
               {"force z (N)",
                {{c, 1, 7, "-F_hand,z (leader Delta6)", "lines", 1, "(-$7)"},
                 {c, 1, 8, "F_ext,z (follower Delta6)", "lines"}},

@@ -56,6 +56,7 @@ def claim(section, text, paper, sim, ok, note=""):
 
 
 lb60, lb100 = m("leader_b60_off"), m("leader_b100_off")
+lbfast = m("leader_b60_off_fastarm")
 ln = {n: m(f"leader_notch_{n}") for n in ("local", "good", "fair", "poor")}
 fo = {n: m(f"follower_{n}") for n in ("local", "good", "fair", "poor")}
 c05, c2 = m("collision_v005"), m("collision_v02")
@@ -138,6 +139,20 @@ claim("Bilateral", "average P_sum local < poor", "slightly lower under local",
       f"{fmt(bl['P_sum_avg_w'], 4)} vs {fmt(bp['P_sum_avg_w'], 4)} W", bl["P_sum_avg_w"] < bp["P_sum_avg_w"],
       "the simulated operator follows the same trajectory in both runs (no extra work to fight jitter)")
 
+import math
+_pp = lb60["params"]
+T_arm, fbw, zeta = _pp["leader.arm.delay_s"], _pp["leader.arm.bandwidth_hz"], _pp["leader.arm.damping_ratio"]
+T_holds = 0.5 / _pp["rates.f_admt_hz"] + 0.5 / _pp["rates.f_c_hz"] + 0.5 / _pp["rates.f_physics_hz"]
+lag_eff = T_arm + 2 * zeta / (2 * math.pi * fbw)
+
+
+def margin(fc):
+    w, wn = 2 * math.pi * fc, 2 * math.pi * fbw
+    lag = w * (T_arm + T_holds) + math.atan2(2 * zeta * w * wn, wn * wn - w * w)
+    return 90 - math.degrees(lag)
+
+
+pm60, pm100 = margin(lb60["crossover_hz"]), margin(lb100["crossover_hz"])
 bench = None
 bpath = os.path.join(SIM, "bench.txt")
 if os.path.exists(bpath):
@@ -146,7 +161,8 @@ if os.path.exists(bpath):
             bench = float(line.split()[1])
 
 overlay("fig09_leader_damping.png", "Fig. 9: leader z, notch off, local",
-        [("leader_b60_off", "B_z = 60"), ("leader_b100_off", "B_z = 100")])
+        [("leader_b60_off", "B_z = 60"), ("leader_b100_off", "B_z = 100"),
+         ("leader_b60_off_fastarm", "B_z = 60, fast arm (0 ms, 40 Hz)")])
 overlay("fig10_leader_network.png", "Fig. 10: leader z, notch on, B_z = 100",
         [(f"leader_notch_{n}", n) for n in ("local", "good", "fair", "poor")] + [("leader_b100_off", "local, notch off")])
 overlay("fig12_follower_network.png", "Fig. 12: follower z, free space",
@@ -201,13 +217,17 @@ L.append(
     "the inverse force map), and the damping-only admittance B·dX_d/dt = W − W_d. The flange follows "
     "X_d ⊖ D(W_d) through the arm servo G(s). Closing the loop gives W/W_d = G·(B s + k_z)/(B s + k_z·G): "
     "an integrator k_z/(B s) in series with the arm. The Delta6's z stiffness near neutral is "
-    "k_z = 3·k_s·(dθ/dz)² ≈ 3·0.64·18.2² ≈ 636 N/m (crank 40 mm at 30°, rods 120 mm), so the loop crosses over at "
-    "ω_c = k_z/B: 10.6 rad/s = 1.7 Hz for B_z = 60 and 6.4 rad/s = 1.0 Hz for B_z = 100. A perfect arm (G = 1) "
-    "would give W/W_d = 1 at every frequency; the resonance is the arm's phase lag at ω_c eating the integrator's "
-    "90° phase margin. The calibrated Lite6 servo (12.5 ms transport + a critically damped 2.5 Hz second order, "
-    "about 140 ms of effective lag at low frequency, plus the 150 Hz loop and 250 Hz I/O holds) leaves ~20° of "
-    "margin at 1.7 Hz → a ~10 dB peak near 1.5 Hz; with B_z = 100 the crossover moves down to where the arm lags "
-    "less → a ~6 dB peak at ~1.15 Hz. That is the paper's trend: more damping, lower and smaller peak, more phase "
+    f"k_z = 3·k_s·(dθ/dz)² = {fmt(lb60['delta6_kz_npm'], 0)} N/m (d6_wrench∘d6_ik; by hand 3·0.64·18.2² ≈ 636 with the "
+    "crank at 30° and dz/dθ ≈ 54.9 mm/rad), so the loop crosses over at "
+    f"f_c = k_z/(2π·B): {fmt(lb60['crossover_hz'])} Hz for B_z = 60 and {fmt(lb100['crossover_hz'])} Hz for B_z = 100. A perfect arm (G = 1) "
+    f"would give W/W_d = 1 at every frequency (with a fast arm, 0 ms and 40 Hz, the B_z = 60 gain stays "
+    f"below {fmt(max(lbfast['gain_db']), 1)} dB up to {fmt(lbfast['freq_hz'][-1], 0)} Hz: Fig. 9 overlay); the resonance is the arm's phase lag at ω_c eating the integrator's "
+    f"90° phase margin. The calibrated Lite6 servo ({1e3 * T_arm:.1f} ms transport + a critically damped "
+    f"{fmt(fbw)} Hz second order, {1e3 * lag_eff:.0f} ms of effective lag at low frequency, plus the 150 Hz loop "
+    f"and 250 Hz I/O holds) leaves {pm60:.0f}° of margin at the B_z = 60 crossover → a "
+    f"{fmt(lb60['peak_gain_db'], 1)} dB peak at {fmt(lb60['peak_freq_hz'])} Hz; with B_z = 100 the crossover moves "
+    f"down to where the arm lags less ({pm100:.0f}° margin) → {fmt(lb100['peak_gain_db'], 1)} dB at "
+    f"{fmt(lb100['peak_freq_hz'])} Hz. That is the paper's trend: more damping, lower and smaller peak, more phase "
     "lag below 1.5 Hz. The notch (1 Hz, κ 1.2, λ 0.27) acts on the reference outside this loop, so it removes "
     "~2 dB of the peak without adding loop phase, and the network delay (also outside the loop) only adds phase.\n")
 L.append("## Where the simulation disagrees, and why\n")
