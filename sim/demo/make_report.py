@@ -63,6 +63,7 @@ c05, c2 = m("collision_v005"), m("collision_v02")
 bl, bp = m("bilateral_local"), m("bilateral_poor")
 cal = m("calibrate")
 fmeas, cmeas = m("follower_measured_local"), m("collision_v005_measured")
+f1k_l, f1k_p = m("follower_local_fc1000"), m("follower_poor_fc1000")
 
 # ---- leader
 claim("Leader, notch off, local", "B_z=60: gain peak", "~10 dB", f"{fmt(lb60['peak_gain_db'])} dB",
@@ -236,7 +237,13 @@ L.append(
     "flange by Δ = kp·W_err per 150 Hz tick; in free space kp_z·K_z = 0.25 mm/N·500 N/m = 0.125 per tick, a "
     "continuous-equivalent 18.75 rad/s = 3.0 Hz for an ideal first-order loop. The sample-and-holds (150 Hz loop, "
     "250 Hz arm I/O, 50 Hz teleop), the τ_v = 30 ms velocity-error filter in the damping term and the FR3 servo "
-    "(10 ms + 15 Hz, specification values, not fitted) bring the simulated −3 dB point to ~2.2 Hz. Which flange "
+    "(10 ms + 15 Hz, specification values, not fitted) bring the simulated −3 dB point to "
+    f"{fmt(bwl)} Hz (the discrete loop's pole 1 − 0.125 alone would give "
+    f"{-math.log(0.875) * 150 / (2 * math.pi):.2f} Hz). The largest single loss is the arm I/O rate: the 150 Hz "
+    "loop composes its increment on the flange state published at f_c = 250 Hz, which is often one loop tick "
+    "old, so increments are partly lost. With the arm I/O at 1 kHz (everything else unchanged) the simulation gives "
+    f"{fmt(f1k_l['bandwidth_3db_hz'])} Hz local and {fmt(f1k_p['bandwidth_3db_hz'])} Hz poor, the paper's "
+    "> 3 Hz and ~2.2 Hz; Table II's f_c = 250 Hz is kept as the default. Which flange "
     "pose the arm reports matters most: the controller composes its increment on the reported flange pose (eq. 6). "
     f"We model the follower's state as the commanded (interpolator) pose; with the measured pose the arm's own lag "
     f"enters the loop and the bandwidth collapses to {fmt(fmeas['bandwidth_3db_hz'])} Hz "
