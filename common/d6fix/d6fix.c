@@ -171,7 +171,7 @@ d6q_bam_t d6fix_atan2(int32_t y, int32_t x) {
   int s = clz32(mx);
   mx <<= s;
   mn <<= s;
-  uint32_t ratio = (uint32_t)(((uint64_t)mn * rcp_norm(mx)) >> 32); /* Q30 */
+  uint32_t ratio = mn == mx ? 1u << 30 : (uint32_t)(((uint64_t)mn * rcp_norm(mx)) >> 32); /* Q30 */
   uint32_t ang = atan_q30(ratio);
   if (ay > ax)
     ang = 0x40000000u - ang; /* π/2 − atan(x/y) */

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "d6fix/d6fix_params.h"
 #include "delta6/delta6.h"
 
 #define D6CLI_MAX_LINE 4096
@@ -91,8 +92,64 @@ static d6_status_t dbl_inverse_wrench(d6cli_ctx_t *ctx, const double *in, double
   return s;
 }
 
+/* --- fixed-point backend (common/d6fix, --fixed) ---------------------------- */
+
+/// Runs the firmware's pipeline on θ: quantised to signed SDK counts
+/// (round(θ·16383/2π)), turned into raw 14-bit encoder counts with zero
+/// offsets of 0 (so negative angles wrap around), then d6fix_update, which
+/// always applies the joint range. Results converted back to SI.
+static d6_status_t fix_update(d6cli_ctx_t *ctx, const double *in, d6fix_state_t *st) {
+  d6fix_params_t fp;
+  if (d6fix_params_from_d6(&ctx->params, &fp) != D6FIX_OK) {
+    return D6_ERR_PARAM;
+  }
+  int16_t counts[D6_JOINTS];
+  uint16_t zero[D6_JOINTS] = {0, 0, 0, 0, 0, 0}, raw[D6_JOINTS];
+  if (d6fix_counts_from_theta(in, counts)) {
+    return D6_ERR_OUT_OF_RANGE;
+  }
+  d6fix_raw_from_counts(&fp, counts, zero, raw);
+  switch (d6fix_update(&fp, raw, zero, st)) {
+  case D6FIX_OK:
+    return D6_OK;
+  case D6FIX_ERR_OUT_OF_RANGE:
+    return D6_ERR_OUT_OF_RANGE;
+  case D6FIX_ERR_UNREACHABLE:
+    return D6_ERR_UNREACHABLE;
+  case D6FIX_ERR_SINGULAR:
+    return D6_ERR_SINGULAR;
+  default:
+    return D6_ERR_PARAM;
+  }
+}
+
+static d6_status_t fix_fk(d6cli_ctx_t *ctx, const double *in, double *out) {
+  d6fix_state_t st;
+  const d6_status_t s = fix_update(ctx, in, &st);
+  if (s == D6_OK) {
+    for (int i = 0; i < 3; ++i) {
+      out[i] = d6fix_mm_to_m(st.pos_mm[i]);
+      out[3 + i] = d6fix_bam_to_rad(st.rpy[i]);
+    }
+  }
+  return s;
+}
+
+static d6_status_t fix_wrench(d6cli_ctx_t *ctx, const double *in, double *out) {
+  d6fix_state_t st;
+  const d6_status_t s = fix_update(ctx, in, &st);
+  if (s == D6_OK) {
+    for (int i = 0; i < 3; ++i) {
+      out[i] = d6fix_n_to_n(st.force_n[i]);
+      out[3 + i] = d6fix_nm_to_nm(st.moment_nm[i]);
+    }
+  }
+  return s;
+}
+
 static const d6cli_backend_t d6cli_backends[] = {
     {"double", {dbl_fk, dbl_ik, dbl_wrench, dbl_inverse_wrench}},
+    {"fixed", {fix_fk, NULL, fix_wrench, NULL}},
 };
 
 /* --- I/O ------------------------------------------------------------------ */
@@ -128,6 +185,9 @@ static void usage(FILE *f) {
           "                   inverse-wrench always rejects solutions outside it.\n"
           "  --warm           inverse-wrench: start each solve from the previous\n"
           "                   line's solution (cold start after an error line)\n"
+          "  --fixed          fk, wrench: run the firmware's fixed-point pipeline\n"
+          "                   (common/d6fix) instead: theta quantised to encoder\n"
+          "                   counts (round(theta*16383/2pi)), always range-checked\n"
           "  --help           this text\n"
           "\n"
           "Lines: a line with exactly 6 finite numbers is a sample. A blank line (only\n"
@@ -275,6 +335,8 @@ int main(int argc, char **argv) {
       ctx.check_range = 1;
     } else if (strcmp(a, "--warm") == 0) {
       ctx.warm_start = 1;
+    } else if (strcmp(a, "--fixed") == 0) {
+      backend = &d6cli_backends[1];
     } else if (a[0] == '-' && a[1] != '\0') {
       fprintf(stderr, "delta6-model: unknown option %s (see --help)\n", a);
       return 2;
@@ -295,6 +357,10 @@ int main(int argc, char **argv) {
   }
   if (mode < 0) {
     usage(stderr);
+    return 2;
+  }
+  if (backend->op[mode] == NULL) {
+    fprintf(stderr, "delta6-model: --fixed supports the modes fk and wrench only\n");
     return 2;
   }
   return run(&ctx, backend, (d6cli_mode_t)mode);

@@ -1,0 +1,12 @@
+# Unit tests of the fixed-point pipeline d6fix (tests against the double
+# model use d6fix_host, the host-only bridge).
+d6_add_test(NAME test_d6fix_math SOURCES test_d6fix_math.c LIBS d6fix_host m LABELS d6fix)
+d6_add_test(NAME test_d6fix_pipeline SOURCES test_d6fix_pipeline.c errbudget.c LIBS d6fix_host m
+  LABELS d6fix)
+target_include_directories(test_d6fix_pipeline PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+d6_add_script_test(NAME test_d6fix_nofloat
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_d6fix_nofloat.sh ${CMAKE_SOURCE_DIR}/common/d6fix
+  LABELS d6fix)
+d6_add_script_test(NAME test_delta6_model_fixed
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_delta6_model_fixed.sh $<TARGET_FILE:delta6-model>
+  LABELS d6fix)
