@@ -190,7 +190,7 @@ static void test_div_sat(void **state) {
       /* clamped and flagged, or (within the error bound) just at the limit */
       assert_int_equal(q, ref == INT64_MAX ? INT32_MAX : -INT32_MAX);
       if (!s) {
-        __int128 exact = ((__int128)num << shift) / den;
+        __int128 exact = (__int128)num * ((__int128)1 << shift) / den;
         assert_true(exact <= (__int128)INT32_MAX + 1 && exact >= -(__int128)INT32_MAX - 1);
       }
       continue;
