@@ -614,13 +614,14 @@ d6fix_status_t d6fix_update(const d6fix_params_t *p, const uint16_t raw[D6FIX_JO
     bad |= (uint32_t)raw[i] | zero[i];
   if (bad > 16383u)
     return D6FIX_ERR_INPUT;
-  int out_of_range = 0;
+  uint32_t out_of_range = 0;
   for (int i = 0; i < D6FIX_JOINTS; ++i) {
     int32_t d = (((int32_t)raw[i] - (int32_t)zero[i] + 8192) & 0x3FFF) - 8192;
     d *= p->joint_sign[i];
     out->counts[i] = (int16_t)d;
     out->theta[i] = bam_from_counts(d); /* |d| ≤ 8192 */
-    out_of_range |= (d < p->count_min[i]) | (d > p->count_max[i]);
+    /* min ≤ d ≤ max as one unsigned compare */
+    out_of_range |= (uint32_t)(d - p->count_min[i]) > (uint32_t)(p->count_max[i] - p->count_min[i]);
   }
   if (out_of_range)
     return D6FIX_ERR_OUT_OF_RANGE;
@@ -632,16 +633,12 @@ d6fix_status_t d6fix_update(const d6fix_params_t *p, const uint16_t raw[D6FIX_JO
 /// round(v / 2^sh), ties toward +∞.
 static int64_t rshift_round(int64_t v, int sh) { return (v + ((int64_t)1 << (sh - 1))) >> sh; }
 
+/// Clamp to int16 (one SSAT on ARMv7-M), flag when clamped.
 static int16_t to_i16(int32_t v, uint16_t bit, uint16_t *mask) {
-  if (v > INT16_MAX) {
+  int32_t c = v < INT16_MIN ? INT16_MIN : v > INT16_MAX ? INT16_MAX : v;
+  if (c != v)
     *mask |= bit;
-    return INT16_MAX;
-  }
-  if (v < INT16_MIN) {
-    *mask |= bit;
-    return INT16_MIN;
-  }
-  return (int16_t)v;
+  return (int16_t)c;
 }
 
 /* Scale factors: every product is int32×int32 → int64, and each shifted
@@ -652,20 +649,25 @@ static int16_t to_i16(int32_t v, uint16_t bit, uint16_t *mask) {
  *   moment: Q24 → 25 µN·m:   ·40000/2^24 = ·625/2^18 */
 #define RPY_25URAD_Q36 4021239
 
+static int32_t wire_len(d6q_mm_t v) { return (int32_t)rshift_round((int64_t)v * 1000, 16); }
+static int32_t wire_rpy(d6q_bam_t v) { return (int32_t)rshift_round((int64_t)v * RPY_25URAD_Q36, 36); }
+static int32_t wire_force(d6q_n_t v) { return (int32_t)rshift_round((int64_t)v * 1000, 16); }
+static int32_t wire_moment(d6q_nm_t v) { return (int32_t)rshift_round((int64_t)v * 625, 18); }
+
 uint16_t d6fix_to_wire(const d6fix_state_t *s, d6fix_wire_t *w) {
   uint16_t m = 0;
-  for (int i = 0; i < 3; ++i) {
-    int32_t um = (int32_t)rshift_round((int64_t)s->pos_mm[i] * 1000, 16);
-    if (i == 2)
-      um -= D6FIX_WIRE_Z_OFFSET_UM;
-    w->pos_um[i] = to_i16(um, D6FIX_SAT_POS(i), &m);
-    w->rpy_25urad[i] = to_i16((int32_t)rshift_round((int64_t)s->rpy[i] * RPY_25URAD_Q36, 36),
-                              D6FIX_SAT_RPY(i), &m);
-    w->force_mn[i] =
-        to_i16((int32_t)rshift_round((int64_t)s->force_n[i] * 1000, 16), D6FIX_SAT_FORCE(i), &m);
-    w->moment_25unm[i] = to_i16((int32_t)rshift_round((int64_t)s->moment_nm[i] * 625, 18),
-                                D6FIX_SAT_MOMENT(i), &m);
-  }
+  w->pos_um[0] = to_i16(wire_len(s->pos_mm[0]), D6FIX_SAT_POS(0), &m);
+  w->pos_um[1] = to_i16(wire_len(s->pos_mm[1]), D6FIX_SAT_POS(1), &m);
+  w->pos_um[2] = to_i16(wire_len(s->pos_mm[2]) - D6FIX_WIRE_Z_OFFSET_UM, D6FIX_SAT_POS(2), &m);
+  w->rpy_25urad[0] = to_i16(wire_rpy(s->rpy[0]), D6FIX_SAT_RPY(0), &m);
+  w->rpy_25urad[1] = to_i16(wire_rpy(s->rpy[1]), D6FIX_SAT_RPY(1), &m);
+  w->rpy_25urad[2] = to_i16(wire_rpy(s->rpy[2]), D6FIX_SAT_RPY(2), &m);
+  w->force_mn[0] = to_i16(wire_force(s->force_n[0]), D6FIX_SAT_FORCE(0), &m);
+  w->force_mn[1] = to_i16(wire_force(s->force_n[1]), D6FIX_SAT_FORCE(1), &m);
+  w->force_mn[2] = to_i16(wire_force(s->force_n[2]), D6FIX_SAT_FORCE(2), &m);
+  w->moment_25unm[0] = to_i16(wire_moment(s->moment_nm[0]), D6FIX_SAT_MOMENT(0), &m);
+  w->moment_25unm[1] = to_i16(wire_moment(s->moment_nm[1]), D6FIX_SAT_MOMENT(1), &m);
+  w->moment_25unm[2] = to_i16(wire_moment(s->moment_nm[2]), D6FIX_SAT_MOMENT(2), &m);
   w->sat_mask = m;
   return m;
 }

@@ -8,8 +8,10 @@
 /// integer operations only: no float/double anywhere in this library, so it
 /// runs on a Cortex-M0+ without FPU. C99, no heap, no globals, no I/O; every
 /// function is a pure function of its arguments and bit-identical on every
-/// target (host x86-64, Cortex-M4, Cortex-M0+): right shifts of negative
-/// values are arithmetic (GCC/Clang), nothing else is implementation-defined.
+/// target (host x86-64, Cortex-M4, Cortex-M0+). It relies on two
+/// implementation-defined behaviours that GCC and Clang define alike: right
+/// shifts of negative values are arithmetic, and uint32→int32 conversions are
+/// modulo 2^32. No undefined behaviour (the unit tests run under UBSan).
 ///
 /// ## Q formats (each written once, here)
 /// | type          | quantity                          | format            | 1 LSB                  | range                 |
@@ -32,8 +34,8 @@
 /// | roll/pitch/yaw | 25 µrad      |                                 | ±0.819 rad       |
 /// | force          | 1 mN         |                                 | ±32.767 N        |
 /// | moment         | 25 µN·m      |                                 | ±0.819 N·m       |
-/// Rounding is to nearest (ties away from zero); a value outside int16 is
-/// clamped to INT16_MIN/INT16_MAX and its bit is set in d6fix_wire_t.sat_mask.
+/// Rounding is to nearest (ties toward +∞); a value outside int16 is clamped
+/// to INT16_MIN/INT16_MAX and its bit is set in d6fix_wire_t.sat_mask.
 ///
 /// ## Conventions
 /// Same as delta6.h: joint angles are the SDK's (encoder count differences
@@ -77,8 +79,11 @@ typedef enum {
   D6FIX_ERR_INPUT = 1,        ///< raw count above 16383 or NULL argument; outputs untouched
   D6FIX_ERR_OUT_OF_RANGE = 2, ///< a joint angle outside [count_min, count_max]; no pose/wrench
   D6FIX_ERR_UNREACHABLE = 3,  ///< FK spheres do not meet (discriminant < 0); no pose/wrench
-  D6FIX_ERR_SINGULAR = 4,     ///< rod parallel to its crank (wrench denominator 0) or an
-                              ///< internal value saturated; the wrench is saturated, flagged
+  D6FIX_ERR_SINGULAR = 4,     ///< from d6fix_fk: an internal FK value saturated (no pose);
+                              ///< from d6fix_update/_from_theta with a pose: a rod nearly
+                              ///< along its crank's tangent normal (wrench denominator → 0),
+                              ///< the rod-force factor clamped to 16 N/mm: the wrench keeps
+                              ///< its direction but not its magnitude (pose, R, τ valid)
   D6FIX_ERR_PARAM = 5         ///< invalid parameter struct (d6fix_params_check)
 } d6fix_status_t;
 
@@ -94,10 +99,11 @@ typedef enum {
 /// d6fix_params_init() (integer only; also for the firmware's stored config).
 typedef struct {
   /* base fields */
-  d6q_mm_t rf_mm;                ///< crank length (40 mm), 1..100 mm
-  d6q_mm_t re_mm;                ///< rod length (120 mm), 1..300 mm, > rf
+  d6q_mm_t rf_mm;                ///< crank length (40 mm), 1..80 mm
+  d6q_mm_t re_mm;                ///< rod length (120 mm), rf < re ≤ 250 mm
   d6q_mm_t f_mm;                 ///< base radius (72 mm), 0..200 mm
-  d6q_mm_t e_mm;                 ///< platform radius (21.24 mm), 0..f
+  d6q_mm_t e_mm;                 ///< platform radius (21.24 mm), 0..f, with
+                                 ///< rf + 5 mm ≤ t = f − e ≤ 150 mm
   d6q_bam_t theta_offset;        ///< added to θ1..θ3 (π/6)
   d6q_mm_t z_offset_mm;          ///< mounting offsets (63 mm), 0..200 mm
   d6q_kturn_t k_turn[D6FIX_JOINTS]; ///< stiffness per joint, variant applied (k·2π)
@@ -171,8 +177,8 @@ d6fix_status_t d6fix_fk(const d6fix_params_t *p, const d6q_bam_t theta[D6FIX_JOI
                         d6q_mm_t pos_mm[3], d6q_bam_t rpy[3], d6q_trig_t R[3][3]);
 
 /// Whole pipeline from joint angles (FK, torques, wrench) into out (counts
-/// field left as is). Status as d6fix_fk, plus D6FIX_ERR_SINGULAR (wrench
-/// saturated to the Q15.16 limits, everything else valid).
+/// field left as is). Status as d6fix_fk; D6FIX_ERR_SINGULAR with a pose
+/// means the wrench was clamped (see d6fix_status_t).
 d6fix_status_t d6fix_from_theta(const d6fix_params_t *p, const d6q_bam_t theta[D6FIX_JOINTS],
                                 d6fix_state_t *out);
 
@@ -186,12 +192,13 @@ uint16_t d6fix_to_wire(const d6fix_state_t *s, d6fix_wire_t *w);
 
 /* ---- fixed-point primitives (deterministic; saturation documented) ---- */
 
-/// sin and cos of a binary angle, Q2.30, from a 1024-step table with linear
-/// interpolation: |error| ≤ 5e-6 (≈ 5400 LSB), |result| ≤ 2^30.
+/// sin and cos of a binary angle, Q2.30, from a quarter-wave table of 1024
+/// steps with linear interpolation: |error| ≤ 4e-7, |result| ≤ 2^30.
 d6q_trig_t d6fix_sin(d6q_bam_t a);
 d6q_trig_t d6fix_cos(d6q_bam_t a);
 /// atan2(y, x) as a binary angle in [−π, π) for any common scale of y and x
-/// (int32 each); |error| ≤ 2e-6 rad. atan2(0, 0) = 0.
+/// (int32 each); |error| ≤ 5e-7 rad (512-step table). atan2(0, 0) = 0,
+/// atan2(0, x < 0) = −π (INT32_MIN).
 d6q_bam_t d6fix_atan2(int32_t y, int32_t x);
 /// asin of a Q2.30 value, in [−π/2, π/2]; inputs beyond ±1.0 saturate to ±π/2.
 d6q_bam_t d6fix_asin(d6q_trig_t s);
