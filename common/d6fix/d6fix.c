@@ -516,29 +516,32 @@ d6fix_status_t d6fix_fk(const d6fix_params_t *p, const d6q_bam_t theta[D6FIX_JOI
 #define H_MAX ((int32_t)1 << 28)
 
 /// h = 1000·τ/den in Q24 N/mm (τ Q24 N·m, den Q12 mm²: 1000·τ·2^12/den),
-/// clamped to ±H_MAX (flagged), for a denominator of either sign; den = 0
-/// gives the clamp. With 1/|den| = m·2^(s−62) (s = clz|den|) and the factor
-/// 1000/1024 folded into m: h = (τ·m·1000/1024) >> (40 − s).
+/// clamped to ±H_MAX (flagged). With r = 2^47/|den| (rcp_fixed, E = 47) and
+/// the factor 1000/1024 folded into r: h = (τ·r') >> 25. |den| below 2^16
+/// (16 mm², against rf·re ≈ 4800 mm² at rest: the rod within 0.2° of the
+/// crank's tangent normal) is treated as singular: clamp by the sign, flagged.
 static int32_t rod_factor(int32_t tau, int32_t den, int *sat) {
   uint32_t ad = den < 0 ? 0u - (uint32_t)den : (uint32_t)den;
-  int neg = (tau < 0) != (den < 0);
-  int64_t q;
   if (tau == 0)
     return 0;
-  if (ad == 0) {
-    q = INT64_MAX;
-  } else {
-    int s = __builtin_clz(ad);
-    uint32_t m = rcp_norm(ad << s);
-    m -= 3u * (m >> 7); /* ·1000/1024 */
-    int64_t P = (int64_t)(tau < 0 ? -(int64_t)tau : tau) * m;
-    q = P >> (40 - s);
-  }
-  if (q > H_MAX) {
+  if (ad < (1u << 16)) {
     *sat = 1;
-    q = H_MAX;
+    return ((tau < 0) != (den < 0)) ? -H_MAX : H_MAX;
   }
-  return neg ? -(int32_t)q : (int32_t)q;
+  int32_t r = rcp_fixed((int32_t)ad, 47); /* ≤ 2^31 − 1, ≥ 2^21 for ad < 2^26 */
+  r -= 3 * (r >> 7);                      /* ·1000/1024 */
+  if (den < 0)
+    r = -r;
+  int64_t P = (int64_t)tau * r;
+  if (P > ((int64_t)H_MAX << 25)) {
+    *sat = 1;
+    return H_MAX;
+  }
+  if (P < -((int64_t)H_MAX << 25)) {
+    *sat = 1;
+    return -H_MAX;
+  }
+  return (int32_t)(P >> 25);
 }
 
 /// FK, torques and wrench; theta already in out->theta.

@@ -58,13 +58,13 @@ static uint8_t *put_wire(uint8_t *o, const d6fix_wire_t *w) {
 }
 
 /// One pipeline vector.
-static void run_pipeline(const d6fix_params_t params[2], const uint8_t *in, uint8_t *out) {
+static void run_pipeline(const d6fix_params_t params[3], const uint8_t *in, uint8_t *out) {
   uint16_t raw[D6FIX_JOINTS], zero[D6FIX_JOINTS];
   for (int i = 0; i < D6FIX_JOINTS; ++i) {
     raw[i] = get16(in + 2 * i);
     zero[i] = get16(in + 12 + 2 * i);
   }
-  const d6fix_params_t *p = &params[get16(in + 24) ? 1 : 0];
+  const d6fix_params_t *p = &params[get16(in + 24) % 3];
   d6fix_state_t s;
   d6fix_wire_t w;
   memset(&s, 0, sizeof s);
@@ -74,6 +74,25 @@ static void run_pipeline(const d6fix_params_t params[2], const uint8_t *in, uint
   if (st == D6FIX_OK || st == D6FIX_ERR_SINGULAR)
     (void)d6fix_to_wire(&s, &w);
   d6_insn_stop();
+  uint8_t *o = put32(out, (uint32_t)st);
+  o = put_state(o, &s);
+  (void)put_wire(o, &w);
+}
+
+/// One joint-angle vector (no range check): words 0..5 are signed counts
+/// over the whole turn, so FK and wrench run outside the workspace too
+/// (unreachable, singular, saturated).
+static void run_theta(const d6fix_params_t params[3], const uint8_t *in, uint8_t *out) {
+  d6q_bam_t th[D6FIX_JOINTS];
+  for (int i = 0; i < D6FIX_JOINTS; ++i)
+    th[i] = d6fix_bam_from_counts((int16_t)get16(in + 2 * i));
+  d6fix_state_t s;
+  d6fix_wire_t w;
+  memset(&s, 0, sizeof s);
+  memset(&w, 0, sizeof w);
+  d6fix_status_t st = d6fix_from_theta(&params[get16(in + 24) % 3], th, &s);
+  if (st == D6FIX_OK || st == D6FIX_ERR_SINGULAR)
+    (void)d6fix_to_wire(&s, &w);
   uint8_t *o = put32(out, (uint32_t)st);
   o = put_state(o, &s);
   (void)put_wire(o, &w);
@@ -121,9 +140,15 @@ int fil_run(void) {
     return 2;
   }
   (void)prog;
-  d6fix_params_t params[2];
+  /* 0, 1: the published defaults, both variants; 2: short rods (60 mm), so
+   * large crank angles have no FK solution */
+  d6fix_params_t params[3];
   d6fix_params_default(&params[0], D6FIX_VARIANT_ORIGINAL);
   d6fix_params_default(&params[1], D6FIX_VARIANT_DOUBLE_SPRINGS_ROLL_PITCH);
+  params[2] = params[0];
+  params[2].re_mm = 60 * D6Q_MM_ONE;
+  if (d6fix_params_init(&params[2]) != D6FIX_OK)
+    return 1;
   int fi = fil_open(inp, 0);
   if (fi < 0) {
     fil_puts("d6fix-fil: cannot open the vector file\n");
@@ -160,6 +185,8 @@ int fil_run(void) {
       const uint8_t *v = in + k * FIL_IN_SIZE;
       if (get16(v + 26) == FIL_MODE_PRIMITIVES)
         run_primitives(v, out + k * FIL_OUT_SIZE);
+      else if (get16(v + 26) == FIL_MODE_THETA)
+        run_theta(params, v, out + k * FIL_OUT_SIZE);
       else
         run_pipeline(params, v, out + k * FIL_OUT_SIZE);
     }

@@ -67,7 +67,12 @@ int main(int argc, char **argv) {
     uint8_t rec[FIL_IN_SIZE];
     memset(rec, 0, sizeof rec);
     uint32_t kind = in_range ? 0 : rng32() % 16;
-    if (kind == 15) { /* primitives */
+    if (kind == 10) { /* angles over the whole turn, no range check */
+      for (int i = 0; i < D6FIX_JOINTS; ++i)
+        put16(rec + 2 * i, (uint16_t)(int16_t)((rng32() & 1) ? rng_range(-8191, 8191) : rng_range(-2500, 2500)));
+      put16(rec + 24, rng32() % 3);
+      put16(rec + 26, FIL_MODE_THETA);
+    } else if (kind == 15) { /* primitives */
       for (int w = 0; w < 6; ++w)
         put32(rec + 4 * w, edge32());
       put16(rec + 24, rng32());

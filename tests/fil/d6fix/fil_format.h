@@ -5,9 +5,11 @@
 ///
 /// Vector file: 16-byte header "D6FV", u16 version (1), u16 record size (32),
 /// u32 count, u32 0; then count records of 16 u16 words:
-///   mode 0 (pipeline): raw[6], zero[6], variant, 0, 0, 0  → d6fix_update + d6fix_to_wire
+///   mode 0 (pipeline): raw[6], zero[6], params, 0, 0, 0 → d6fix_update + d6fix_to_wire
 ///   mode 1 (primitives): w[0..11] are operands (see d6fix_fil.c), w[12] unused
-///   word 13 is the mode.
+///   mode 2 (angles): counts[6] (int16, whole turn), 0[6], params → d6fix_from_theta
+///   word 13 is the mode; params 0/1 = defaults (original / double springs),
+///   2 = defaults with 60 mm rods.
 /// Output file: 16-byte header "D6FO", u16 version (1), u16 record size
 /// (FIL_OUT_SIZE), u32 count, u32 0; then one record per vector: i32 status,
 /// then every field of d6fix_state_t in declaration order (counts as i16, the
@@ -18,4 +20,5 @@
 #define FIL_HDR_SIZE 16
 #define FIL_MODE_PIPELINE 0
 #define FIL_MODE_PRIMITIVES 1
+#define FIL_MODE_THETA 2
 #endif

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Firmware-in-the-loop test of d6fix: 12,000 seeded vectors (pipeline and
-# primitives, valid, out of range, wrap-around, malformed, both variants) run
+# Firmware-in-the-loop test of d6fix: 12,000 seeded vectors (pipeline,
+# angles outside the workspace, primitives; valid, out of range, wrap-around,
+# malformed, unreachable, singular, both variants) run
 # through the host build and the Cortex-M4 and Cortex-M0+ builds under QEMU;
 # the three output files must be byte-identical. Also checks that the target
 # images contain no floating-point code from the library.
@@ -35,7 +36,7 @@ done
 # status is the first i32 of each 176-byte record after the 16-byte header.
 stats=$(od -A n -t d4 -w176 -j 16 -v out-host.bin | awk '{c[$1]++} END {for (k in c) printf "%s:%d ", k, c[k]}')
 echo "     statuses (code:count): $stats"
-for code in 0 1 2; do
+for code in 0 1 2 3 4; do
   case " $stats" in *" $code:"*) ;; *) echo "FAIL no vector with status $code"; fail=1 ;; esac
 done
 # No floating point in the library on the FPU-less target: no soft-float helpers.
