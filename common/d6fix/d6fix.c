@@ -42,6 +42,9 @@ static int clz64(uint64_t v) { return v ? __builtin_clzll(v) : 64; }
 /// (a·b) >> sh, floor, as int32 (caller guarantees the range).
 static int32_t mulq(int32_t a, int32_t b, int sh) { return (int32_t)(((int64_t)a * b) >> sh); }
 
+/// |v| > lim (lim > 0), without overflow for any int32 v.
+static int out_of(int32_t v, int32_t lim) { return v > lim || v < -lim; }
+
 static int32_t sat32(int64_t v, int *sat) {
   if (v > INT32_MAX) {
     *sat = 1;
@@ -465,7 +468,8 @@ static d6fix_status_t translation(const d6fix_params_t *p, const d6q_bam_t theta
   int32_t B = mul_rcp(Bn, rd, 27, &sat);
   int32_t C = mul_rcp(Cn, rs, 23, &sat);
   int32_t D = mul_rcp(Dn, rs, 27, &sat);
-  if (sat)
+  /* |B|, |D| ≤ 2^30 (16384 mm) keeps D + r1 and the squares below in range */
+  if (sat || out_of(B, 1 << 30) || out_of(D, 1 << 30))
     return D6FIX_ERR_SINGULAR;
   /* Sphere 1: x² + (y + r1)² + (z − z1)² = re² → a·z² + 2β·z + c = 0 */
   int32_t Dr = D + r1;
@@ -473,7 +477,7 @@ static d6fix_status_t translation(const d6fix_params_t *p, const d6q_bam_t theta
   if (a64 >= ((int64_t)8 << 28))
     return D6FIX_ERR_SINGULAR;
   int32_t a = (int32_t)a64;                                            /* Q28 */
-  int32_t beta = (int32_t)(((int64_t)A * B + (int64_t)C * Dr) >> 28) - L->z[0]; /* Q16 mm */
+  int32_t beta = sat32((((int64_t)A * B + (int64_t)C * Dr) >> 28) - L->z[0], &sat); /* Q16 mm */
   int64_t c32 = (int64_t)B * B + (int64_t)Dr * Dr + (int64_t)L->z[0] * L->z[0] -
                 p->d.re2_mm2_q32;                                      /* Q32 mm² */
   int32_t c12 = sat32(c32 >> 20, &sat);                                /* Q12 mm² */
@@ -490,7 +494,12 @@ static d6fix_status_t translation(const d6fix_params_t *p, const d6q_bam_t theta
   L->x0 = sat32((((int64_t)A * z) >> 28) + B, &sat);
   L->y0 = sat32((((int64_t)C * z) >> 28) + D, &sat);
   L->z0 = z;
-  return sat ? D6FIX_ERR_SINGULAR : D6FIX_OK;
+  /* A real solution lies within t + rf + re < 480 mm of the base centre; a
+   * point beyond 1024 mm (2^26 in Q16) can only come from saturated inputs.
+   * The bound keeps the wrench's rod vectors and denominators in range. */
+  if (sat || out_of(L->x0, 1 << 26) || out_of(L->y0, 1 << 26) || out_of(z, 1 << 26))
+    return D6FIX_ERR_SINGULAR;
+  return D6FIX_OK;
 }
 
 static void legs_to_pose(const d6fix_params_t *p, const d6fix_legs_t *L, d6q_mm_t pos[3]) {
