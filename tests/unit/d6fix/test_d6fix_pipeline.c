@@ -368,6 +368,65 @@ static void test_unreachable(void **state) {
   assert_true(disagree <= 2);
 }
 
+/// Configurable geometry: random geometries inside the fixed-point bounds,
+/// random joint angles in ±0.6 rad: where the double model has a solution
+/// with moderate forces, the budgets hold; every status is a defined one;
+/// angles over the whole turn never trip UBSan (ASan build).
+static void test_random_geometry(void **state) {
+  (void)state;
+  uint64_t st = 777;
+#define U01() ((double)((st = st * 6364136223846793005ull + 1442695040888963407ull) >> 11) / 9007199254740992.0)
+  int compared = 0;
+  double ep = 0, er = 0, ef = 0, em = 0;
+  for (int g = 0; g < 300; ++g) {
+    d6_params_t dp;
+    d6_params_default(&dp);
+    dp.rf_mm = 20 + 40 * U01();
+    dp.re_mm = dp.rf_mm + 40 + 120 * U01();
+    dp.f_mm = 50 + 70 * U01();
+    dp.e_mm = 5 + (dp.f_mm - dp.rf_mm - 15) * U01();
+    dp.z_offset_mm = 100 * U01();
+    dp.k_s_nm_per_rad = 0.2 + 2 * U01();
+    dp.variant = (d6_variant_t)(g & 1);
+    d6fix_params_t fp;
+    if (d6fix_params_from_d6(&dp, &fp) != D6FIX_OK)
+      continue; /* e.g. t − rf < 5 mm */
+    for (int n = 0; n < 100; ++n) {
+      double th[6];
+      d6q_bam_t tb[6];
+      int whole = n % 4 == 3;
+      for (int i = 0; i < 6; ++i) {
+        int c = whole ? (int)(U01() * 16382) - 8191 : (int)(U01() * 3128) - 1564;
+        th[i] = c * 2 * PI / 16383;
+        tb[i] = d6fix_bam_from_counts(c);
+      }
+      d6fix_state_t s;
+      d6fix_status_t fs = d6fix_from_theta(&fp, tb, &s);
+      assert_true(fs == D6FIX_OK || fs == D6FIX_ERR_UNREACHABLE || fs == D6FIX_ERR_SINGULAR);
+      double pose[6], w[6];
+      if (whole || fs != D6FIX_OK || d6_wrench(&dp, th, w, pose) != D6_OK)
+        continue;
+      if (fabs(w[0]) + fabs(w[1]) + fabs(w[2]) > 200)
+        continue; /* near the rod–crank singularity: not a sensor reading */
+      compared++;
+      for (int i = 0; i < 3; ++i) {
+        ep = fmax(ep, fabs(d6fix_mm_to_m(s.pos_mm[i]) - pose[i]) * 1e6);
+        er = fmax(er, fabs(remainder(d6fix_bam_to_rad(s.rpy[i]) - pose[3 + i], 2 * PI)) * 1e3);
+        ef = fmax(ef, fabs(d6fix_n_to_n(s.force_n[i]) - w[i]));
+        em = fmax(em, fabs(d6fix_nm_to_nm(s.moment_nm[i]) - w[3 + i]) * 1e3);
+      }
+    }
+  }
+#undef U01
+  printf("random geometry: %d compared: pos %.3f um, rot %.4f mrad, force %.5f N, moment %.4f mN·m\n",
+         compared, ep, er, ef, em);
+  assert_true(compared > 10000);
+  assert_true(ep <= D6FIX_BUDGET_POS_UM);
+  assert_true(er <= D6FIX_BUDGET_ROT_MRAD);
+  assert_true(ef <= D6FIX_BUDGET_FORCE_N);
+  assert_true(em <= D6FIX_BUDGET_MOMENT_MNM);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_budget_original),
@@ -380,6 +439,7 @@ int main(void) {
       cmocka_unit_test(test_wire),
       cmocka_unit_test(test_sweep_outside_range),
       cmocka_unit_test(test_unreachable),
+      cmocka_unit_test(test_random_geometry),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
