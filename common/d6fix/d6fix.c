@@ -36,11 +36,35 @@
 
 /* ---------------------------------------------------------------- helpers */
 
+/* 32×32→64 products. ARMv6-M (Cortex-M0/M0+) has no long multiply and
+ * libgcc's 64×64 __aeabi_lmul costs about 45 instructions a call; four 16-bit
+ * partial products cost about 20. Both are exact, so every target computes
+ * the same bits. */
+#if defined(__ARM_ARCH_6M__)
+static inline uint64_t umul64(uint32_t a, uint32_t b) {
+  uint32_t al = a & 0xFFFFu, ah = a >> 16, bl = b & 0xFFFFu, bh = b >> 16;
+  uint32_t ll = al * bl, lh = al * bh, hl = ah * bl, hh = ah * bh;
+  uint32_t mid = lh + hl;
+  uint32_t hi = hh + (mid >> 16) + (mid < lh ? 0x10000u : 0u);
+  uint32_t lo = ll + (mid << 16);
+  hi += lo < ll;
+  return ((uint64_t)hi << 32) | lo;
+}
+static inline int64_t smul64(int32_t a, int32_t b) {
+  uint64_t p = umul64((uint32_t)a, (uint32_t)b);
+  uint32_t hi = (uint32_t)(p >> 32) - (a < 0 ? (uint32_t)b : 0u) - (b < 0 ? (uint32_t)a : 0u);
+  return (int64_t)(((uint64_t)hi << 32) | (uint32_t)p);
+}
+#else
+static inline uint64_t umul64(uint32_t a, uint32_t b) { return (uint64_t)a * b; }
+static inline int64_t smul64(int32_t a, int32_t b) { return (int64_t)a * b; }
+#endif
+
 static int clz32(uint32_t v) { return v ? __builtin_clz(v) : 32; }
 static int clz64(uint64_t v) { return v ? __builtin_clzll(v) : 64; }
 
 /// (a·b) >> sh, floor, as int32 (caller guarantees the range).
-static int32_t mulq(int32_t a, int32_t b, int sh) { return (int32_t)(((int64_t)a * b) >> sh); }
+static int32_t mulq(int32_t a, int32_t b, int sh) { return (int32_t)((smul64(a, b)) >> sh); }
 
 /// |v| > lim (lim > 0), without overflow for any int32 v.
 static int out_of(int32_t v, int32_t lim) { return v > lim || v < -lim; }
@@ -61,8 +85,8 @@ static int32_t sat32(int64_t v, int *sat) {
 /// below 2^-29 (seed 0xFFFFFFFF/(dn>>16) good to 2^-15, one Newton step).
 static uint32_t rcp_norm(uint32_t dn) {
   uint32_t y0 = (0xFFFFFFFFu / (dn >> 16)) << 14;
-  uint64_t t = ((uint64_t)1 << 63) - (uint64_t)dn * y0; /* (2 − v·y0) in Q62 */
-  return (uint32_t)(((uint64_t)y0 * (uint32_t)(t >> 32)) >> 30);
+  uint64_t t = ((uint64_t)1 << 63) - umul64(dn, y0); /* (2 − v·y0) in Q62 */
+  return (uint32_t)((umul64(y0, (uint32_t)(t >> 32))) >> 30);
 }
 
 /// A reciprocal 1/|d| ≈ m·2^-e, shared by several quotients with one divisor.
@@ -101,7 +125,7 @@ static int32_t rcp_mul(int64_t num, rcp_t r, int shift, int *sat) {
   if (k < 0)
     k = 0;
   uint32_t n32 = (uint32_t)(un >> k);
-  uint64_t prod = (uint64_t)n32 * r.m; /* < 2^63 */
+  uint64_t prod = umul64(n32, r.m); /* < 2^63 */
   int ex = shift - r.e + k;            /* result = prod·2^ex */
   uint64_t q;
   if (ex >= 0) {
@@ -174,7 +198,7 @@ d6q_bam_t d6fix_atan2(int32_t y, int32_t x) {
   int s = clz32(mx);
   mx <<= s;
   mn <<= s;
-  uint32_t ratio = mn == mx ? 1u << 30 : (uint32_t)(((uint64_t)mn * rcp_norm(mx)) >> 32); /* Q30 */
+  uint32_t ratio = mn == mx ? 1u << 30 : (uint32_t)(umul64(mn, rcp_norm(mx)) >> 32); /* Q30 */
   uint32_t ang = atan_q30(ratio);
   if (ay > ax)
     ang = 0x40000000u - ang; /* π/2 − atan(x/y) */
@@ -201,7 +225,7 @@ d6q_bam_t d6fix_asin(d6q_trig_t s) {
     return D6Q_BAM_QUARTER_TURN;
   if (s <= -D6Q_TRIG_ONE)
     return -D6Q_BAM_QUARTER_TURN;
-  uint64_t c2 = ((uint64_t)1 << 60) - (uint64_t)((int64_t)s * s); /* Q60 */
+  uint64_t c2 = ((uint64_t)1 << 60) - (uint64_t)(smul64(s, s)); /* Q60 */
   return d6fix_atan2(s, (int32_t)d6fix_isqrt64(c2));
 }
 
@@ -238,8 +262,8 @@ d6fix_status_t d6fix_params_init(d6fix_params_t *p) {
   if (st != D6FIX_OK)
     return st;
   p->d.t_mm = p->f_mm - p->e_mm;
-  p->d.rf_t_mm2_q12 = (int32_t)(((int64_t)p->rf_mm * p->d.t_mm) >> 20);
-  p->d.re2_mm2_q32 = (int64_t)p->re_mm * p->re_mm;
+  p->d.rf_t_mm2_q12 = (int32_t)((smul64(p->rf_mm, p->d.t_mm)) >> 20);
+  p->d.re2_mm2_q32 = smul64(p->re_mm, p->re_mm);
   return D6FIX_OK;
 }
 
@@ -336,7 +360,7 @@ static int32_t rcp_fixed(int32_t d, int E) {
 /// (num·rcp + 2^(S−1)) >> S as int32 for a constant S; ±INT32_MAX and *sat
 /// set when it does not fit.
 static int32_t mul_rcp(int32_t num, int32_t rcp, int S, int *sat) {
-  int64_t q = ((int64_t)num * rcp + ((int64_t)1 << (S - 1))) >> S;
+  int64_t q = (smul64(num, rcp) + ((int64_t)1 << (S - 1))) >> S;
   return sat32(q, sat);
 }
 
@@ -351,13 +375,13 @@ static uint32_t sqrt_approx(uint64_t x) {
   uint32_t mt = (uint32_t)(m >> 32);
   uint32_t y = (uint32_t)d6fix_rsqrt_q15_tab[(mt >> 24) - 64] << 15; /* 1/√v, Q30, ±2^-8 */
   {                                                              /* one Newton step: ±2^-15 */
-    uint32_t y2 = (uint32_t)(((uint64_t)y * y) >> 31);
-    uint32_t t = (uint32_t)(((uint64_t)mt * y2) >> 32);
-    y = (uint32_t)(((uint64_t)y * (3u * (1u << 29) - t)) >> 30);
+    uint32_t y2 = (uint32_t)((umul64(y, y)) >> 31);
+    uint32_t t = (uint32_t)((umul64(mt, y2)) >> 32);
+    y = (uint32_t)((umul64(y, 3u * (1u << 29) - t)) >> 30);
   }
   /* r ≈ √m, then r += (m − r²)/(2r): squares the relative error (2^-29) */
-  uint32_t r = (uint32_t)(((uint64_t)mt * y) >> 30);
-  int64_t e = (int64_t)(m - (uint64_t)r * r);
+  uint32_t r = (uint32_t)((umul64(mt, y)) >> 30);
+  int64_t e = (int64_t)(m - umul64(r, r));
   int64_t rr = (int64_t)r + (((e >> 24) * (int64_t)y) >> 39); /* |e| < 2^52 */
   if (rr > 0xFFFFFFFF)
     rr = 0xFFFFFFFF;
@@ -402,12 +426,12 @@ static void rotation(const d6q_bam_t theta[D6FIX_JOINTS], d6q_trig_t R[3][3], d6
   sincos_q30(theta[4], &s5, &c5);
   sincos_q30(theta[5], &s6, &c6);
   int32_t s4s5 = mulq(s4, s5, Q30), s4c5 = mulq(s4, c5, Q30);
-  R[0][0] = (int32_t)(((int64_t)c6 * c5 - (int64_t)s6 * s4s5) >> Q30);
+  R[0][0] = (int32_t)((smul64(c6, c5) - smul64(s6, s4s5)) >> Q30);
   R[0][1] = -mulq(s6, c4, Q30);
-  R[0][2] = (int32_t)(((int64_t)c6 * s5 + (int64_t)s6 * s4c5) >> Q30);
-  R[1][0] = (int32_t)(((int64_t)s6 * c5 + (int64_t)c6 * s4s5) >> Q30);
+  R[0][2] = (int32_t)((smul64(c6, s5) + smul64(s6, s4c5)) >> Q30);
+  R[1][0] = (int32_t)((smul64(s6, c5) + smul64(c6, s4s5)) >> Q30);
   R[1][1] = mulq(c6, c4, Q30);
-  R[1][2] = (int32_t)(((int64_t)s6 * s5 - (int64_t)c6 * s4c5) >> Q30);
+  R[1][2] = (int32_t)((smul64(s6, s5) - smul64(c6, s4c5)) >> Q30);
   R[2][0] = -mulq(c4, s5, Q30);
   R[2][1] = s4;
   R[2][2] = mulq(c4, c5, Q30);
@@ -418,7 +442,7 @@ static void rotation(const d6q_bam_t theta[D6FIX_JOINTS], d6q_trig_t R[3][3], d6
     s = D6Q_TRIG_ONE;
   if (s < -D6Q_TRIG_ONE)
     s = -D6Q_TRIG_ONE;
-  rpy[1] = d6fix_atan2(s, (int32_t)sqrt_approx(((uint64_t)1 << 60) - (uint64_t)((int64_t)s * s)));
+  rpy[1] = d6fix_atan2(s, (int32_t)sqrt_approx(((uint64_t)1 << 60) - (uint64_t)(smul64(s, s))));
   rpy[2] = d6fix_atan2(-R[0][1], R[0][0]);
 }
 
@@ -451,7 +475,7 @@ static d6fix_status_t translation(const d6fix_params_t *p, const d6q_bam_t theta
   /* σ = r1r2 + r1r3 + r2r3, det = √3/2·σ ∈ [65, 1.4e5] mm² in Q12, i.e.
    * [2^18, 2^30): its reciprocal 2^49/det is an int32 (E = 49), and for C, D
    * (which divide by σ = det/(√3/2)) it is scaled by √3/2. */
-  int64_t sig = (int64_t)r1 * r2 + (int64_t)r1 * r3 + (int64_t)r2 * r3; /* Q32 */
+  int64_t sig = smul64(r1, r2) + smul64(r1, r3) + smul64(r2, r3); /* Q32 */
   int32_t det = mulq((int32_t)(sig >> 20), SQRT3_2_Q30, Q30);
   int32_t rd = rcp_fixed(det, 49);
   if (rd == 0)
@@ -460,10 +484,10 @@ static d6fix_status_t translation(const d6fix_params_t *p, const d6q_bam_t theta
   /* x = A·z + B, y = C·z + D. Numerators: A, C in Q14 mm² (≤ 1.1e5 mm²),
    * B, D in Q6 mm³ (≤ 1.7e7 mm³); A, C → Q28 (shift 14 + 49 − 28 − 12 = 23),
    * B, D → Q16 mm (shift 6 + 49 − 16 − 12 = 27). */
-  int32_t An = (int32_t)(((int64_t)m12 * dz3 - (int64_t)m22 * dz2) >> 18);
-  int32_t Cn = (int32_t)(-((int64_t)r3 * dz2 + (int64_t)r2 * dz3) >> 18);
-  int32_t Bn = (int32_t)(((int64_t)m22 * g2 - (int64_t)m12 * g3) >> 22);
-  int32_t Dn = (int32_t)(((int64_t)r3 * g2 + (int64_t)r2 * g3) >> 22);
+  int32_t An = (int32_t)((smul64(m12, dz3) - smul64(m22, dz2)) >> 18);
+  int32_t Cn = (int32_t)(-(smul64(r3, dz2) + smul64(r2, dz3)) >> 18);
+  int32_t Bn = (int32_t)((smul64(m22, g2) - smul64(m12, g3)) >> 22);
+  int32_t Dn = (int32_t)((smul64(r3, g2) + smul64(r2, g3)) >> 22);
   int32_t A = mul_rcp(An, rd, 23, &sat);
   int32_t B = mul_rcp(Bn, rd, 27, &sat);
   int32_t C = mul_rcp(Cn, rs, 23, &sat);
@@ -473,17 +497,17 @@ static d6fix_status_t translation(const d6fix_params_t *p, const d6q_bam_t theta
     return D6FIX_ERR_SINGULAR;
   /* Sphere 1: x² + (y + r1)² + (z − z1)² = re² → a·z² + 2β·z + c = 0 */
   int32_t Dr = D + r1;
-  int64_t a64 = ((int64_t)1 << 28) + (((int64_t)A * A + (int64_t)C * C) >> 28);
+  int64_t a64 = ((int64_t)1 << 28) + ((smul64(A, A) + smul64(C, C)) >> 28);
   if (a64 >= ((int64_t)8 << 28))
     return D6FIX_ERR_SINGULAR;
   int32_t a = (int32_t)a64;                                            /* Q28 */
-  int32_t beta = sat32((((int64_t)A * B + (int64_t)C * Dr) >> 28) - L->z[0], &sat); /* Q16 mm */
-  int64_t c32 = (int64_t)B * B + (int64_t)Dr * Dr + (int64_t)L->z[0] * L->z[0] -
+  int32_t beta = sat32(((smul64(A, B) + smul64(C, Dr)) >> 28) - L->z[0], &sat); /* Q16 mm */
+  int64_t c32 = smul64(B, B) + smul64(Dr, Dr) + smul64(L->z[0], L->z[0]) -
                 p->d.re2_mm2_q32;                                      /* Q32 mm² */
   int32_t c12 = sat32(c32 >> 20, &sat);                                /* Q12 mm² */
   if (sat)
     return D6FIX_ERR_SINGULAR;
-  int64_t disc = (int64_t)beta * beta - (((int64_t)a * c12) >> 8);     /* Q32 mm² */
+  int64_t disc = smul64(beta, beta) - ((smul64(a, c12)) >> 8);     /* Q32 mm² */
   if (disc < 0)
     return D6FIX_ERR_UNREACHABLE;
   int64_t num = -((int64_t)beta + sqrt_approx((uint64_t)disc));        /* Q16 mm */
@@ -491,8 +515,8 @@ static d6fix_status_t translation(const d6fix_params_t *p, const d6q_bam_t theta
   int32_t z = mul_rcp(sat32(num, &sat), rcp_fixed(a, 59), 31, &sat); /* lower root */
   if (sat)
     return D6FIX_ERR_SINGULAR;
-  L->x0 = sat32((((int64_t)A * z) >> 28) + B, &sat);
-  L->y0 = sat32((((int64_t)C * z) >> 28) + D, &sat);
+  L->x0 = sat32(((smul64(A, z)) >> 28) + B, &sat);
+  L->y0 = sat32(((smul64(C, z)) >> 28) + D, &sat);
   L->z0 = z;
   /* A real solution lies within t + rf + re < 480 mm of the base centre; a
    * point beyond 1024 mm (2^26 in Q16) can only come from saturated inputs.
@@ -541,7 +565,7 @@ static int32_t rod_factor(int32_t tau, int32_t den, int *sat) {
   r -= 3 * (r >> 7);                      /* ·1000/1024 */
   if (den < 0)
     r = -r;
-  int64_t P = (int64_t)tau * r;
+  int64_t P = smul64(tau, r);
   if (P > ((int64_t)H_MAX << 25)) {
     *sat = 1;
     return H_MAX;
@@ -562,7 +586,7 @@ static d6fix_status_t pipeline(const d6fix_params_t *p, d6fix_state_t *out) {
   legs_to_pose(p, &L, out->pos_mm);
   rotation(out->theta, out->R, out->rpy);
   for (int i = 0; i < D6FIX_JOINTS; ++i) /* Q24 N·m = (Q24 N·m/turn · turn·2^32) >> 32 */
-    out->tau_nm[i] = (d6q_nm_t)(((int64_t)p->k_turn[i] * out->theta[i]) >> 32);
+    out->tau_nm[i] = (d6q_nm_t)((smul64(p->k_turn[i], out->theta[i])) >> 32);
   /* Rod vectors d_i = P − E_i in the sensor frame (x = −y0, y = x0, z = −z0),
    * elbows E_i = (cos φ_i·r_i, sin φ_i·r_i, rf·sin θ'_i), φ = 0, 120°, 240°;
    * rad_i = component of d_i along leg i's radial direction. */
@@ -588,20 +612,20 @@ static d6fix_status_t pipeline(const d6fix_params_t *p, d6fix_state_t *out) {
      * is clamped to ±2^28 (16 N/mm; |h·d| ≤ 4000 N per leg with |d| ≤ 250 mm)
      * and flagged, so F, Rᵀ·F (≤ √3·12000 N) and Rᵀ·M (|τ| < 64 N·m for any
      * k_turn, θ) fit their formats without further checks. */
-    int32_t w = (int32_t)(((int64_t)L.s[i] * rad[i] - (int64_t)L.c[i] * d[i][2]) >> 30);
+    int32_t w = (int32_t)((smul64(L.s[i], rad[i]) - smul64(L.c[i], d[i][2])) >> 30);
     int32_t den = mulq(p->rf_mm, w, 20);
     const int32_t nh = -rod_factor(out->tau_nm[i], den, &sat); /* F = −Σ h·d */
-    F[0] += (int64_t)nh * d[i][0];
-    F[1] += (int64_t)nh * d[i][1];
-    F[2] += (int64_t)nh * d[i][2];
+    F[0] += smul64(nh, d[i][0]);
+    F[1] += smul64(nh, d[i][1]);
+    F[2] += smul64(nh, d[i][2]);
   }
   const int32_t Fs[3] = {(int32_t)(F[0] >> 24), (int32_t)(F[1] >> 24), (int32_t)(F[2] >> 24)};
   const int32_t *M = &out->tau_nm[3];
   for (int j = 0; j < 3; ++j) { /* F_T = Rᵀ·F, M_T = Rᵀ·M */
-    int64_t fj = (int64_t)out->R[0][j] * Fs[0] + (int64_t)out->R[1][j] * Fs[1] +
-                 (int64_t)out->R[2][j] * Fs[2];
-    int64_t mj = (int64_t)out->R[0][j] * M[0] + (int64_t)out->R[1][j] * M[1] +
-                 (int64_t)out->R[2][j] * M[2];
+    int64_t fj = smul64(out->R[0][j], Fs[0]) + smul64(out->R[1][j], Fs[1]) +
+                 smul64(out->R[2][j], Fs[2]);
+    int64_t mj = smul64(out->R[0][j], M[0]) + smul64(out->R[1][j], M[1]) +
+                 smul64(out->R[2][j], M[2]);
     out->force_n[j] = (int32_t)(fj >> 30);
     out->moment_nm[j] = (int32_t)(mj >> 30);
   }
@@ -661,10 +685,10 @@ static int16_t to_i16(int32_t v, uint16_t bit, uint16_t *mask) {
  *   moment: Q24 → 25 µN·m:   ·40000/2^24 = ·625/2^18 */
 #define RPY_25URAD_Q36 4021239
 
-static int32_t wire_len(d6q_mm_t v) { return (int32_t)rshift_round((int64_t)v * 1000, 16); }
-static int32_t wire_rpy(d6q_bam_t v) { return (int32_t)rshift_round((int64_t)v * RPY_25URAD_Q36, 36); }
-static int32_t wire_force(d6q_n_t v) { return (int32_t)rshift_round((int64_t)v * 1000, 16); }
-static int32_t wire_moment(d6q_nm_t v) { return (int32_t)rshift_round((int64_t)v * 625, 18); }
+static int32_t wire_len(d6q_mm_t v) { return (int32_t)rshift_round(smul64(v, 1000), 16); }
+static int32_t wire_rpy(d6q_bam_t v) { return (int32_t)rshift_round(smul64(v, RPY_25URAD_Q36), 36); }
+static int32_t wire_force(d6q_n_t v) { return (int32_t)rshift_round(smul64(v, 1000), 16); }
+static int32_t wire_moment(d6q_nm_t v) { return (int32_t)rshift_round(smul64(v, 625), 18); }
 
 uint16_t d6fix_to_wire(const d6fix_state_t *s, d6fix_wire_t *w) {
   uint16_t m = 0;
