@@ -29,6 +29,8 @@
 
 #define Q30 30
 #define SQRT3_2_Q30 929887697 /* √3/2 · 2^30, rounded */
+#define EIGHT_SEVENTHS_Q30 1227133513u /* 8/7 · 2^30, rounded */
+#define ASIN_TAB_MAX_Q30 939524096u     /* 0.875 · 2^30: end of the asin table */
 
 /* Joint range of d6_params_default in signed SDK counts (θ·16383/2π rounded inward). */
 #define D6FIX_DEFAULT_COUNT_MIN (-1564) /* −0.6 rad */
@@ -225,8 +227,21 @@ d6q_bam_t d6fix_asin(d6q_trig_t s) {
     return D6Q_BAM_QUARTER_TURN;
   if (s <= -D6Q_TRIG_ONE)
     return -D6Q_BAM_QUARTER_TURN;
-  uint64_t c2 = ((uint64_t)1 << 60) - (uint64_t)(smul64(s, s)); /* Q60 */
-  return d6fix_atan2(s, (int32_t)d6fix_isqrt64(c2));
+  uint32_t as = s < 0 ? 0u - (uint32_t)s : (uint32_t)s;
+  int32_t a;
+  if (as <= ASIN_TAB_MAX_Q30) {
+    /* u = |s|·8/7 ∈ [0, 1] in Q30, 1024 steps: table with linear interpolation */
+    uint32_t u = (uint32_t)(umul64(as, EIGHT_SEVENTHS_Q30) >> 30);
+    uint32_t i = u >> 20;
+    int32_t frac = (int32_t)((u >> 4) & 0xFFFFu);
+    int32_t t0 = d6fix_asin_bam_tab[i];
+    int32_t d = d6fix_asin_bam_tab[i + 1] - t0; /* < 2^21 */
+    a = t0 + (((d >> 6) * frac) >> 10);
+  } else { /* steep part near ±1: atan2(|s|, √(1 − s²)) */
+    uint64_t c2 = ((uint64_t)1 << 60) - umul64(as, as); /* Q60 */
+    a = d6fix_atan2((int32_t)as, (int32_t)sqrt_approx(c2));
+  }
+  return s < 0 ? -a : a;
 }
 
 /* ---------------------------------------------------------------- params */
@@ -436,13 +451,7 @@ static void rotation(const d6q_bam_t theta[D6FIX_JOINTS], d6q_trig_t R[3][3], d6
   R[2][1] = s4;
   R[2][2] = mulq(c4, c5, Q30);
   rpy[0] = d6fix_atan2(-R[1][2], R[2][2]);
-  /* pitch = asin(R02) = atan2(R02, √(1 − R02²)); |R02| ≤ 1 up to rounding */
-  int32_t s = R[0][2];
-  if (s > D6Q_TRIG_ONE)
-    s = D6Q_TRIG_ONE;
-  if (s < -D6Q_TRIG_ONE)
-    s = -D6Q_TRIG_ONE;
-  rpy[1] = d6fix_atan2(s, (int32_t)sqrt_approx(((uint64_t)1 << 60) - (uint64_t)(smul64(s, s))));
+  rpy[1] = d6fix_asin(R[0][2]); /* |R02| ≤ 1 up to rounding: clamped */
   rpy[2] = d6fix_atan2(-R[0][1], R[0][0]);
 }
 

@@ -8,5 +8,8 @@
 extern const int32_t d6fix_sin_q30_tab[D6FIX_SIN_STEPS + 2];
 extern const int32_t d6fix_atan_bam_tab[D6FIX_ATAN_STEPS + 2];
 extern const uint16_t d6fix_rsqrt_q15_tab[192];
+/* asin over [0, 0.875] in 1024 steps: |s| beyond that uses atan2(s, √(1 − s²)) */
+#define D6FIX_ASIN_STEPS 1024
+extern const int32_t d6fix_asin_bam_tab[D6FIX_ASIN_STEPS + 2];
 
 #endif

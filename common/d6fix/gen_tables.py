@@ -29,6 +29,11 @@ atan_t = [rnd(math.atan(i / 512) / (2 * math.pi) * 2**32) for i in range(513)]
 atan_t.append(atan_t[-1])
 emit("d6fix_atan_bam_tab", "int32_t", atan_t)
 print()
+print("/* asin(i·0.875/1024) as a binary angle, i = 0..1024, plus a guard entry. */")
+asin_t = [rnd(math.asin(i * 0.875 / 1024) / (2 * math.pi) * 2**32) for i in range(1025)]
+asin_t.append(asin_t[-1])
+emit("d6fix_asin_bam_tab", "int32_t", asin_t)
+print()
 print("/* Seed of 1/sqrt(m) in Q1.15 at the bin centres m = (i + 64.5)/256, i = 0..191. */")
 rsq_t = [rnd(1 / math.sqrt((i + 64.5) / 256) * (1 << 15)) for i in range(192)]
 emit("d6fix_rsqrt_q15_tab", "uint16_t", rsq_t, 10)

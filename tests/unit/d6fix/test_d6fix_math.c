@@ -36,6 +36,10 @@ static void test_tables(void **state) {
   for (int i = 0; i <= D6FIX_ATAN_STEPS; ++i)
     assert_int_equal(d6fix_atan_bam_tab[i],
                      (int32_t)floor(atan((double)i / D6FIX_ATAN_STEPS) / (2 * PI) * 4294967296.0 + 0.5));
+  for (int i = 0; i <= D6FIX_ASIN_STEPS; ++i)
+    assert_int_equal(d6fix_asin_bam_tab[i],
+                     (int32_t)floor(asin(i * 0.875 / D6FIX_ASIN_STEPS) / (2 * PI) * 4294967296.0 + 0.5));
+  assert_int_equal(d6fix_asin_bam_tab[D6FIX_ASIN_STEPS + 1], d6fix_asin_bam_tab[D6FIX_ASIN_STEPS]);
   for (int i = 0; i < 192; ++i)
     assert_int_equal(d6fix_rsqrt_q15_tab[i], (uint16_t)floor(32768.0 / sqrt((i + 64.5) / 256) + 0.5));
 }
@@ -106,6 +110,12 @@ static void test_asin(void **state) {
   assert_int_equal(d6fix_asin(INT32_MAX), D6Q_BAM_QUARTER_TURN);
   assert_int_equal(d6fix_asin(INT32_MIN), -D6Q_BAM_QUARTER_TURN);
   assert_int_equal(d6fix_asin(0), 0);
+  /* odd, and continuous at the end of the table (0.875) */
+  for (int32_t k = -3; k <= 3; ++k) {
+    d6q_trig_t s = (d6q_trig_t)939524096 + k;
+    assert_int_equal(d6fix_asin(-s), -d6fix_asin(s));
+    assert_true(fabs(d6fix_bam_to_rad(d6fix_asin(s)) - asin(s / 1073741824.0)) < 2e-6);
+  }
 }
 
 static void check_isqrt(uint64_t x) {
