@@ -71,16 +71,17 @@ static int32_t mulq(int32_t a, int32_t b, int sh) { return (int32_t)((smul64(a, 
 /// |v| > lim (lim > 0), without overflow for any int32 v.
 static int out_of(int32_t v, int32_t lim) { return v > lim || v < -lim; }
 
+/// v clamped to [−INT32_MAX, INT32_MAX], *sat set when clamped. Written on
+/// the two 32-bit halves: cheaper than a 64-bit range compare, and the result
+/// is a plain int32 to the optimiser, so later products stay single SMULLs.
 static int32_t sat32(int64_t v, int *sat) {
-  if (v > INT32_MAX) {
+  int32_t lo = (int32_t)(uint32_t)(uint64_t)v;
+  int32_t hi = (int32_t)(v >> 32);
+  if (hi != (lo >> 31) || lo == INT32_MIN) {
     *sat = 1;
-    return INT32_MAX;
+    return hi < 0 ? -INT32_MAX : INT32_MAX;
   }
-  if (v < -INT32_MAX) {
-    *sat = 1;
-    return -INT32_MAX;
-  }
-  return (int32_t)v;
+  return lo;
 }
 
 /// y ≈ 2^62 / dn for dn ∈ [2^31, 2^32): y ∈ (2^30, 2^31], relative error
