@@ -65,8 +65,19 @@ static inline int64_t smul64(int32_t a, int32_t b) { return (int64_t)a * b; }
 static int clz32(uint32_t v) { return v ? __builtin_clz(v) : 32; }
 static int clz64(uint64_t v) { return v ? __builtin_clzll(v) : 64; }
 
+/// Hides a value's range from the optimiser (no instruction). GCC otherwise
+/// keeps an int32 that it knows came from an in-range int64 in its 64-bit
+/// form, and a later 32×32→64 product becomes a 64×64 one (3 instructions
+/// instead of one SMULL on the M4).
+static int32_t opaque32(int32_t x) {
+#if defined(__GNUC__)
+  __asm__("" : "+r"(x));
+#endif
+  return x;
+}
+
 /// (a·b) >> sh, floor, as int32 (caller guarantees the range).
-static int32_t mulq(int32_t a, int32_t b, int sh) { return (int32_t)((smul64(a, b)) >> sh); }
+static int32_t mulq(int32_t a, int32_t b, int sh) { return opaque32((int32_t)(smul64(a, b) >> sh)); }
 
 /// |v| > lim (lim > 0), without overflow for any int32 v.
 static int out_of(int32_t v, int32_t lim) { return v > lim || v < -lim; }
