@@ -62,6 +62,14 @@ static inline uint64_t umul64(uint32_t a, uint32_t b) { return (uint64_t)a * b; 
 static inline int64_t smul64(int32_t a, int32_t b) { return (int64_t)a * b; }
 #endif
 
+/// Small hot helpers are inlined into their few call sites (instruction count
+/// over code size: each call costs a push/pop and result stores).
+#if defined(__GNUC__)
+#define D6FIX_INLINE static inline __attribute__((always_inline))
+#else
+#define D6FIX_INLINE static inline
+#endif
+
 static int clz32(uint32_t v) { return v ? __builtin_clz(v) : 32; }
 static int clz64(uint64_t v) { return v ? __builtin_clzll(v) : 64; }
 
@@ -202,7 +210,7 @@ static uint32_t atan_q30(uint32_t ratio) {
   return (uint32_t)(t0 + (((d >> 6) * frac) >> 10));
 }
 
-d6q_bam_t d6fix_atan2(int32_t y, int32_t x) {
+D6FIX_INLINE d6q_bam_t atan2_bam(int32_t y, int32_t x) {
   uint32_t ax = x < 0 ? 0u - (uint32_t)x : (uint32_t)x;
   uint32_t ay = y < 0 ? 0u - (uint32_t)y : (uint32_t)y;
   uint32_t mx = ax > ay ? ax : ay;
@@ -222,6 +230,8 @@ d6q_bam_t d6fix_atan2(int32_t y, int32_t x) {
     ang = 0u - ang;
   return (d6q_bam_t)ang;
 }
+
+d6q_bam_t d6fix_atan2(int32_t y, int32_t x) { return atan2_bam(y, x); }
 
 static uint32_t sqrt_approx(uint64_t x);
 
@@ -373,7 +383,7 @@ d6fix_status_t d6fix_check_range(const d6fix_params_t *p, const int16_t counts[D
 /// Reciprocal with a fixed exponent: ≈ 2^E/d as int32 for 2^(E−31) < d < 2^31
 /// (d > 0). Returns 0 (caller flags) if d is below that range, so that the
 /// quotient would not fit. Relative error < 2^-29 + 2^(31 − (E − log2 d)).
-static int32_t rcp_fixed(int32_t d, int E) {
+D6FIX_INLINE int32_t rcp_fixed(int32_t d, int E) {
   if (d <= 0)
     return 0;
   int s = __builtin_clz((uint32_t)d);
@@ -416,7 +426,7 @@ static uint32_t sqrt_approx(uint64_t x) {
 }
 
 /// sin and cos of one angle (one quadrant decode, two interpolations).
-static void sincos_q30(d6q_bam_t a, int32_t *sn, int32_t *cs) {
+D6FIX_INLINE void sincos_q30(d6q_bam_t a, int32_t *sn, int32_t *cs) {
   uint32_t u = (uint32_t)a;
   uint32_t q = u >> 30;
   uint32_t p = u & 0x3FFFFFFFu;
@@ -462,9 +472,9 @@ static void rotation(const d6q_bam_t theta[D6FIX_JOINTS], d6q_trig_t R[3][3], d6
   R[2][0] = -mulq(c4, s5, Q30);
   R[2][1] = s4;
   R[2][2] = mulq(c4, c5, Q30);
-  rpy[0] = d6fix_atan2(-R[1][2], R[2][2]);
+  rpy[0] = atan2_bam(-R[1][2], R[2][2]);
   rpy[1] = d6fix_asin(R[0][2]); /* |R02| ≤ 1 up to rounding: clamped */
-  rpy[2] = d6fix_atan2(-R[0][1], R[0][0]);
+  rpy[2] = atan2_bam(-R[0][1], R[0][0]);
 }
 
 /// Translation part: crank sin/cos, elbows, platform point in the delta
