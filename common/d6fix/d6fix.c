@@ -17,10 +17,12 @@
 ///            (≤ 1.7e7 mm³), so each quotient is one int32×int32 product
 ///   Q28      slopes A, C of x(z), y(z) and a = 1 + A² + C² (a < 8 checked)
 ///   Q32 mm²  the discriminant (int64), so its √ is Q16 mm directly
-///   Q34 N·m/mm² τ_i/den_i, then Q24 N/mm for h_i = 1000·τ_i/den_i
-///            (saturated at ±128 N/mm near the rod–crank singularity)
-/// Quotients use a normalised reciprocal 1/d ≈ m·2^-e (|m| ∈ (2^30, 2^31),
-/// relative error < 2^-29) and one rounding shift.
+///   Q24 N/mm rod-force factors h_i = 1000·τ_i/den_i, clamped at ±16 N/mm
+///            (flagged) near the rod–crank singularity
+/// Quotients in the hot path use a reciprocal with a fixed exponent per
+/// divisor, 2^E/d as an int32 (rcp_fixed; E = 49 for det, 59 for a, 47 for
+/// den), so each quotient is one SMULL and a constant shift; d6fix_div_sat
+/// (public) normalises both operands instead.
 #include "d6fix/d6fix.h"
 
 #include "d6fix_tables.h"
