@@ -17,10 +17,12 @@
 ///            (≤ 1.7e7 mm³), so each quotient is one int32×int32 product
 ///   Q28      slopes A, C of x(z), y(z) and a = 1 + A² + C² (a < 8 checked)
 ///   Q32 mm²  the discriminant (int64), so its √ is Q16 mm directly
-///   Q34 N·m/mm² τ_i/den_i, then Q24 N/mm for h_i = 1000·τ_i/den_i
-///            (saturated at ±128 N/mm near the rod–crank singularity)
-/// Quotients use a normalised reciprocal 1/d ≈ m·2^-e (|m| ∈ (2^30, 2^31),
-/// relative error < 2^-29) and one rounding shift.
+///   Q24 N/mm rod-force factors h_i = 1000·τ_i/den_i, clamped at ±16 N/mm
+///            (flagged) near the rod–crank singularity
+/// Quotients in the hot path use a reciprocal with a fixed exponent per
+/// divisor, 2^E/d as an int32 (rcp_fixed; E = 49 for det, 59 for a, 47 for
+/// den), so each quotient is one SMULL and a constant shift; d6fix_div_sat
+/// (public) normalises both operands instead.
 #include "d6fix/d6fix.h"
 
 #include "d6fix_tables.h"
@@ -29,6 +31,8 @@
 
 #define Q30 30
 #define SQRT3_2_Q30 929887697 /* √3/2 · 2^30, rounded */
+#define EIGHT_SEVENTHS_Q30 1227133513u /* 8/7 · 2^30, rounded */
+#define ASIN_TAB_MAX_Q30 939524096u     /* 0.875 · 2^30: end of the asin table */
 
 /* Joint range of d6_params_default in signed SDK counts (θ·16383/2π rounded inward). */
 #define D6FIX_DEFAULT_COUNT_MIN (-1564) /* −0.6 rad */
@@ -36,30 +40,77 @@
 
 /* ---------------------------------------------------------------- helpers */
 
+/* 32×32→64 products. ARMv6-M (Cortex-M0/M0+) has no long multiply and
+ * libgcc's 64×64 __aeabi_lmul costs about 45 instructions a call; four 16-bit
+ * partial products cost about 20. Both are exact, so every target computes
+ * the same bits. */
+#if defined(__ARM_ARCH_6M__)
+static inline uint64_t umul64(uint32_t a, uint32_t b) {
+  uint32_t al = a & 0xFFFFu, ah = a >> 16, bl = b & 0xFFFFu, bh = b >> 16;
+  uint32_t ll = al * bl, lh = al * bh, hl = ah * bl, hh = ah * bh;
+  uint32_t mid = lh + hl;
+  uint32_t hi = hh + (mid >> 16) + (mid < lh ? 0x10000u : 0u);
+  uint32_t lo = ll + (mid << 16);
+  hi += lo < ll;
+  return ((uint64_t)hi << 32) | lo;
+}
+static inline int64_t smul64(int32_t a, int32_t b) {
+  uint64_t p = umul64((uint32_t)a, (uint32_t)b);
+  uint32_t hi = (uint32_t)(p >> 32) - (a < 0 ? (uint32_t)b : 0u) - (b < 0 ? (uint32_t)a : 0u);
+  return (int64_t)(((uint64_t)hi << 32) | (uint32_t)p);
+}
+#else
+static inline uint64_t umul64(uint32_t a, uint32_t b) { return (uint64_t)a * b; }
+static inline int64_t smul64(int32_t a, int32_t b) { return (int64_t)a * b; }
+#endif
+
+/// Small hot helpers are inlined into their few call sites (instruction count
+/// over code size: each call costs a push/pop and result stores).
+#if defined(__GNUC__)
+#define D6FIX_INLINE static inline __attribute__((always_inline))
+#else
+#define D6FIX_INLINE static inline
+#endif
+
 static int clz32(uint32_t v) { return v ? __builtin_clz(v) : 32; }
 static int clz64(uint64_t v) { return v ? __builtin_clzll(v) : 64; }
 
-/// (a·b) >> sh, floor, as int32 (caller guarantees the range).
-static int32_t mulq(int32_t a, int32_t b, int sh) { return (int32_t)(((int64_t)a * b) >> sh); }
+/// Hides a value's range from the optimiser (no instruction). GCC otherwise
+/// keeps an int32 that it knows came from an in-range int64 in its 64-bit
+/// form, and a later 32×32→64 product becomes a 64×64 one (3 instructions
+/// instead of one SMULL on the M4).
+static int32_t opaque32(int32_t x) {
+#if defined(__GNUC__)
+  __asm__("" : "+r"(x));
+#endif
+  return x;
+}
 
+/// (a·b) >> sh, floor, as int32 (caller guarantees the range).
+static int32_t mulq(int32_t a, int32_t b, int sh) { return opaque32((int32_t)(smul64(a, b) >> sh)); }
+
+/// |v| > lim (lim > 0), without overflow for any int32 v.
+static int out_of(int32_t v, int32_t lim) { return v > lim || v < -lim; }
+
+/// v clamped to [−INT32_MAX, INT32_MAX], *sat set when clamped. Written on
+/// the two 32-bit halves: cheaper than a 64-bit range compare, and the result
+/// is a plain int32 to the optimiser, so later products stay single SMULLs.
 static int32_t sat32(int64_t v, int *sat) {
-  if (v > INT32_MAX) {
+  int32_t lo = (int32_t)(uint32_t)(uint64_t)v;
+  int32_t hi = (int32_t)(v >> 32);
+  if (hi != (lo >> 31) || lo == INT32_MIN) {
     *sat = 1;
-    return INT32_MAX;
+    return hi < 0 ? -INT32_MAX : INT32_MAX;
   }
-  if (v < -INT32_MAX) {
-    *sat = 1;
-    return -INT32_MAX;
-  }
-  return (int32_t)v;
+  return lo;
 }
 
 /// y ≈ 2^62 / dn for dn ∈ [2^31, 2^32): y ∈ (2^30, 2^31], relative error
 /// below 2^-29 (seed 0xFFFFFFFF/(dn>>16) good to 2^-15, one Newton step).
 static uint32_t rcp_norm(uint32_t dn) {
   uint32_t y0 = (0xFFFFFFFFu / (dn >> 16)) << 14;
-  uint64_t t = ((uint64_t)1 << 63) - (uint64_t)dn * y0; /* (2 − v·y0) in Q62 */
-  return (uint32_t)(((uint64_t)y0 * (uint32_t)(t >> 32)) >> 30);
+  uint64_t t = ((uint64_t)1 << 63) - umul64(dn, y0); /* (2 − v·y0) in Q62 */
+  return (uint32_t)((umul64(y0, (uint32_t)(t >> 32))) >> 30);
 }
 
 /// A reciprocal 1/|d| ≈ m·2^-e, shared by several quotients with one divisor.
@@ -98,7 +149,7 @@ static int32_t rcp_mul(int64_t num, rcp_t r, int shift, int *sat) {
   if (k < 0)
     k = 0;
   uint32_t n32 = (uint32_t)(un >> k);
-  uint64_t prod = (uint64_t)n32 * r.m; /* < 2^63 */
+  uint64_t prod = umul64(n32, r.m); /* < 2^63 */
   int ex = shift - r.e + k;            /* result = prod·2^ex */
   uint64_t q;
   if (ex >= 0) {
@@ -161,7 +212,7 @@ static uint32_t atan_q30(uint32_t ratio) {
   return (uint32_t)(t0 + (((d >> 6) * frac) >> 10));
 }
 
-d6q_bam_t d6fix_atan2(int32_t y, int32_t x) {
+D6FIX_INLINE d6q_bam_t atan2_bam(int32_t y, int32_t x) {
   uint32_t ax = x < 0 ? 0u - (uint32_t)x : (uint32_t)x;
   uint32_t ay = y < 0 ? 0u - (uint32_t)y : (uint32_t)y;
   uint32_t mx = ax > ay ? ax : ay;
@@ -171,7 +222,7 @@ d6q_bam_t d6fix_atan2(int32_t y, int32_t x) {
   int s = clz32(mx);
   mx <<= s;
   mn <<= s;
-  uint32_t ratio = mn == mx ? 1u << 30 : (uint32_t)(((uint64_t)mn * rcp_norm(mx)) >> 32); /* Q30 */
+  uint32_t ratio = mn == mx ? 1u << 30 : (uint32_t)(umul64(mn, rcp_norm(mx)) >> 32); /* Q30 */
   uint32_t ang = atan_q30(ratio);
   if (ay > ax)
     ang = 0x40000000u - ang; /* π/2 − atan(x/y) */
@@ -181,6 +232,8 @@ d6q_bam_t d6fix_atan2(int32_t y, int32_t x) {
     ang = 0u - ang;
   return (d6q_bam_t)ang;
 }
+
+d6q_bam_t d6fix_atan2(int32_t y, int32_t x) { return atan2_bam(y, x); }
 
 static uint32_t sqrt_approx(uint64_t x);
 
@@ -198,8 +251,21 @@ d6q_bam_t d6fix_asin(d6q_trig_t s) {
     return D6Q_BAM_QUARTER_TURN;
   if (s <= -D6Q_TRIG_ONE)
     return -D6Q_BAM_QUARTER_TURN;
-  uint64_t c2 = ((uint64_t)1 << 60) - (uint64_t)((int64_t)s * s); /* Q60 */
-  return d6fix_atan2(s, (int32_t)d6fix_isqrt64(c2));
+  uint32_t as = s < 0 ? 0u - (uint32_t)s : (uint32_t)s;
+  int32_t a;
+  if (as <= ASIN_TAB_MAX_Q30) {
+    /* u = |s|·8/7 ∈ [0, 1] in Q30, 1024 steps: table with linear interpolation */
+    uint32_t u = (uint32_t)(umul64(as, EIGHT_SEVENTHS_Q30) >> 30);
+    uint32_t i = u >> 20;
+    int32_t frac = (int32_t)((u >> 4) & 0xFFFFu);
+    int32_t t0 = d6fix_asin_bam_tab[i];
+    int32_t d = d6fix_asin_bam_tab[i + 1] - t0; /* < 2^21 */
+    a = t0 + (((d >> 6) * frac) >> 10);
+  } else { /* steep part near ±1: atan2(|s|, √(1 − s²)) */
+    uint64_t c2 = ((uint64_t)1 << 60) - umul64(as, as); /* Q60 */
+    a = d6fix_atan2((int32_t)as, (int32_t)sqrt_approx(c2));
+  }
+  return s < 0 ? -a : a;
 }
 
 /* ---------------------------------------------------------------- params */
@@ -235,8 +301,8 @@ d6fix_status_t d6fix_params_init(d6fix_params_t *p) {
   if (st != D6FIX_OK)
     return st;
   p->d.t_mm = p->f_mm - p->e_mm;
-  p->d.rf_t_mm2_q12 = (int32_t)(((int64_t)p->rf_mm * p->d.t_mm) >> 20);
-  p->d.re2_mm2_q32 = (int64_t)p->re_mm * p->re_mm;
+  p->d.rf_t_mm2_q12 = (int32_t)((smul64(p->rf_mm, p->d.t_mm)) >> 20);
+  p->d.re2_mm2_q32 = smul64(p->re_mm, p->re_mm);
   return D6FIX_OK;
 }
 
@@ -319,7 +385,7 @@ d6fix_status_t d6fix_check_range(const d6fix_params_t *p, const int16_t counts[D
 /// Reciprocal with a fixed exponent: ≈ 2^E/d as int32 for 2^(E−31) < d < 2^31
 /// (d > 0). Returns 0 (caller flags) if d is below that range, so that the
 /// quotient would not fit. Relative error < 2^-29 + 2^(31 − (E − log2 d)).
-static int32_t rcp_fixed(int32_t d, int E) {
+D6FIX_INLINE int32_t rcp_fixed(int32_t d, int E) {
   if (d <= 0)
     return 0;
   int s = __builtin_clz((uint32_t)d);
@@ -333,7 +399,7 @@ static int32_t rcp_fixed(int32_t d, int E) {
 /// (num·rcp + 2^(S−1)) >> S as int32 for a constant S; ±INT32_MAX and *sat
 /// set when it does not fit.
 static int32_t mul_rcp(int32_t num, int32_t rcp, int S, int *sat) {
-  int64_t q = ((int64_t)num * rcp + ((int64_t)1 << (S - 1))) >> S;
+  int64_t q = (smul64(num, rcp) + ((int64_t)1 << (S - 1))) >> S;
   return sat32(q, sat);
 }
 
@@ -348,13 +414,13 @@ static uint32_t sqrt_approx(uint64_t x) {
   uint32_t mt = (uint32_t)(m >> 32);
   uint32_t y = (uint32_t)d6fix_rsqrt_q15_tab[(mt >> 24) - 64] << 15; /* 1/√v, Q30, ±2^-8 */
   {                                                              /* one Newton step: ±2^-15 */
-    uint32_t y2 = (uint32_t)(((uint64_t)y * y) >> 31);
-    uint32_t t = (uint32_t)(((uint64_t)mt * y2) >> 32);
-    y = (uint32_t)(((uint64_t)y * (3u * (1u << 29) - t)) >> 30);
+    uint32_t y2 = (uint32_t)((umul64(y, y)) >> 31);
+    uint32_t t = (uint32_t)((umul64(mt, y2)) >> 32);
+    y = (uint32_t)((umul64(y, 3u * (1u << 29) - t)) >> 30);
   }
   /* r ≈ √m, then r += (m − r²)/(2r): squares the relative error (2^-29) */
-  uint32_t r = (uint32_t)(((uint64_t)mt * y) >> 30);
-  int64_t e = (int64_t)(m - (uint64_t)r * r);
+  uint32_t r = (uint32_t)((umul64(mt, y)) >> 30);
+  int64_t e = (int64_t)(m - umul64(r, r));
   int64_t rr = (int64_t)r + (((e >> 24) * (int64_t)y) >> 39); /* |e| < 2^52 */
   if (rr > 0xFFFFFFFF)
     rr = 0xFFFFFFFF;
@@ -362,7 +428,7 @@ static uint32_t sqrt_approx(uint64_t x) {
 }
 
 /// sin and cos of one angle (one quadrant decode, two interpolations).
-static void sincos_q30(d6q_bam_t a, int32_t *sn, int32_t *cs) {
+D6FIX_INLINE void sincos_q30(d6q_bam_t a, int32_t *sn, int32_t *cs) {
   uint32_t u = (uint32_t)a;
   uint32_t q = u >> 30;
   uint32_t p = u & 0x3FFFFFFFu;
@@ -399,24 +465,18 @@ static void rotation(const d6q_bam_t theta[D6FIX_JOINTS], d6q_trig_t R[3][3], d6
   sincos_q30(theta[4], &s5, &c5);
   sincos_q30(theta[5], &s6, &c6);
   int32_t s4s5 = mulq(s4, s5, Q30), s4c5 = mulq(s4, c5, Q30);
-  R[0][0] = (int32_t)(((int64_t)c6 * c5 - (int64_t)s6 * s4s5) >> Q30);
+  R[0][0] = (int32_t)((smul64(c6, c5) - smul64(s6, s4s5)) >> Q30);
   R[0][1] = -mulq(s6, c4, Q30);
-  R[0][2] = (int32_t)(((int64_t)c6 * s5 + (int64_t)s6 * s4c5) >> Q30);
-  R[1][0] = (int32_t)(((int64_t)s6 * c5 + (int64_t)c6 * s4s5) >> Q30);
+  R[0][2] = (int32_t)((smul64(c6, s5) + smul64(s6, s4c5)) >> Q30);
+  R[1][0] = (int32_t)((smul64(s6, c5) + smul64(c6, s4s5)) >> Q30);
   R[1][1] = mulq(c6, c4, Q30);
-  R[1][2] = (int32_t)(((int64_t)s6 * s5 - (int64_t)c6 * s4c5) >> Q30);
+  R[1][2] = (int32_t)((smul64(s6, s5) - smul64(c6, s4c5)) >> Q30);
   R[2][0] = -mulq(c4, s5, Q30);
   R[2][1] = s4;
   R[2][2] = mulq(c4, c5, Q30);
-  rpy[0] = d6fix_atan2(-R[1][2], R[2][2]);
-  /* pitch = asin(R02) = atan2(R02, √(1 − R02²)); |R02| ≤ 1 up to rounding */
-  int32_t s = R[0][2];
-  if (s > D6Q_TRIG_ONE)
-    s = D6Q_TRIG_ONE;
-  if (s < -D6Q_TRIG_ONE)
-    s = -D6Q_TRIG_ONE;
-  rpy[1] = d6fix_atan2(s, (int32_t)sqrt_approx(((uint64_t)1 << 60) - (uint64_t)((int64_t)s * s)));
-  rpy[2] = d6fix_atan2(-R[0][1], R[0][0]);
+  rpy[0] = atan2_bam(-R[1][2], R[2][2]);
+  rpy[1] = d6fix_asin(R[0][2]); /* |R02| ≤ 1 up to rounding: clamped */
+  rpy[2] = atan2_bam(-R[0][1], R[0][0]);
 }
 
 /// Translation part: crank sin/cos, elbows, platform point in the delta
@@ -448,7 +508,7 @@ static d6fix_status_t translation(const d6fix_params_t *p, const d6q_bam_t theta
   /* σ = r1r2 + r1r3 + r2r3, det = √3/2·σ ∈ [65, 1.4e5] mm² in Q12, i.e.
    * [2^18, 2^30): its reciprocal 2^49/det is an int32 (E = 49), and for C, D
    * (which divide by σ = det/(√3/2)) it is scaled by √3/2. */
-  int64_t sig = (int64_t)r1 * r2 + (int64_t)r1 * r3 + (int64_t)r2 * r3; /* Q32 */
+  int64_t sig = smul64(r1, r2) + smul64(r1, r3) + smul64(r2, r3); /* Q32 */
   int32_t det = mulq((int32_t)(sig >> 20), SQRT3_2_Q30, Q30);
   int32_t rd = rcp_fixed(det, 49);
   if (rd == 0)
@@ -457,29 +517,30 @@ static d6fix_status_t translation(const d6fix_params_t *p, const d6q_bam_t theta
   /* x = A·z + B, y = C·z + D. Numerators: A, C in Q14 mm² (≤ 1.1e5 mm²),
    * B, D in Q6 mm³ (≤ 1.7e7 mm³); A, C → Q28 (shift 14 + 49 − 28 − 12 = 23),
    * B, D → Q16 mm (shift 6 + 49 − 16 − 12 = 27). */
-  int32_t An = (int32_t)(((int64_t)m12 * dz3 - (int64_t)m22 * dz2) >> 18);
-  int32_t Cn = (int32_t)(-((int64_t)r3 * dz2 + (int64_t)r2 * dz3) >> 18);
-  int32_t Bn = (int32_t)(((int64_t)m22 * g2 - (int64_t)m12 * g3) >> 22);
-  int32_t Dn = (int32_t)(((int64_t)r3 * g2 + (int64_t)r2 * g3) >> 22);
+  int32_t An = (int32_t)((smul64(m12, dz3) - smul64(m22, dz2)) >> 18);
+  int32_t Cn = (int32_t)(-(smul64(r3, dz2) + smul64(r2, dz3)) >> 18);
+  int32_t Bn = (int32_t)((smul64(m22, g2) - smul64(m12, g3)) >> 22);
+  int32_t Dn = (int32_t)((smul64(r3, g2) + smul64(r2, g3)) >> 22);
   int32_t A = mul_rcp(An, rd, 23, &sat);
   int32_t B = mul_rcp(Bn, rd, 27, &sat);
   int32_t C = mul_rcp(Cn, rs, 23, &sat);
   int32_t D = mul_rcp(Dn, rs, 27, &sat);
-  if (sat)
+  /* |B|, |D| ≤ 2^30 (16384 mm) keeps D + r1 and the squares below in range */
+  if (sat || out_of(B, 1 << 30) || out_of(D, 1 << 30))
     return D6FIX_ERR_SINGULAR;
   /* Sphere 1: x² + (y + r1)² + (z − z1)² = re² → a·z² + 2β·z + c = 0 */
   int32_t Dr = D + r1;
-  int64_t a64 = ((int64_t)1 << 28) + (((int64_t)A * A + (int64_t)C * C) >> 28);
+  int64_t a64 = ((int64_t)1 << 28) + ((smul64(A, A) + smul64(C, C)) >> 28);
   if (a64 >= ((int64_t)8 << 28))
     return D6FIX_ERR_SINGULAR;
   int32_t a = (int32_t)a64;                                            /* Q28 */
-  int32_t beta = (int32_t)(((int64_t)A * B + (int64_t)C * Dr) >> 28) - L->z[0]; /* Q16 mm */
-  int64_t c32 = (int64_t)B * B + (int64_t)Dr * Dr + (int64_t)L->z[0] * L->z[0] -
+  int32_t beta = sat32(((smul64(A, B) + smul64(C, Dr)) >> 28) - L->z[0], &sat); /* Q16 mm */
+  int64_t c32 = smul64(B, B) + smul64(Dr, Dr) + smul64(L->z[0], L->z[0]) -
                 p->d.re2_mm2_q32;                                      /* Q32 mm² */
   int32_t c12 = sat32(c32 >> 20, &sat);                                /* Q12 mm² */
   if (sat)
     return D6FIX_ERR_SINGULAR;
-  int64_t disc = (int64_t)beta * beta - (((int64_t)a * c12) >> 8);     /* Q32 mm² */
+  int64_t disc = smul64(beta, beta) - ((smul64(a, c12)) >> 8);     /* Q32 mm² */
   if (disc < 0)
     return D6FIX_ERR_UNREACHABLE;
   int64_t num = -((int64_t)beta + sqrt_approx((uint64_t)disc));        /* Q16 mm */
@@ -487,10 +548,15 @@ static d6fix_status_t translation(const d6fix_params_t *p, const d6q_bam_t theta
   int32_t z = mul_rcp(sat32(num, &sat), rcp_fixed(a, 59), 31, &sat); /* lower root */
   if (sat)
     return D6FIX_ERR_SINGULAR;
-  L->x0 = sat32((((int64_t)A * z) >> 28) + B, &sat);
-  L->y0 = sat32((((int64_t)C * z) >> 28) + D, &sat);
+  L->x0 = sat32(((smul64(A, z)) >> 28) + B, &sat);
+  L->y0 = sat32(((smul64(C, z)) >> 28) + D, &sat);
   L->z0 = z;
-  return sat ? D6FIX_ERR_SINGULAR : D6FIX_OK;
+  /* A real solution lies within t + rf + re < 480 mm of the base centre; a
+   * point beyond 1024 mm (2^26 in Q16) can only come from saturated inputs.
+   * The bound keeps the wrench's rod vectors and denominators in range. */
+  if (sat || out_of(L->x0, 1 << 26) || out_of(L->y0, 1 << 26) || out_of(z, 1 << 26))
+    return D6FIX_ERR_SINGULAR;
+  return D6FIX_OK;
 }
 
 static void legs_to_pose(const d6fix_params_t *p, const d6fix_legs_t *L, d6q_mm_t pos[3]) {
@@ -532,7 +598,7 @@ static int32_t rod_factor(int32_t tau, int32_t den, int *sat) {
   r -= 3 * (r >> 7);                      /* ·1000/1024 */
   if (den < 0)
     r = -r;
-  int64_t P = (int64_t)tau * r;
+  int64_t P = smul64(tau, r);
   if (P > ((int64_t)H_MAX << 25)) {
     *sat = 1;
     return H_MAX;
@@ -553,7 +619,7 @@ static d6fix_status_t pipeline(const d6fix_params_t *p, d6fix_state_t *out) {
   legs_to_pose(p, &L, out->pos_mm);
   rotation(out->theta, out->R, out->rpy);
   for (int i = 0; i < D6FIX_JOINTS; ++i) /* Q24 N·m = (Q24 N·m/turn · turn·2^32) >> 32 */
-    out->tau_nm[i] = (d6q_nm_t)(((int64_t)p->k_turn[i] * out->theta[i]) >> 32);
+    out->tau_nm[i] = (d6q_nm_t)((smul64(p->k_turn[i], out->theta[i])) >> 32);
   /* Rod vectors d_i = P − E_i in the sensor frame (x = −y0, y = x0, z = −z0),
    * elbows E_i = (cos φ_i·r_i, sin φ_i·r_i, rf·sin θ'_i), φ = 0, 120°, 240°;
    * rad_i = component of d_i along leg i's radial direction. */
@@ -579,20 +645,20 @@ static d6fix_status_t pipeline(const d6fix_params_t *p, d6fix_state_t *out) {
      * is clamped to ±2^28 (16 N/mm; |h·d| ≤ 4000 N per leg with |d| ≤ 250 mm)
      * and flagged, so F, Rᵀ·F (≤ √3·12000 N) and Rᵀ·M (|τ| < 64 N·m for any
      * k_turn, θ) fit their formats without further checks. */
-    int32_t w = (int32_t)(((int64_t)L.s[i] * rad[i] - (int64_t)L.c[i] * d[i][2]) >> 30);
+    int32_t w = (int32_t)((smul64(L.s[i], rad[i]) - smul64(L.c[i], d[i][2])) >> 30);
     int32_t den = mulq(p->rf_mm, w, 20);
     const int32_t nh = -rod_factor(out->tau_nm[i], den, &sat); /* F = −Σ h·d */
-    F[0] += (int64_t)nh * d[i][0];
-    F[1] += (int64_t)nh * d[i][1];
-    F[2] += (int64_t)nh * d[i][2];
+    F[0] += smul64(nh, d[i][0]);
+    F[1] += smul64(nh, d[i][1]);
+    F[2] += smul64(nh, d[i][2]);
   }
   const int32_t Fs[3] = {(int32_t)(F[0] >> 24), (int32_t)(F[1] >> 24), (int32_t)(F[2] >> 24)};
   const int32_t *M = &out->tau_nm[3];
   for (int j = 0; j < 3; ++j) { /* F_T = Rᵀ·F, M_T = Rᵀ·M */
-    int64_t fj = (int64_t)out->R[0][j] * Fs[0] + (int64_t)out->R[1][j] * Fs[1] +
-                 (int64_t)out->R[2][j] * Fs[2];
-    int64_t mj = (int64_t)out->R[0][j] * M[0] + (int64_t)out->R[1][j] * M[1] +
-                 (int64_t)out->R[2][j] * M[2];
+    int64_t fj = smul64(out->R[0][j], Fs[0]) + smul64(out->R[1][j], Fs[1]) +
+                 smul64(out->R[2][j], Fs[2]);
+    int64_t mj = smul64(out->R[0][j], M[0]) + smul64(out->R[1][j], M[1]) +
+                 smul64(out->R[2][j], M[2]);
     out->force_n[j] = (int32_t)(fj >> 30);
     out->moment_nm[j] = (int32_t)(mj >> 30);
   }
@@ -652,10 +718,10 @@ static int16_t to_i16(int32_t v, uint16_t bit, uint16_t *mask) {
  *   moment: Q24 → 25 µN·m:   ·40000/2^24 = ·625/2^18 */
 #define RPY_25URAD_Q36 4021239
 
-static int32_t wire_len(d6q_mm_t v) { return (int32_t)rshift_round((int64_t)v * 1000, 16); }
-static int32_t wire_rpy(d6q_bam_t v) { return (int32_t)rshift_round((int64_t)v * RPY_25URAD_Q36, 36); }
-static int32_t wire_force(d6q_n_t v) { return (int32_t)rshift_round((int64_t)v * 1000, 16); }
-static int32_t wire_moment(d6q_nm_t v) { return (int32_t)rshift_round((int64_t)v * 625, 18); }
+static int32_t wire_len(d6q_mm_t v) { return (int32_t)rshift_round(smul64(v, 1000), 16); }
+static int32_t wire_rpy(d6q_bam_t v) { return (int32_t)rshift_round(smul64(v, RPY_25URAD_Q36), 36); }
+static int32_t wire_force(d6q_n_t v) { return (int32_t)rshift_round(smul64(v, 1000), 16); }
+static int32_t wire_moment(d6q_nm_t v) { return (int32_t)rshift_round(smul64(v, 625), 18); }
 
 uint16_t d6fix_to_wire(const d6fix_state_t *s, d6fix_wire_t *w) {
   uint16_t m = 0;
