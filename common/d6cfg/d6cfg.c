@@ -4,7 +4,7 @@
  *   0  u32 magic        4  u16 version     6  u16 image bytes
  *   8  u16 zero[6]     20  i8 sign[6]     26  u8 variant   27 u8 stream_mask
  *  28  u16 rate_hz     30  u8 node_id     31  u8 can_fd
- *  32  u32 reserved (0)                   36  u32 crc32 of bytes 0..35      */
+ *  32  u8 zeroed      33  u8[3] reserved (0)   36  u32 crc32 of bytes 0..35 */
 #define OFF_MAGIC 0u
 #define OFF_VERSION 4u
 #define OFF_SIZE 6u
@@ -15,7 +15,8 @@
 #define OFF_RATE 28u
 #define OFF_NODE 30u
 #define OFF_FD 31u
-#define OFF_RESERVED 32u
+#define OFF_ZEROED 32u
+#define OFF_RESERVED 33u
 #define OFF_CRC 36u
 
 /* Nibble table: 64 bytes of flash instead of 1 KB, ~2x slower than a byte
@@ -57,6 +58,7 @@ void d6cfg_default(d6cfg_t *cfg) {
   cfg->rate_hz = 1000;
   cfg->node_id = 0;
   cfg->can_fd = 0;
+  cfg->zeroed = 0;
 }
 
 d6cfg_status_t d6cfg_validate(const d6cfg_t *cfg) {
@@ -72,6 +74,7 @@ d6cfg_status_t d6cfg_validate(const d6cfg_t *cfg) {
   if (cfg->rate_hz < D6CFG_RATE_MIN_HZ || cfg->rate_hz > D6CFG_RATE_MAX_HZ) return D6CFG_ERR_VALUE;
   if (cfg->node_id > 15u) return D6CFG_ERR_VALUE;
   if (cfg->can_fd > 1u) return D6CFG_ERR_VALUE;
+  if (cfg->zeroed > 1u) return D6CFG_ERR_VALUE;
   return D6CFG_OK;
 }
 
@@ -91,7 +94,8 @@ d6cfg_status_t d6cfg_encode(const d6cfg_t *cfg, uint8_t *image, size_t image_byt
   put16(image + OFF_RATE, cfg->rate_hz);
   image[OFF_NODE] = cfg->node_id;
   image[OFF_FD] = cfg->can_fd;
-  put32(image + OFF_RESERVED, 0);
+  image[OFF_ZEROED] = cfg->zeroed;
+  for (unsigned i = OFF_RESERVED; i < OFF_CRC; ++i) image[i] = 0;
   put32(image + OFF_CRC, d6cfg_crc32(0, image, OFF_CRC));
   return D6CFG_OK;
 }
@@ -115,6 +119,9 @@ static d6cfg_status_t parse(const uint8_t *image, size_t image_bytes, d6cfg_t *c
   cfg->rate_hz = get16(image + OFF_RATE);
   cfg->node_id = image[OFF_NODE];
   cfg->can_fd = image[OFF_FD];
+  cfg->zeroed = image[OFF_ZEROED];
+  for (unsigned i = OFF_RESERVED; i < OFF_CRC; ++i)
+    if (image[i] != 0u) return D6CFG_ERR_VALUE;
   return d6cfg_validate(cfg);
 }
 

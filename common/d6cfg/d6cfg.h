@@ -44,6 +44,7 @@ typedef struct {
   uint16_t rate_hz;                   ///< sampling/stream rate, D6CFG_RATE_MIN_HZ..MAX
   uint8_t node_id;                    ///< CAN node id, 0..15
   uint8_t can_fd;                     ///< 0 classic CAN, 1 CAN FD with bit-rate switching
+  uint8_t zeroed;                     ///< 1 once zero offsets were taken (ZERO command), else 0
 } d6cfg_t;
 
 typedef enum {
@@ -60,7 +61,7 @@ typedef enum {
 uint32_t d6cfg_crc32(uint32_t crc, const uint8_t *data, size_t n);
 
 /// Defaults: zero offsets 0, signs [+1 +1 +1 −1 −1 −1], variant original,
-/// wrench + pose at 1000 Hz, node 0, classic CAN.
+/// wrench + pose at 1000 Hz, node 0, classic CAN, not zeroed.
 void d6cfg_default(d6cfg_t *cfg);
 /// D6CFG_OK if every field is in range.
 d6cfg_status_t d6cfg_validate(const d6cfg_t *cfg);

@@ -38,6 +38,7 @@ static void random_cfg(d6cfg_t *c) {
   c->rate_hz = (uint16_t)(1u + rnd() % 2000u);
   c->node_id = (uint8_t)(rnd() & 15u);
   c->can_fd = (uint8_t)(rnd() & 1u);
+  c->zeroed = (uint8_t)(rnd() & 1u);
 }
 
 static void assert_default(const d6cfg_t *c) {
@@ -50,6 +51,7 @@ static void assert_default(const d6cfg_t *c) {
   assert_int_equal(c->stream_mask, d.stream_mask);
   assert_int_equal(c->node_id, d.node_id);
   assert_int_equal(c->can_fd, d.can_fd);
+  assert_int_equal(c->zeroed, d.zeroed);
 }
 
 static void test_crc32_check_value(void **state) {
@@ -89,6 +91,7 @@ static void test_round_trip_random(void **state) {
     assert_int_equal(c.rate_hz, d.rate_hz);
     assert_int_equal(c.node_id, d.node_id);
     assert_int_equal(c.can_fd, d.can_fd);
+    assert_int_equal(c.zeroed, d.zeroed);
   }
 }
 
