@@ -1,0 +1,332 @@
+#include "app.h"
+
+#include "board.h"
+
+/* ---- configuration ------------------------------------------------------ */
+
+static void apply_cfg(d6_app_t *app) {
+  d6fix_params_default(&app->fix, (d6fix_variant_t)app->cfg.variant);
+  for (int i = 0; i < D6FIX_JOINTS; ++i) app->fix.joint_sign[i] = app->cfg.joint_sign[i];
+  (void)d6fix_params_init(&app->fix); /* signs are ±1 (d6cfg_validate): cannot fail */
+  uint8_t img[D6CFG_IMAGE_BYTES];
+  if (d6cfg_encode(&app->cfg, img, sizeof img) == D6CFG_OK) {
+    app->cfg_crc = d6cfg_crc32(0, img, sizeof img);
+  } else {
+    app->cfg_crc = 0;
+  }
+}
+
+static void reset_stream_from_cfg(d6_app_t *app) {
+  app->content = app->cfg.stream_mask & D6_CAN_CONTENT_ALL;
+  if (app->content == 0u) app->content = D6_CAN_CONTENT_DEFAULT;
+  app->layout = app->cfg.can_fd ? D6_CAN_LAYOUT_FD : D6_CAN_LAYOUT_CLASSIC;
+  app->rate_hz = app->cfg.rate_hz;
+}
+
+void d6_app_init(d6_app_t *app, const uint8_t *cfg_image_or_null, size_t n, bool watchdog_reset,
+                 int64_t now_ns) {
+  const d6_app_t zero = {0};
+  *app = zero;
+  app->cfg_status = d6cfg_decode(cfg_image_or_null, n, &app->cfg);
+  app->watchdog_reset = watchdog_reset;
+  apply_cfg(app);
+  d6_erck_bank_init(&app->enc);
+  app->fix_status = D6FIX_OK;
+  reset_stream_from_cfg(app);
+  app->streaming = true;
+  app->boot_ns = now_ns;
+  app->next_heartbeat_ns = now_ns;
+}
+
+/* ---- one sample ---------------------------------------------------------- */
+
+static int32_t sub_sat(int32_t a, int32_t b) {
+  const int64_t d = (int64_t)a - (int64_t)b;
+  if (d > INT32_MAX) return INT32_MAX;
+  if (d < INT32_MIN) return INT32_MIN;
+  return (int32_t)d;
+}
+
+/* A wire value d6fix clamped is handed to the codec one step beyond int16, so
+ * the codec clips it again and flags the frame (D6_CAN_ST_SATURATED). */
+static int32_t wire_value(int16_t v, uint16_t sat_mask, unsigned bit) {
+  if ((sat_mask & (1u << bit)) == 0u) return v;
+  return v > 0 ? (int32_t)INT16_MAX + 1 : (int32_t)INT16_MIN - 1;
+}
+
+static uint8_t stream_status(const d6_app_t *app) {
+  uint8_t st = 0;
+  if (!app->sample.valid) st |= D6_CAN_ST_ENC_FAULT;
+  else if (!app->have_state) st |= D6_CAN_ST_KIN_FAULT;
+  if (app->tared) st |= D6_CAN_ST_TARED;
+  if (!app->cfg.zeroed) st |= D6_CAN_ST_NOT_ZEROED;
+  return st;
+}
+
+size_t d6_app_update(d6_app_t *app, const uint8_t frames[D6_ERCK_ENCODERS][D6_ERCK_FRAME_BYTES],
+                     const uint8_t *bus_flags_or_null, d6_can_frame_t *out, size_t max_frames) {
+  ++app->samples;
+  d6_erck_bank_decode(&app->enc, frames, bus_flags_or_null, &app->sample);
+  app->have_state = false;
+  if (app->sample.valid) {
+    app->fix_status = d6fix_update(&app->fix, app->sample.angle_counts, app->cfg.zero_counts,
+                                   &app->state);
+    if (app->fix_status == D6FIX_OK) {
+      app->have_state = true;
+      d6fix_state_t tared = app->state;
+      if (app->tared) {
+        for (int i = 0; i < 3; ++i) {
+          tared.force_n[i] = sub_sat(tared.force_n[i], app->bias_force[i]);
+          tared.moment_nm[i] = sub_sat(tared.moment_nm[i], app->bias_moment[i]);
+        }
+      }
+      if (d6fix_to_wire(&tared, &app->wire) != 0u) app->latched |= D6_CAN_FAULT_SATURATED;
+    } else {
+      ++app->kin_faults;
+    }
+  }
+  if (!app->streaming) return 0;
+
+  d6_can_sample_t s;
+  const uint16_t m = app->wire.sat_mask;
+  s.seq = app->seq;
+  s.status = stream_status(app);
+  for (unsigned i = 0; i < 3; ++i) {
+    s.position[i] = wire_value(app->wire.pos_um[i], m, i);
+    s.orientation[i] = wire_value(app->wire.rpy_25urad[i], m, 3 + i);
+    s.force[i] = wire_value(app->wire.force_mn[i], m, 6 + i);
+    s.moment[i] = wire_value(app->wire.moment_25unm[i], m, 9 + i);
+  }
+  for (int i = 0; i < D6_ERCK_ENCODERS; ++i) s.raw[i] = app->sample.angle_counts[i];
+  s.raw_err = app->sample.fault_mask;
+  const size_t nf =
+      d6_can_pack_sample(app->cfg.node_id, &s, app->content, app->layout, out, max_frames);
+  ++app->seq;
+  return nf;
+}
+
+/* ---- commands ------------------------------------------------------------ */
+
+static void prepare_store(d6_app_t *app, d6_app_reply_t *r, const d6cfg_t *before) {
+  app->cfg_before_store = *before;
+  if (d6cfg_encode(&app->cfg, app->image, sizeof app->image) != D6CFG_OK) {
+    app->cfg = *before;
+    r->ack.result = D6_CAN_NACK_ARGUMENT;
+    return;
+  }
+  r->effects |= D6_APP_FX_STORE;
+  apply_cfg(app);
+}
+
+void d6_app_command(d6_app_t *app, const d6_can_frame_t *frame, d6_app_reply_t *r) {
+  const d6_app_reply_t none = {0};
+  *r = none;
+  /* Only our COMMAND id (the board filters too); a wrong length is NACKed. */
+  if (frame->id != d6_can_id(D6_CAN_MSG_COMMAND, app->cfg.node_id)) return;
+  r->respond = true;
+  d6_can_command_t c = {0};
+  const d6_can_err_t err = d6_can_unpack_command(frame, NULL, &c);
+  r->ack.opcode = c.opcode;
+  r->ack.token = c.token;
+  r->ack.result = (uint8_t)d6_can_nack_for(err);
+  r->ack.detail = 0;
+  if (err != D6_CAN_OK) {
+    ++app->bad_commands;
+    return;
+  }
+  const d6cfg_t before = app->cfg;
+  switch ((d6_can_opcode_t)c.opcode) {
+    case D6_CAN_OP_TARE:
+      if (!app->have_state) {
+        r->ack.result = D6_CAN_NACK_FAULT;
+        break;
+      }
+      for (int i = 0; i < 3; ++i) {
+        app->bias_force[i] = app->state.force_n[i];
+        app->bias_moment[i] = app->state.moment_nm[i];
+      }
+      app->tared = true;
+      break;
+    case D6_CAN_OP_CLEAR_TARE:
+      app->tared = false;
+      break;
+    case D6_CAN_OP_ZERO:
+      if (!app->sample.valid) {
+        r->ack.result = D6_CAN_NACK_FAULT;
+        break;
+      }
+      for (int i = 0; i < D6_ERCK_ENCODERS; ++i) app->cfg.zero_counts[i] = app->sample.angle_counts[i];
+      app->cfg.zeroed = 1;
+      app->tared = false; /* the bias was taken against the old neutral pose */
+      prepare_store(app, r, &before);
+      break;
+    case D6_CAN_OP_SET_STREAM: {
+      const uint8_t content = c.content;
+      if (c.rate_hz > D6_APP_RATE_MAX_HZ ||
+          d6_can_bus_load_ppm(c.rate_hz, content, c.layout) > D6_APP_BUS_LOAD_MAX_PPM) {
+        r->ack.result = D6_CAN_NACK_RATE;
+        r->ack.detail = app->rate_hz;
+        break;
+      }
+      if (c.rate_hz != app->rate_hz) r->effects |= D6_APP_FX_RATE;
+      if (c.layout != app->layout) r->effects |= D6_APP_FX_BUS;
+      app->rate_hz = c.rate_hz;
+      app->content = content;
+      app->layout = c.layout;
+      r->ack.detail = app->rate_hz;
+      break;
+    }
+    case D6_CAN_OP_START:
+      app->streaming = true;
+      break;
+    case D6_CAN_OP_STOP:
+      app->streaming = false;
+      break;
+    case D6_CAN_OP_REBOOT:
+      r->effects |= D6_APP_FX_REBOOT;
+      break;
+    case D6_CAN_OP_QUERY:
+      r->status_info = true;
+      r->ack.detail = app->cfg_crc;
+      break;
+    case D6_CAN_OP_SET_NODE_ID:
+      app->cfg.node_id = c.node_id;
+      prepare_store(app, r, &before);
+      /* The new id takes effect after a reboot: keep answering on the old one. */
+      break;
+    default:
+      r->ack.result = D6_CAN_NACK_OPCODE;
+      break;
+  }
+  if (c.opcode == D6_CAN_OP_SET_NODE_ID && (r->effects & D6_APP_FX_STORE)) {
+    /* Keep the running node id until reboot; the stored record has the new one. */
+    app->cfg.node_id = before.node_id;
+    apply_cfg(app);
+  }
+  if (r->ack.result != D6_CAN_ACK_OK) ++app->bad_commands;
+}
+
+void d6_app_store_failed(d6_app_t *app, d6_app_reply_t *reply) {
+  app->cfg = app->cfg_before_store;
+  apply_cfg(app);
+  reply->ack.result = D6_CAN_NACK_STORAGE;
+  reply->effects &= (uint8_t)~D6_APP_FX_STORE;
+  ++app->bad_commands;
+}
+
+/* ---- heartbeat ----------------------------------------------------------- */
+
+uint16_t d6_app_faults(const d6_app_t *app) {
+  uint16_t f = app->latched;
+  if (!app->sample.valid && app->samples > 0u) f |= D6_CAN_FAULT_ENCODER;
+  for (int i = 0; i < D6_ERCK_ENCODERS; ++i) {
+    if (app->sample.flags[i] & (D6_ERCK_F_FIELD_STRONG | D6_ERCK_F_FIELD_WEAK))
+      f |= D6_CAN_FAULT_MAGNET;
+  }
+  if (app->sample.valid && !app->have_state && app->samples > 0u) f |= D6_CAN_FAULT_KINEMATICS;
+  if (app->cfg_status != D6CFG_OK && app->cfg_status != D6CFG_ERR_EMPTY)
+    f |= D6_CAN_FAULT_CONFIG_DEFAULT;
+  if (!app->cfg.zeroed) f |= D6_CAN_FAULT_NOT_ZEROED;
+  if (app->watchdog_reset) f |= D6_CAN_FAULT_WATCHDOG;
+  return f;
+}
+
+size_t d6_app_status_info(d6_app_t *app, int64_t now_ns, d6_can_frame_t out[2]) {
+  d6_can_status_t st;
+  st.faults = d6_app_faults(app);
+  st.streaming = app->streaming;
+  st.content = app->content;
+  st.layout = app->layout;
+  st.rate_hz = app->rate_hz;
+  const int64_t up_s = (now_ns - app->boot_ns) / 1000000000;
+  st.uptime_s = up_s < 0 ? 0u : (up_s > 0xFFFFFF ? 0xFFFFFFu : (uint32_t)up_s);
+  (void)d6_can_pack_status(app->cfg.node_id, &st, &out[0]);
+  d6_can_info_t in;
+  in.fw_major = D6_APP_FW_MAJOR;
+  in.fw_minor = D6_APP_FW_MINOR;
+  in.fw_patch = D6_APP_FW_PATCH;
+  in.protocol = D6_CAN_PROTOCOL_VERSION;
+  in.config_crc = app->cfg_crc;
+  (void)d6_can_pack_info(app->cfg.node_id, &in, &out[1]);
+  app->latched = 0;
+  return 2;
+}
+
+size_t d6_app_heartbeat(d6_app_t *app, int64_t now_ns, d6_can_frame_t out[2]) {
+  if (now_ns < app->next_heartbeat_ns) return 0;
+  app->next_heartbeat_ns += D6_APP_HEARTBEAT_NS;
+  if (app->next_heartbeat_ns <= now_ns) app->next_heartbeat_ns = now_ns + D6_APP_HEARTBEAT_NS;
+  return d6_app_status_info(app, now_ns, out);
+}
+
+/* ---- glue ---------------------------------------------------------------- */
+
+static void send_all(d6_app_t *app, d6_board_t *b, const d6_can_frame_t *f, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    if (!d6_board_can_send(b, &f[i])) {
+      ++app->tx_dropped;
+      app->latched |= D6_CAN_FAULT_TX_OVERRUN;
+    }
+  }
+}
+
+/* At most this many commands per tick, so a flood cannot starve the stream. */
+#define APP_COMMANDS_PER_TICK 4
+
+void d6_app_step(d6_app_t *app, d6_board_t *b, int32_t missed_ticks) {
+  d6_can_frame_t out[D6_APP_MAX_FRAMES_PER_TICK];
+  if (missed_ticks > 0) {
+    app->deadline_misses += (uint32_t)missed_ticks;
+    app->latched |= D6_CAN_FAULT_DEADLINE;
+  }
+  uint8_t frames[D6_ERCK_ENCODERS][D6_ERCK_FRAME_BYTES];
+  uint8_t bus[D6_ERCK_ENCODERS];
+  d6_board_read_encoders(b, frames, bus);
+  send_all(app, b, out, d6_app_update(app, frames, bus, out, D6_CAN_MAX_FRAMES_PER_SAMPLE));
+
+  for (int k = 0; k < APP_COMMANDS_PER_TICK; ++k) {
+    d6_can_frame_t in;
+    if (!d6_board_can_recv(b, &in)) break;
+    d6_app_reply_t r;
+    d6_app_command(app, &in, &r);
+    if (!r.respond) continue;
+    if ((r.effects & D6_APP_FX_STORE) && !d6_board_cfg_write(b, app->image, sizeof app->image)) {
+      d6_app_store_failed(app, &r);
+    }
+    size_t n = 0;
+    (void)d6_can_pack_ack(app->cfg.node_id, &r.ack, &out[n++]);
+    if (r.status_info) n += d6_app_status_info(app, d6_board_time_ns(b), &out[n]);
+    send_all(app, b, out, n);
+    if (r.effects & D6_APP_FX_RATE) d6_board_set_rate_hz(b, app->rate_hz);
+    if (r.effects & D6_APP_FX_BUS) d6_board_can_set_fd(b, app->layout == D6_CAN_LAYOUT_FD);
+    if (r.effects & D6_APP_FX_REBOOT) {
+      d6_board_reboot(b);
+      return; /* ports that return restart at the next wait_tick */
+    }
+  }
+  if (d6_board_can_error_seen(b)) app->latched |= D6_CAN_FAULT_BUS_ERROR;
+  send_all(app, b, out, d6_app_heartbeat(app, d6_board_time_ns(b), out));
+  d6_board_watchdog_kick(b);
+}
+
+static void boot(d6_app_t *app, d6_board_t *b) {
+  uint8_t img[D6CFG_IMAGE_BYTES];
+  const bool ok = d6_board_cfg_read(b, img, sizeof img);
+  d6_app_init(app, ok ? img : NULL, sizeof img, d6_board_reset_by_watchdog(b), d6_board_time_ns(b));
+  d6_board_can_filter(b, app->cfg.node_id);
+  d6_board_can_set_fd(b, app->layout == D6_CAN_LAYOUT_FD);
+  d6_board_set_rate_hz(b, app->rate_hz);
+}
+
+void d6_app_run(d6_app_t *app, d6_board_t *b) {
+  boot(app, b);
+  for (;;) {
+    const int32_t t = d6_board_wait_tick(b);
+    if (t == D6_BOARD_REBOOT) {
+      boot(app, b);
+      continue;
+    }
+    if (t < 0) return;
+    d6_app_step(app, b, t);
+  }
+}

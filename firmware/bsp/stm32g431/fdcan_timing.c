@@ -1,0 +1,53 @@
+#include "fdcan_timing.h"
+
+bool g4_fdcan_timing(uint32_t clk_hz, uint32_t bps, uint16_t sample_permille, bool data_phase,
+                     g4_bit_timing_t *out) {
+  if (bps == 0u || clk_hz < bps || sample_permille < 500u || sample_permille > 950u) return false;
+  const uint32_t brp_max = data_phase ? 32u : 512u;
+  const uint32_t seg1_max = data_phase ? 32u : 256u;
+  const uint32_t seg2_max = data_phase ? 16u : 128u;
+  for (uint32_t brp = 1; brp <= brp_max; ++brp) {
+    if (clk_hz % (brp * bps) != 0u) continue;
+    const uint32_t tq = clk_hz / (brp * bps);
+    if (tq < 4u || tq > 1u + seg1_max + seg2_max) continue;
+    /* Sample point after 1 + tseg1 quanta. */
+    uint32_t seg1 = (tq * sample_permille + 500u) / 1000u - 1u;
+    if (seg1 > seg1_max) seg1 = seg1_max;
+    uint32_t seg2 = tq - 1u - seg1;
+    if (seg2 > seg2_max) {
+      seg2 = seg2_max;
+      seg1 = tq - 1u - seg2;
+    }
+    if (seg2 < 1u) {
+      seg2 = 1u;
+      seg1 = tq - 2u;
+    }
+    if (seg1 < 1u || seg1 > seg1_max) continue;
+    out->brp = (uint16_t)brp;
+    out->tseg1 = (uint16_t)seg1;
+    out->tseg2 = (uint16_t)seg2;
+    out->sjw = (uint16_t)seg2;
+    return true;
+  }
+  return false;
+}
+
+uint32_t g4_fdcan_nbtp(const g4_bit_timing_t *t) {
+  return ((uint32_t)(t->sjw - 1u) << 25) | ((uint32_t)(t->brp - 1u) << 16) |
+         ((uint32_t)(t->tseg1 - 1u) << 8) | (uint32_t)(t->tseg2 - 1u);
+}
+
+uint32_t g4_fdcan_dbtp(const g4_bit_timing_t *t) {
+  return ((uint32_t)(t->brp - 1u) << 16) | ((uint32_t)(t->tseg1 - 1u) << 8) |
+         ((uint32_t)(t->tseg2 - 1u) << 4) | (uint32_t)(t->sjw - 1u);
+}
+
+static const uint8_t dlc_len[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24, 32, 48, 64};
+
+uint8_t g4_fdcan_dlc_to_len(uint8_t dlc) { return dlc_len[dlc & 0xFu]; }
+
+uint8_t g4_fdcan_len_to_dlc(uint8_t len) {
+  for (uint8_t d = 0; d < 16u; ++d)
+    if (dlc_len[d] == len) return d;
+  return 0xFFu;
+}
