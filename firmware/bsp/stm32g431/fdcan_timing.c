@@ -6,30 +6,35 @@ bool g4_fdcan_timing(uint32_t clk_hz, uint32_t bps, uint16_t sample_permille, bo
   const uint32_t brp_max = data_phase ? 32u : 512u;
   const uint32_t seg1_max = data_phase ? 32u : 256u;
   const uint32_t seg2_max = data_phase ? 16u : 128u;
+  bool found = false;
+  uint32_t best_err = UINT32_MAX;
   for (uint32_t brp = 1; brp <= brp_max; ++brp) {
     if (clk_hz % (brp * bps) != 0u) continue;
     const uint32_t tq = clk_hz / (brp * bps);
     if (tq < 4u || tq > 1u + seg1_max + seg2_max) continue;
-    /* Sample point after 1 + tseg1 quanta. */
+    /* Sample point after 1 + tseg1 quanta, as near the wish as the limits allow. */
     uint32_t seg1 = (tq * sample_permille + 500u) / 1000u - 1u;
     if (seg1 > seg1_max) seg1 = seg1_max;
+    if (seg1 > tq - 2u) seg1 = tq - 2u;
     uint32_t seg2 = tq - 1u - seg1;
     if (seg2 > seg2_max) {
       seg2 = seg2_max;
       seg1 = tq - 1u - seg2;
     }
-    if (seg2 < 1u) {
-      seg2 = 1u;
-      seg1 = tq - 2u;
-    }
     if (seg1 < 1u || seg1 > seg1_max) continue;
-    out->brp = (uint16_t)brp;
-    out->tseg1 = (uint16_t)seg1;
-    out->tseg2 = (uint16_t)seg2;
-    out->sjw = (uint16_t)seg2;
-    return true;
+    const uint32_t sp = 1000u * (1u + seg1) / tq;
+    const uint32_t err = sp > sample_permille ? sp - sample_permille : sample_permille - sp;
+    /* Smallest sample-point error; among equals the smallest prescaler. */
+    if (err < best_err) {
+      best_err = err;
+      out->brp = (uint16_t)brp;
+      out->tseg1 = (uint16_t)seg1;
+      out->tseg2 = (uint16_t)seg2;
+      out->sjw = (uint16_t)seg2;
+      found = true;
+    }
   }
-  return false;
+  return found;
 }
 
 uint32_t g4_fdcan_nbtp(const g4_bit_timing_t *t) {

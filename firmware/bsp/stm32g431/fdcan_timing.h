@@ -18,9 +18,10 @@ typedef struct {
 
 /// Nominal (arbitration) phase limits: BRP 1..512, TSEG1 1..256, TSEG2 1..128.
 /// Data phase limits: BRP 1..32, TSEG1 1..32, TSEG2 1..16.
-/// Picks the smallest prescaler that divides the clock into an integer number
-/// of quanta per bit within the limits (the most quanta, best resolution),
-/// with the sample point nearest sample_permille (e.g. 800) and SJW = tseg2.
+/// Among the prescalers that divide the clock into an integer number of
+/// quanta per bit within the limits, picks the one whose sample point comes
+/// nearest sample_permille (e.g. 800), the smallest prescaler (most quanta)
+/// among equals; SJW = tseg2.
 /// false when no exact division exists.
 bool g4_fdcan_timing(uint32_t clk_hz, uint32_t bps, uint16_t sample_permille, bool data_phase,
                      g4_bit_timing_t *out);
