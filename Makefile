@@ -55,6 +55,13 @@ bench: setup
 	cmake --build $(BUILD)/bench -j $(JOBS)
 	@bash scripts/bench $(BUILD)/bench
 
+firmware:
+	cmake -S firmware -B $(BUILD)/firmware $(GEN) -DCMAKE_TOOLCHAIN_FILE=$(CURDIR)/firmware/cmake/arm-none-eabi.cmake -DCMAKE_BUILD_TYPE=Release -DD6_WERROR=$(WERROR)
+	cmake --build $(BUILD)/firmware -j $(JOBS)
+
+flash: firmware
+	@bash firmware/flash.sh $(BUILD)/firmware/delta6-fw.elf
+
 format:
 	@find common firmware host sim tests \( -name '*.c' -o -name '*.h' -o -name '*.cpp' -o -name '*.hpp' \) -print0 | xargs -0 -r clang-format -i
 

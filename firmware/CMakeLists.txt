@@ -9,8 +9,12 @@
 #   build/firmware/delta6-fw.{elf,bin,hex,map} and the QEMU harnesses that
 #   count instructions per update (fil-update-m4.elf, fil-update-m0p.elf).
 cmake_minimum_required(VERSION 3.20)
-if(CMAKE_CROSSCOMPILING AND CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  # Top level: the toolchain file sets CMAKE_CROSSCOMPILING during project().
   project(delta6_firmware VERSION 0.1.0 LANGUAGES C)
+  if(NOT CMAKE_CROSSCOMPILING)
+    message(FATAL_ERROR "firmware/ as a top-level project is the cross build: use `make firmware` (toolchain firmware/cmake/arm-none-eabi.cmake); the host build is the root CMakeLists.txt")
+  endif()
   set(CMAKE_C_STANDARD 99)
   set(CMAKE_C_STANDARD_REQUIRED ON)
   set(CMAKE_C_EXTENSIONS OFF)
@@ -19,19 +23,15 @@ if(CMAKE_CROSSCOMPILING AND CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   include(D6)
   include(cmake/image.cmake)
   return()
-elseif(CMAKE_CROSSCOMPILING)
-  message(FATAL_ERROR "firmware/: the cross build is its own project: cmake -S firmware -DCMAKE_TOOLCHAIN_FILE=firmware/cmake/arm-none-eabi.cmake")
 endif()
 
 # ---- host build -------------------------------------------------------------
 add_library(d6_app STATIC app/app.c)
 target_include_directories(d6_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/app)
-target_link_libraries(d6_app PUBLIC d6_erck d6cfg d6fix d6_can)
+target_link_libraries(d6_app PUBLIC d6_erck d6cfg d6fix d6_can_codec)
 
 # Bit timing of the FDCAN driver is portable: unit-tested on the host.
 add_library(d6_fdcan_timing STATIC bsp/stm32g431/fdcan_timing.c)
 target_include_directories(d6_fdcan_timing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bsp/stm32g431)
 
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/posix/CMakeLists.txt")
-  add_subdirectory(posix)
-endif()
+add_subdirectory(posix)

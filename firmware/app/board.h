@@ -28,6 +28,10 @@ int64_t d6_board_time_ns(d6_board_t *b);
 /// Sets the sampling period of d6_board_wait_tick (1..D6CFG_RATE_MAX_HZ).
 void d6_board_set_rate_hz(d6_board_t *b, uint32_t rate_hz);
 
+/// The rate to boot with, given the stored one: the MCU returns it as is; the
+/// POSIX port may override it (--rate).
+uint32_t d6_board_boot_rate_hz(d6_board_t *b, uint32_t stored_rate_hz);
+
 /// Blocks until the next sampling tick. Returns the number of ticks missed
 /// since the previous call (0 when on time; the schedule then restarts from
 /// now), or a negative value when the board asks the application to stop

@@ -5,9 +5,8 @@ set(D6_BSP "${CMAKE_CURRENT_SOURCE_DIR}/bsp/stm32g431")
 
 # Portable sources shared with the host: encoder frames, config record,
 # fixed-point pipeline (integer only), CAN codec. Host-only helpers of d6fix
-# (conversions from the double model) are not part of the image.
-file(GLOB D6FIX_SOURCES "${D6_COMMON}/d6fix/*.c")
-list(FILTER D6FIX_SOURCES EXCLUDE REGEX "host")
+# (d6fix_params.c: conversions from the double model) are not part of the image.
+set(D6FIX_SOURCES ${D6_COMMON}/d6fix/d6fix.c ${D6_COMMON}/d6fix/d6fix_tables.c)
 set(D6_PORTABLE_SOURCES
   ${D6_COMMON}/erck/d6_erck.c
   ${D6_COMMON}/d6cfg/d6cfg.c

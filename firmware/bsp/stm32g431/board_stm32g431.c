@@ -32,6 +32,11 @@ void d6_board_set_rate_hz(d6_board_t *b, uint32_t rate_hz) {
   b->next_us = g4_tim2_us() + b->period_us;
 }
 
+uint32_t d6_board_boot_rate_hz(d6_board_t *b, uint32_t stored_rate_hz) {
+  (void)b;
+  return stored_rate_hz;
+}
+
 int32_t d6_board_wait_tick(d6_board_t *b) {
   int32_t missed = 0;
   /* Late: count the whole periods already gone and restart from now. */
