@@ -12,7 +12,7 @@ set(D6_PORTABLE_SOURCES
   ${D6_COMMON}/d6cfg/d6cfg.c
   ${D6FIX_SOURCES}
   ${D6_COMMON}/can/d6_can.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/app/app.c)
+  ${CMAKE_CURRENT_SOURCE_DIR}/app/app.c ${CMAKE_CURRENT_SOURCE_DIR}/app/app_run.c)
 set(D6_FW_INCLUDES ${D6_COMMON} ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/app)
 
 set(D6_FW_COMMON_FLAGS -mthumb -O2 -ffunction-sections -fdata-sections -fno-common -g)
