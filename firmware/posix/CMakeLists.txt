@@ -4,7 +4,6 @@ add_library(d6_counts_line STATIC counts_line.c)
 target_include_directories(d6_counts_line PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(d6_counts_line PUBLIC d6_erck)
 
-if(TARGET d6_can_port)
-  add_executable(delta6-virtual main.c board_posix.c can_port_posix.cpp ../app/app_run.c)
-  target_link_libraries(delta6-virtual PRIVATE d6_app d6_counts_line d6_can_port)
-endif()
+add_executable(delta6-virtual main.c board_posix.c can_port_posix.cpp ../app/app_run.c)
+target_link_libraries(delta6-virtual PRIVATE d6_app d6_counts_line d6_can_host)
+
