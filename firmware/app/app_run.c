@@ -25,6 +25,10 @@ void d6_app_step(d6_app_t *app, d6_board_t *b, int32_t missed_ticks) {
   uint8_t frames[D6_ERCK_ENCODERS][D6_ERCK_FRAME_BYTES];
   uint8_t bus[D6_ERCK_ENCODERS];
   d6_board_read_encoders(b, frames, bus);
+  /* Heartbeat first: a receiver that starts with it knows the stream's
+   * content before the first sample's frames arrive. */
+  if (d6_board_can_error_seen(b)) app->latched |= D6_CAN_FAULT_BUS_ERROR;
+  send_all(app, b, out, d6_app_heartbeat(app, d6_board_time_ns(b), out));
   send_all(app, b, out, d6_app_update(app, frames, bus, out, D6_CAN_MAX_FRAMES_PER_SAMPLE));
 
   for (int k = 0; k < APP_COMMANDS_PER_TICK; ++k) {
@@ -47,8 +51,6 @@ void d6_app_step(d6_app_t *app, d6_board_t *b, int32_t missed_ticks) {
       return; /* ports that return restart at the next wait_tick */
     }
   }
-  if (d6_board_can_error_seen(b)) app->latched |= D6_CAN_FAULT_BUS_ERROR;
-  send_all(app, b, out, d6_app_heartbeat(app, d6_board_time_ns(b), out));
   d6_board_watchdog_kick(b);
 }
 

@@ -1,0 +1,7 @@
+# delta6-virtual → UDP CAN bus → sensor client, against the double model.
+add_executable(test-virtual-sensor test_virtual_sensor.cpp)
+target_link_libraries(test-virtual-sensor PRIVATE d6_can_host d6cfg delta6 m)
+set_target_properties(test-virtual-sensor PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
+add_dependencies(test-virtual-sensor delta6-virtual)
+d6_add_script_test(NAME test-virtual-sensor COMMAND $<TARGET_FILE:test-virtual-sensor> TIMEOUT 60
+  LABELS integration)

@@ -1,0 +1,296 @@
+// End to end: delta6-virtual (the firmware's application, POSIX port) fed
+// with known encoder counts on stdin → CAN frames on the UDP loopback bus →
+// the host sensor client (host/can) → pose and wrench compared with the
+// double model (common/delta6) within the wire quantisation plus the
+// fixed-point budget, the sequence unbroken. Then corrupted encoder frames
+// (mismatched inverse, diagnostic, disconnected) → the sample arrives with
+// D6_CAN_ST_ENC_FAULT and carries no wrench computed from it. Also: ZERO at
+// the neutral pose is stored in the flash file and survives a restart; QUERY
+// reports the stored record's CRC.
+//
+// Exit 77 (skipped) when the UDP bus cannot be opened here (no multicast
+// route on loopback: scripts/setup adds it).
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "can/port.hpp"
+#include "can/sensor_client.hpp"
+#include "d6cfg/d6cfg.h"
+#include "delta6/delta6.h"
+
+extern char **environ;
+
+namespace {
+
+int failures = 0;
+#define CHECK(cond)                                                          \
+  do {                                                                       \
+    if (!(cond)) {                                                           \
+      std::fprintf(stderr, "FAIL %s:%d: %s\n", __FILE__, __LINE__, #cond);   \
+      ++failures;                                                            \
+    }                                                                        \
+  } while (0)
+
+uint32_t rng_state = 0x5EED1234u;
+uint32_t rnd() {
+  rng_state ^= rng_state << 13;
+  rng_state ^= rng_state >> 17;
+  rng_state ^= rng_state << 5;
+  return rng_state;
+}
+
+/// delta6-virtual as a child process, counts written to its stdin.
+class VirtualSensor {
+ public:
+  VirtualSensor(const std::string &bin, const std::string &can, const std::string &flash) {
+    int fds[2];
+    if (pipe(fds) != 0) std::abort();
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, fds[0], 0);
+    posix_spawn_file_actions_addclose(&fa, fds[1]);
+    std::vector<std::string> args = {bin, "--can", can, "--counts", "stdin", "--fast",
+                                     "--flash", flash};
+    std::vector<char *> argv;
+    for (auto &a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, bin.c_str(), &fa, nullptr, argv.data(), environ) != 0) {
+      std::perror("posix_spawn delta6-virtual");
+      std::exit(1);
+    }
+    posix_spawn_file_actions_destroy(&fa);
+    close(fds[0]);
+    in_ = fds[1];
+  }
+  ~VirtualSensor() {
+    if (pid_ > 0) {
+      kill(pid_, SIGTERM);
+      (void)finish();
+    }
+  }
+  void line(const std::string &l) {
+    const std::string s = l + "\n";
+    if (write(in_, s.data(), s.size()) != static_cast<ssize_t>(s.size())) std::perror("write");
+  }
+  /// Closes stdin (end of input) and returns the exit status.
+  int finish() {
+    if (in_ >= 0) close(in_);
+    in_ = -1;
+    int st = 0;
+    if (pid_ > 0 && waitpid(pid_, &st, 0) == pid_) {
+      pid_ = -1;
+      return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    }
+    return -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int in_ = -1;
+};
+
+std::string counts_line(const std::array<uint16_t, 6> &raw) {
+  std::string s;
+  for (auto r : raw) s += std::to_string(r) + " ";
+  return s;
+}
+
+/// Waits for the sample with unwrapped sequence number `seq`.
+std::optional<d6::can::Sample> wait_sample(d6::can::SensorClient &c, uint64_t seq,
+                                           std::optional<d6::can::Sample> &last) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (last && last->seq == seq) return last;
+    if (c.poll(1) < 0) return std::nullopt;
+  }
+  if (last && last->seq == seq) return last;
+  return std::nullopt;
+}
+
+bool near(double a, double b, double tol) { return std::fabs(a - b) <= tol; }
+
+}  // namespace
+
+int main() {
+  const char *bin_dir = std::getenv("D6_BIN_DIR");
+  const std::string bin = std::string(bin_dir ? bin_dir : "build/bin") + "/delta6-virtual";
+  if (access(bin.c_str(), X_OK) != 0) {
+    std::fprintf(stderr, "FAIL: %s not found\n", bin.c_str());
+    return 1;
+  }
+  // A bus of our own: group and port from the pid, so parallel runs don't meet.
+  const int pid = static_cast<int>(getpid());
+  const std::string can = "udp:239.255." + std::to_string(10 + pid % 200) + "." +
+                          std::to_string(1 + (pid / 200) % 250) + ":" +
+                          std::to_string(20000 + pid % 20000);
+  std::unique_ptr<d6::can::Port> port;
+  try {
+    port = d6::can::open_port(can);
+  } catch (const std::exception &e) {
+    std::printf("SKIP: cannot open the UDP CAN bus %s: %s\n", can.c_str(), e.what());
+    return 77;
+  }
+  char dir_tmpl[] = "/tmp/d6-virtual-XXXXXX";
+  if (mkdtemp(dir_tmpl) == nullptr) return 1;
+  const std::string flash = std::string(dir_tmpl) + "/flash.bin";
+
+  d6::can::SensorClient client(*port, 0);
+  std::optional<d6::can::Sample> last;
+  client.on_sample([&](const d6::can::Sample &s) { last = s; });
+
+  d6_params_t p;
+  d6_params_default(&p);
+  std::array<uint16_t, 6> zero{};
+  for (auto &z : zero) z = static_cast<uint16_t>(rnd() & 0x3FFF);
+
+  uint64_t seq = 0;
+  {
+    VirtualSensor vs(bin, can, flash);
+    // 1. Neutral pose, then ZERO: the sensor stores the offsets; then raw counts on.
+    vs.line(counts_line(zero));
+    auto s0 = wait_sample(client, seq, last);
+    CHECK(s0.has_value());
+    if (!s0) {
+      std::fprintf(stderr, "FAIL: no sample from delta6-virtual on %s\n", can.c_str());
+      return 1;
+    }
+    CHECK(s0->status & D6_CAN_ST_NOT_ZEROED);
+    std::thread feeder([&] {  // commands are answered at the next tick
+      std::this_thread::sleep_for(std::chrono::milliseconds(30));
+      vs.line(counts_line(zero));
+    });
+    const auto zr = client.zero(1000);
+    feeder.join();
+    CHECK(zr.ok());
+    ++seq;
+    CHECK(wait_sample(client, seq, last).has_value());
+    // Raw counts too (classic frames; 500 Hz keeps the bus load under 80 %).
+    std::thread feeder1([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(30));
+      vs.line(counts_line(zero));
+    });
+    const auto sr = client.set_stream(500, D6_CAN_CONTENT_ALL, D6_CAN_LAYOUT_CLASSIC, 1000);
+    feeder1.join();
+    CHECK(sr.ok());
+    CHECK(sr.detail == 500);
+    ++seq;
+    CHECK(wait_sample(client, seq, last).has_value());
+
+    // 2. Known deflections: pose and wrench against the double model.
+    std::optional<d6::can::Sample> prev;
+    int compared = 0;
+    for (int k = 0; k < 200; ++k) {
+      std::array<uint16_t, 6> raw{};
+      int32_t delta[6];
+      for (int i = 0; i < 6; ++i) {
+        delta[i] = static_cast<int32_t>(rnd() % 301) - 150;
+        raw[i] = static_cast<uint16_t>((zero[i] + delta[i] + 16384) % 16384);
+      }
+      vs.line(counts_line(raw));
+      ++seq;
+      auto s = wait_sample(client, seq, last);
+      CHECK(s.has_value());
+      if (!s) break;
+      CHECK(s->complete);
+      CHECK(s->raw == raw);
+      double th[6], w[6], x[6];
+      d6_theta_from_counts(&p, delta, th);
+      CHECK(d6_wrench(&p, th, w, x) == D6_OK);
+      if (s->status & D6_CAN_ST_SATURATED) continue;
+      CHECK(s->status == 0);
+      for (int i = 0; i < 3; ++i) {
+        CHECK(near(s->pose[i], x[i], 0.5e-6 + 5e-6));
+        CHECK(near(s->pose[3 + i], x[3 + i], 12.5e-6 + 1e-4));
+        CHECK(near(s->wrench[i], w[i], 0.5e-3 + 0.02));
+        CHECK(near(s->wrench[3 + i], w[3 + i], 12.5e-6 + 0.5e-3));
+      }
+      ++compared;
+      prev = s;
+    }
+    CHECK(compared >= 150);
+
+    // 3. Corrupted encoder frames: flagged, no wrench from them, sequence goes on.
+    const char *faults[] = {"M", "S", "D", "F100", "B"};
+    for (int f = 0; f < 5 && prev; ++f) {
+      std::array<uint16_t, 6> raw = zero;
+      raw[0] = static_cast<uint16_t>((zero[0] + 100) % 16384);  // would move the pose
+      std::string l;
+      for (int i = 0; i < 6; ++i) l += (i == f ? std::string(faults[f]) : std::to_string(raw[i])) + " ";
+      vs.line(l);
+      ++seq;
+      auto s = wait_sample(client, seq, last);
+      CHECK(s.has_value());
+      if (!s) break;
+      CHECK(s->status & D6_CAN_ST_ENC_FAULT);
+      CHECK(s->raw_err == (1u << f));
+      CHECK(s->wrench == prev->wrench);  // held: nothing computed from the bad sample
+      CHECK(s->pose == prev->pose);
+    }
+    // 4. A good sample again.
+    vs.line(counts_line(zero));
+    ++seq;
+    auto s = wait_sample(client, seq, last);
+    CHECK(s.has_value() && s->status == 0);
+    if (s) {
+      for (int i = 0; i < 6; ++i) CHECK(std::fabs(s->wrench[i]) < 1e-3);
+    }
+    CHECK(client.stats().lost_samples == 0);
+    CHECK(client.stats().incomplete_samples == 0);
+    CHECK(client.stats().malformed == 0);
+
+    // 5. QUERY: the stored record's CRC.
+    std::thread feeder2([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(30));
+      vs.line(counts_line(zero));
+    });
+    const auto q = client.query(1000);
+    feeder2.join();
+    CHECK(q.ok());
+    uint8_t img[D6CFG_IMAGE_BYTES];
+    FILE *fp = std::fopen(flash.c_str(), "rb");
+    CHECK(fp != nullptr);
+    if (fp) {
+      CHECK(std::fread(img, 1, sizeof img, fp) == sizeof img);
+      std::fclose(fp);
+      d6cfg_t cfg;
+      CHECK(d6cfg_decode(img, sizeof img, &cfg) == D6CFG_OK);
+      for (int i = 0; i < 6; ++i) CHECK(cfg.zero_counts[i] == zero[i]);
+      CHECK(cfg.zeroed == 1);
+      CHECK(q.detail == d6cfg_crc32(0, img, sizeof img));
+    }
+    CHECK(vs.finish() == 0);  // end of input: clean exit
+  }
+  // 6. Restart from the flash file: zeroed at once, neutral reads zero wrench.
+  {
+    last.reset();
+    VirtualSensor vs(bin, can, flash);
+    vs.line(counts_line(zero));
+    auto s = wait_sample(client, 0, last);
+    CHECK(s.has_value());
+    if (s) {
+      CHECK(s->status == 0);
+      CHECK(near(s->pose[2], 0.167301, 2e-6));
+    }
+    CHECK(vs.finish() == 0);
+  }
+  std::remove(flash.c_str());
+  rmdir(dir_tmpl);
+  std::printf("virtual sensor end to end: %d samples, %d failure(s)\n", static_cast<int>(seq) + 1,
+              failures);
+  return failures == 0 ? 0 : 1;
+}
