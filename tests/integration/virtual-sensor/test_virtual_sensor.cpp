@@ -122,6 +122,16 @@ std::optional<d6::can::Sample> wait_sample(d6::can::SensorClient &c, uint64_t se
   return std::nullopt;
 }
 
+/// Waits for the next delivered sample (after `last` was reset).
+std::optional<d6::can::Sample> wait_any(d6::can::SensorClient &c,
+                                        std::optional<d6::can::Sample> &last) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  while (!last && std::chrono::steady_clock::now() < deadline) {
+    if (c.poll(1) < 0) break;
+  }
+  return last;
+}
+
 bool near(double a, double b, double tol) { return std::fabs(a - b) <= tol; }
 
 }  // namespace
@@ -280,7 +290,7 @@ int main() {
     last.reset();
     VirtualSensor vs(bin, can, flash);
     vs.line(counts_line(zero));
-    auto s = wait_sample(client, 0, last);
+    auto s = wait_any(client, last);
     CHECK(s.has_value());
     if (s) {
       CHECK(s->status == 0);
