@@ -71,14 +71,17 @@ size_t d6_app_update(d6_app_t *app, const uint8_t frames[D6_ERCK_ENCODERS][D6_ER
                                    &app->state);
     if (app->fix_status == D6FIX_OK) {
       app->have_state = true;
-      d6fix_state_t tared = app->state;
-      if (app->tared) {
+      for (int i = 0; i < 3; ++i) {
+        app->untared_force[i] = app->state.force_n[i];
+        app->untared_moment[i] = app->state.moment_nm[i];
+      }
+      if (app->tared) { /* the state carries the tared wrench from here on */
         for (int i = 0; i < 3; ++i) {
-          tared.force_n[i] = sub_sat(tared.force_n[i], app->bias_force[i]);
-          tared.moment_nm[i] = sub_sat(tared.moment_nm[i], app->bias_moment[i]);
+          app->state.force_n[i] = sub_sat(app->state.force_n[i], app->bias_force[i]);
+          app->state.moment_nm[i] = sub_sat(app->state.moment_nm[i], app->bias_moment[i]);
         }
       }
-      if (d6fix_to_wire(&tared, &app->wire) != 0u) app->latched |= D6_CAN_FAULT_SATURATED;
+      if (d6fix_to_wire(&app->state, &app->wire) != 0u) app->latched |= D6_CAN_FAULT_SATURATED;
     } else {
       ++app->kin_faults;
     }
@@ -140,8 +143,8 @@ void d6_app_command(d6_app_t *app, const d6_can_frame_t *frame, d6_app_reply_t *
         break;
       }
       for (int i = 0; i < 3; ++i) {
-        app->bias_force[i] = app->state.force_n[i];
-        app->bias_moment[i] = app->state.moment_nm[i];
+        app->bias_force[i] = app->untared_force[i];
+        app->bias_moment[i] = app->untared_moment[i];
       }
       app->tared = true;
       break;

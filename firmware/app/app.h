@@ -65,7 +65,9 @@ typedef struct {
   d6_erck_bank_t enc;            ///< per-encoder fault flags and counters
   d6_erck_sample_t sample;       ///< latest decoded sample
   d6fix_status_t fix_status;     ///< pipeline status of the latest valid sample
-  d6fix_state_t state;           ///< latest pipeline state, untared (valid iff have_state)
+  d6fix_state_t state;           ///< latest pipeline state, wrench tared (valid iff have_state)
+  d6q_n_t untared_force[3];      ///< the state's force before the tare (TARE takes it)
+  d6q_nm_t untared_moment[3];    ///< the state's moment before the tare
   bool have_state;               ///< latest sample was valid and the pipeline succeeded
   d6fix_wire_t wire;             ///< last good wire values (held while faulty)
   /* stream */

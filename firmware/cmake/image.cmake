@@ -1,6 +1,8 @@
 # Cross build of the sensor image and the instruction-count harnesses.
 # Included by firmware/CMakeLists.txt when CMAKE_CROSSCOMPILING.
 set(D6_COMMON "${CMAKE_CURRENT_SOURCE_DIR}/../common")
+# The optimisation level is part of the figures (-O2, below), not of the build type.
+set(CMAKE_C_FLAGS_RELEASE "-DNDEBUG")
 set(D6_BSP "${CMAKE_CURRENT_SOURCE_DIR}/bsp/stm32g431")
 
 # Portable sources shared with the host: encoder frames, config record,
@@ -12,7 +14,7 @@ set(D6_PORTABLE_SOURCES
   ${D6_COMMON}/d6cfg/d6cfg.c
   ${D6FIX_SOURCES}
   ${D6_COMMON}/can/d6_can.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/app/app.c ${CMAKE_CURRENT_SOURCE_DIR}/app/app_run.c)
+  ${CMAKE_CURRENT_SOURCE_DIR}/app/app.c)
 set(D6_FW_INCLUDES ${D6_COMMON} ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/app)
 
 set(D6_FW_COMMON_FLAGS -mthumb -O2 -ffunction-sections -fdata-sections -fno-common -g)
@@ -23,7 +25,7 @@ set(D6_FW_LINK -nostartfiles --specs=nano.specs --specs=nosys.specs -Wl,--gc-sec
 
 # ---- the image ---------------------------------------------------------------
 add_executable(delta6-fw
-  ${D6_PORTABLE_SOURCES}
+  ${D6_PORTABLE_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/app/app_run.c
   ${D6_BSP}/startup.c ${D6_BSP}/clock.c ${D6_BSP}/spi.c ${D6_BSP}/fdcan.c
   ${D6_BSP}/fdcan_timing.c ${D6_BSP}/flash.c ${D6_BSP}/system.c ${D6_BSP}/board_stm32g431.c)
 set_target_properties(delta6-fw PROPERTIES SUFFIX ".elf"
@@ -59,7 +61,7 @@ if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/fil/fil_update.c")
       RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
     target_include_directories(fil-update-${_cpu} PRIVATE ${D6_FW_INCLUDES})
     target_compile_options(fil-update-${_cpu} PRIVATE ${D6_FW_COMMON_FLAGS} ${_flags})
-    target_link_options(fil-update-${_cpu} PRIVATE ${_flags} -mthumb -nostartfiles
-      --specs=nano.specs --specs=rdimon.specs -Wl,--gc-sections -T${_ld})
+    target_link_options(fil-update-${_cpu} PRIVATE ${_flags} -mthumb ${D6_FW_LINK} -T${_ld}
+      -Wl,-Map=${CMAKE_BINARY_DIR}/fil-update-${_cpu}.map)
   endforeach()
 endif()
