@@ -6,11 +6,15 @@
 // (mismatched inverse, diagnostic, disconnected) → the sample arrives with
 // D6_CAN_ST_ENC_FAULT and carries no wrench computed from it. Also: ZERO at
 // the neutral pose is stored in the flash file and survives a restart; QUERY
-// reports the stored record's CRC.
+// reports the stored record's CRC. Last, real time: counts as UDP datagrams at
+// a 200 Hz stream rate, the 10 Hz heartbeat, and a clean exit on SIGTERM.
 //
 // Exit 77 (skipped) when the UDP bus cannot be opened here (no multicast
 // route on loopback: scripts/setup adds it).
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -57,15 +61,17 @@ uint32_t rnd() {
 /// delta6-virtual as a child process, counts written to its stdin.
 class VirtualSensor {
  public:
-  VirtualSensor(const std::string &bin, const std::string &can, const std::string &flash) {
+  VirtualSensor(const std::string &bin, const std::string &can, const std::string &flash)
+      : VirtualSensor(bin, {"--can", can, "--counts", "stdin", "--fast", "--flash", flash}) {}
+  VirtualSensor(const std::string &bin, std::vector<std::string> opts) {
     int fds[2];
     if (pipe(fds) != 0) std::abort();
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_adddup2(&fa, fds[0], 0);
     posix_spawn_file_actions_addclose(&fa, fds[1]);
-    std::vector<std::string> args = {bin, "--can", can, "--counts", "stdin", "--fast",
-                                     "--flash", flash};
+    std::vector<std::string> args = {bin};
+    args.insert(args.end(), opts.begin(), opts.end());
     std::vector<char *> argv;
     for (auto &a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -82,6 +88,11 @@ class VirtualSensor {
       kill(pid_, SIGTERM);
       (void)finish();
     }
+  }
+  /// Sends SIGTERM and returns the exit status.
+  int terminate() {
+    kill(pid_, SIGTERM);
+    return finish();
   }
   void line(const std::string &l) {
     const std::string s = l + "\n";
@@ -161,7 +172,11 @@ int main() {
 
   d6::can::SensorClient client(*port, 0);
   std::optional<d6::can::Sample> last;
-  client.on_sample([&](const d6::can::Sample &s) { last = s; });
+  uint64_t delivered = 0;
+  client.on_sample([&](const d6::can::Sample &s) {
+    last = s;
+    ++delivered;
+  });
 
   d6_params_t p;
   d6_params_default(&p);
@@ -297,6 +312,49 @@ int main() {
       CHECK(near(s->pose[2], 0.167301, 2e-6));
     }
     CHECK(vs.finish() == 0);
+  }
+  // 7. Real time: counts as UDP datagrams, 200 Hz stream, 10 Hz heartbeat,
+  //    SIGTERM ends it cleanly.
+  {
+    int probe = socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t alen = sizeof a;
+    CHECK(bind(probe, reinterpret_cast<sockaddr *>(&a), sizeof a) == 0);
+    CHECK(getsockname(probe, reinterpret_cast<sockaddr *>(&a), &alen) == 0);
+    close(probe);  // the sensor binds this free port next
+    const int counts_port = ntohs(a.sin_port);
+    const std::string flash2 = std::string(dir_tmpl) + "/flash2.bin";
+    VirtualSensor vs(bin, {"--can", can, "--counts", "udp:127.0.0.1:" + std::to_string(counts_port),
+                           "--rate", "200", "--flash", flash2, "--quiet"});
+    int tx = socket(AF_INET, SOCK_DGRAM, 0);
+    const std::string dgram = counts_line(zero);
+    last.reset();
+    const uint64_t hb0 = client.stats().heartbeats, lost0 = client.stats().lost_samples;
+    uint64_t first = 0, n = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(1200)) {
+      (void)sendto(tx, dgram.data(), dgram.size(), 0, reinterpret_cast<sockaddr *>(&a), sizeof a);
+      const uint64_t before = delivered;
+      client.poll(5);
+      if (n == 0 && delivered != before) first = last->seq - (delivered - before - 1);
+      if (before != delivered) n += delivered - before;
+    }
+    close(tx);
+    const uint64_t span = last ? last->seq - first + 1 : 0;
+    const uint64_t hbs = client.stats().heartbeats - hb0;
+    std::printf("real time: %llu samples (seq span %llu) and %llu heartbeats in 1.2 s\n",
+                static_cast<unsigned long long>(n), static_cast<unsigned long long>(span),
+                static_cast<unsigned long long>(hbs));
+    CHECK(n >= 120 && n <= 290);  // 200 Hz × 1.2 s, minus start-up, with slack for load
+    CHECK(span == n);             // unbroken
+    CHECK(client.stats().lost_samples == lost0);
+    CHECK(hbs >= 6 && hbs <= 16);
+    const auto tk = std::chrono::steady_clock::now();
+    CHECK(vs.terminate() == 0);
+    CHECK(std::chrono::steady_clock::now() - tk < std::chrono::seconds(1));
+    std::remove(flash2.c_str());
   }
   std::remove(flash.c_str());
   rmdir(dir_tmpl);
