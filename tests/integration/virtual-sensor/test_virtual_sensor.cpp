@@ -298,6 +298,55 @@ int main() {
       CHECK(cfg.zeroed == 1);
       CHECK(q.detail == d6cfg_crc32(0, img, sizeof img));
     }
+    // 5b. CAN FD layout (FD_SAMPLE + FD_RAW with bit-rate switching), same checks.
+    std::thread feeder3([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(30));
+      vs.line(counts_line(zero));
+    });
+    const auto fr = client.set_stream(1000, D6_CAN_CONTENT_ALL, D6_CAN_LAYOUT_FD, 1000);
+    feeder3.join();
+    CHECK(fr.ok());
+    last.reset();
+    for (int k = 0; k < 40; ++k) {
+      std::array<uint16_t, 6> raw{};
+      int32_t delta[6];
+      for (int i = 0; i < 6; ++i) {
+        delta[i] = static_cast<int32_t>(rnd() % 301) - 150;
+        raw[i] = static_cast<uint16_t>((zero[i] + delta[i] + 16384) % 16384);
+      }
+      if (k == 20) {  // one corrupted frame in FD too
+        vs.line("D " + std::to_string(raw[1]) + " " + std::to_string(raw[2]) + " " +
+                std::to_string(raw[3]) + " " + std::to_string(raw[4]) + " " +
+                std::to_string(raw[5]));
+        const uint64_t before = delivered;
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+        while (delivered == before && std::chrono::steady_clock::now() < deadline) client.poll(1);
+        CHECK(last && last->layout == D6_CAN_LAYOUT_FD && (last->status & D6_CAN_ST_ENC_FAULT));
+        CHECK(last && last->raw_err == 1u);
+        continue;
+      }
+      vs.line(counts_line(raw));
+      const uint64_t before = delivered;
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+      while (delivered == before && std::chrono::steady_clock::now() < deadline) client.poll(1);
+      CHECK(delivered == before + 1);
+      if (!last) break;
+      CHECK(last->layout == D6_CAN_LAYOUT_FD);
+      CHECK(last->complete);
+      CHECK(last->raw == raw);
+      double th[6], w[6], x[6];
+      d6_theta_from_counts(&p, delta, th);
+      CHECK(d6_wrench(&p, th, w, x) == D6_OK);
+      if (last->status & D6_CAN_ST_SATURATED) continue;
+      CHECK(last->status == 0);
+      for (int i = 0; i < 3; ++i) {
+        CHECK(near(last->pose[i], x[i], 0.5e-6 + 5e-6));
+        CHECK(near(last->pose[3 + i], x[3 + i], 12.5e-6 + 1e-4));
+        CHECK(near(last->wrench[i], w[i], 0.5e-3 + 0.02));
+        CHECK(near(last->wrench[3 + i], w[3 + i], 12.5e-6 + 0.5e-3));
+      }
+    }
+    CHECK(client.stats().lost_samples == 0);
     CHECK(vs.finish() == 0);  // end of input: clean exit
   }
   // 6. Restart from the flash file: zeroed at once, neutral reads zero wrench.
