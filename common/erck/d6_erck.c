@@ -85,17 +85,31 @@ static void count(d6_erck_counters_t *c, uint8_t f) {
 void d6_erck_bank_decode(d6_erck_bank_t *bank,
                          const uint8_t frames[D6_ERCK_ENCODERS][D6_ERCK_FRAME_BYTES],
                          const uint8_t *extra_flags_or_null, d6_erck_sample_t *out) {
-  out->fault_mask = 0;
+  uint8_t mask = 0;
   for (int i = 0; i < D6_ERCK_ENCODERS; ++i) {
-    uint16_t a = 0;
-    uint8_t f = d6_erck_decode(frames[i], &a);
-    if (extra_flags_or_null != NULL) f = (uint8_t)(f | extra_flags_or_null[i]);
+    const uint8_t *fr = frames[i];
+    const uint16_t data = word_at(fr);
+    const uint16_t inv = word_at(fr + 2);
+    const uint8_t extra = extra_flags_or_null != NULL ? extra_flags_or_null[i] : 0u;
+    d6_erck_counters_t *c = &bank->enc[i];
+    /* Fast path, exact: a valid angle has a matching inverse and status 01
+     * (all-zeros / all-ones replies fail the inverse test). */
+    if ((uint16_t)(data ^ inv) == 0xFFFFu && (data & D6_ERCK_STATUS_MASK) == D6_ERCK_STATUS_VALID &&
+        extra == 0u) {
+      out->flags[i] = 0;
+      out->angle_counts[i] = (uint16_t)(data >> 2);
+      c->frames += (c->frames != UINT32_MAX);
+      c->last_flags = 0;
+      continue;
+    }
+    const uint8_t f = (uint8_t)(d6_erck_decode(fr, NULL) | extra);
     out->flags[i] = f;
-    out->angle_counts[i] = (f == 0u) ? a : 0u;
-    if (f != 0u) out->fault_mask = (uint8_t)(out->fault_mask | (1u << i));
-    count(&bank->enc[i], f);
+    out->angle_counts[i] = 0;
+    mask = (uint8_t)(mask | (1u << i));
+    count(c, f);
   }
-  out->valid = (out->fault_mask == 0u);
+  out->fault_mask = mask;
+  out->valid = (mask == 0u);
   bump(&bank->samples);
   if (!out->valid) bump(&bank->invalid_samples);
 }
