@@ -125,6 +125,9 @@ bool g4_fdcan_recv(uint32_t *id, uint8_t *data, uint8_t *len, bool *fd, bool *br
 }
 
 bool g4_fdcan_error(void) {
-  /* PSR: EP[5] error passive, BO[7] bus off. */
-  return (FDCAN_PSR & ((1u << 5) | FDCAN_PSR_BO)) != 0u;
+  /* PSR: EP[5] error passive, BO[7] bus off. Bus off sets CCCR.INIT; clearing
+   * it starts the recovery (128 × 11 recessive bits), the configuration kept. */
+  const uint32_t psr = FDCAN_PSR;
+  if ((psr & FDCAN_PSR_BO) && (FDCAN_CCCR & FDCAN_CCCR_INIT)) FDCAN_CCCR &= ~FDCAN_CCCR_INIT;
+  return (psr & ((1u << 5) | FDCAN_PSR_BO)) != 0u;
 }

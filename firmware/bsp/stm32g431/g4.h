@@ -70,7 +70,8 @@ bool g4_fdcan_init(const g4_fdcan_config_t *cfg);
 bool g4_fdcan_send(uint32_t id, const uint8_t *data, uint8_t len, bool fd, bool brs);
 /// Takes one frame from Rx FIFO 0. false when empty.
 bool g4_fdcan_recv(uint32_t *id, uint8_t *data, uint8_t *len, bool *fd, bool *brs);
-/// true when the controller is error passive or bus off.
+/// true when the controller is error passive or bus off; starts the bus-off
+/// recovery.
 bool g4_fdcan_error(void);
 
 /// Flash page g4 reserves for the configuration (the last 2 KB page).

@@ -5,3 +5,7 @@ set_target_properties(test-virtual-sensor PROPERTIES RUNTIME_OUTPUT_DIRECTORY "$
 add_dependencies(test-virtual-sensor delta6-virtual)
 d6_add_script_test(NAME test-virtual-sensor COMMAND $<TARGET_FILE:test-virtual-sensor> TIMEOUT 60
   LABELS integration)
+# The command line: --help exits 0, bad usage 2, a port that does not open 1.
+d6_add_script_test(NAME delta6-virtual-cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:delta6-virtual>
+  TIMEOUT 30 LABELS integration)
