@@ -67,7 +67,7 @@ int fil_main(void) {
     const size_t nf = d6_app_update(&app, frames, NULL, out, D6_CAN_MAX_FRAMES_PER_SAMPLE);
     d6_insn_stop();
     if (nf != 4u || !app.have_state) ++bad;
-    char line[4 * (4 + 1 + 16 + 1) + 8];
+    char line[4 + D6_CAN_MAX_FRAMES_PER_SAMPLE * (1 + 3 + 1 + 16) + 2];
     char *p = put_hex(line, (uint32_t)n, 4);
     for (size_t k = 0; k < nf; ++k) {
       *p++ = ' ';
