@@ -7,3 +7,7 @@ target_link_libraries(d6_counts_line PUBLIC d6_erck)
 add_executable(delta6-virtual main.c board_posix.c can_port_posix.cpp ../app/app_run.c)
 target_link_libraries(delta6-virtual PRIVATE d6_app d6_counts_line d6_can_host)
 
+
+# delta6-cfg: writes/prints configuration records (flash page images).
+add_executable(delta6-cfg delta6_cfg.c)
+target_link_libraries(delta6-cfg PRIVATE d6cfg)

@@ -9,3 +9,6 @@ d6_add_script_test(NAME test-virtual-sensor COMMAND $<TARGET_FILE:test-virtual-s
 d6_add_script_test(NAME delta6-virtual-cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:delta6-virtual>
   TIMEOUT 30 LABELS integration)
+d6_add_script_test(NAME delta6-cfg-cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cfg_cli.sh $<TARGET_FILE:delta6-cfg>
+  TIMEOUT 30 LABELS integration)

@@ -1,0 +1,197 @@
+/* delta6-cfg: writes or prints the sensor's configuration record (the 40-byte
+ * image of common/d6cfg that lives in the MCU's last flash page and in
+ * delta6-virtual's --flash file). */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "d6cfg/d6cfg.h"
+
+static void usage(FILE *f) {
+  fputs(
+      "usage: delta6-cfg --print FILE\n"
+      "       delta6-cfg --out FILE [--from FILE] [settings]\n"
+      "Prints or writes the Delta6 sensor configuration record (zero offsets, direction\n"
+      "signs, spring variant, stream settings; version + CRC-32). The file is what\n"
+      "delta6-virtual --flash uses; on the MCU: st-flash write FILE 0x0801F800.\n"
+      "\n"
+      "  --print FILE      decode FILE and print it (exit 1 if it does not load)\n"
+      "  --out FILE        write a record (defaults, or --from FILE, plus settings)\n"
+      "  --from FILE       start from this record instead of the defaults\n"
+      "  --zero a,b,c,d,e,f  zero offsets (raw counts 0..16383 at the neutral pose)\n"
+      "  --signs s1,...,s6 direction signs, each +1 or -1 (default +1,+1,+1,-1,-1,-1)\n"
+      "  --variant NAME    original | double-springs-roll-pitch\n"
+      "  --rate HZ         stream rate at boot (1..2000)\n"
+      "  --content C       wrench | pose | raw | wrench+pose | all\n"
+      "  --fd / --classic  CAN FD (BRS) or classic frames at boot\n"
+      "  --node N          CAN node id 0..15\n"
+      "  --help            this text\n",
+      f);
+}
+
+static int fail(const char *msg, const char *arg) {
+  fprintf(stderr, "delta6-cfg: %s%s%s\n", msg, arg ? ": " : "", arg ? arg : "");
+  return 2;
+}
+
+static int read_image(const char *path, uint8_t img[D6CFG_IMAGE_BYTES]) {
+  FILE *f = fopen(path, "rb");
+  if (f == NULL) {
+    fprintf(stderr, "delta6-cfg: %s: %s\n", path, strerror(errno));
+    return -1;
+  }
+  memset(img, 0xFF, D6CFG_IMAGE_BYTES);
+  (void)fread(img, 1, D6CFG_IMAGE_BYTES, f);
+  fclose(f);
+  return 0;
+}
+
+/* Six comma-separated integers in [lo, hi]. */
+static int parse6(const char *s, long lo, long hi, long out[6]) {
+  for (int i = 0; i < 6; ++i) {
+    char *end = NULL;
+    errno = 0;
+    out[i] = strtol(s, &end, 10);
+    if (errno != 0 || end == s || out[i] < lo || out[i] > hi) return -1;
+    if (i < 5) {
+      if (*end != ',') return -1;
+      s = end + 1;
+    } else if (*end != '\0') {
+      return -1;
+    }
+  }
+  return 0;
+}
+
+static long parse_long(const char *s, long lo, long hi, int *ok) {
+  char *end = NULL;
+  errno = 0;
+  const long v = strtol(s, &end, 10);
+  *ok = errno == 0 && end != s && *end == '\0' && v >= lo && v <= hi;
+  return v;
+}
+
+static void print_cfg(const d6cfg_t *c, uint32_t crc) {
+  static const char *const variants[2] = {"original", "double-springs-roll-pitch"};
+  printf("version: %u\ncrc32: 0x%08lx\nzeroed: %s\nzero_counts:", (unsigned)D6CFG_VERSION,
+         (unsigned long)crc, c->zeroed ? "yes" : "no");
+  for (int i = 0; i < D6CFG_JOINTS; ++i) printf(" %u", (unsigned)c->zero_counts[i]);
+  printf("\njoint_sign:");
+  for (int i = 0; i < D6CFG_JOINTS; ++i) printf(" %+d", c->joint_sign[i]);
+  printf("\nvariant: %s\nrate_hz: %u\ncontent:%s%s%s\nlayout: %s\nnode_id: %u\n",
+         variants[c->variant & 1u], (unsigned)c->rate_hz,
+         (c->stream_mask & D6CFG_STREAM_WRENCH) ? " wrench" : "",
+         (c->stream_mask & D6CFG_STREAM_POSE) ? " pose" : "",
+         (c->stream_mask & D6CFG_STREAM_RAW) ? " raw" : "", c->can_fd ? "fd" : "classic",
+         (unsigned)c->node_id);
+}
+
+int main(int argc, char **argv) {
+  const char *print = NULL, *out = NULL, *from = NULL;
+  d6cfg_t c;
+  d6cfg_default(&c);
+  /* First pass: check the options, find the files. */
+  for (int i = 1; i < argc; ++i) {
+    const char *a = argv[i];
+    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+      usage(stdout);
+      return 0;
+    }
+    if (strcmp(a, "--fd") == 0 || strcmp(a, "--classic") == 0) continue;
+    if (i + 1 >= argc) return fail("option needs a value (see --help)", a);
+    const char *v = argv[++i];
+    if (strcmp(a, "--print") == 0) {
+      print = v;
+    } else if (strcmp(a, "--out") == 0) {
+      out = v;
+    } else if (strcmp(a, "--from") == 0) {
+      from = v;
+    } else if (strcmp(a, "--zero") != 0 && strcmp(a, "--signs") != 0 &&
+               strcmp(a, "--variant") != 0 && strcmp(a, "--rate") != 0 &&
+               strcmp(a, "--content") != 0 && strcmp(a, "--node") != 0) {
+      return fail("unknown option (see --help)", a);
+    }
+  }
+  if (print != NULL) {
+    uint8_t img[D6CFG_IMAGE_BYTES];
+    if (read_image(print, img) != 0) return 1;
+    const d6cfg_status_t st = d6cfg_decode(img, sizeof img, &c);
+    if (st != D6CFG_OK) {
+      fprintf(stderr, "delta6-cfg: %s: %s (the sensor would boot with defaults)\n", print,
+              d6cfg_status_str(st));
+      return 1;
+    }
+    print_cfg(&c, d6cfg_crc32(0, img, sizeof img));
+    return 0;
+  }
+  if (out == NULL) return fail("--out FILE or --print FILE is required (see --help)", NULL);
+  if (from != NULL) {
+    uint8_t img[D6CFG_IMAGE_BYTES];
+    if (read_image(from, img) != 0) return 1;
+    const d6cfg_status_t st = d6cfg_decode(img, sizeof img, &c);
+    if (st != D6CFG_OK) {
+      fprintf(stderr, "delta6-cfg: %s: %s\n", from, d6cfg_status_str(st));
+      return 1;
+    }
+  }
+  /* Second pass: apply the settings in order. */
+  for (int i = 1; i < argc; ++i) {
+    const char *a = argv[i];
+    if (strcmp(a, "--fd") == 0) {
+      c.can_fd = 1;
+      continue;
+    }
+    if (strcmp(a, "--classic") == 0) {
+      c.can_fd = 0;
+      continue;
+    }
+    const char *v = argv[++i];
+    long six[6];
+    int ok = 1;
+    if (strcmp(a, "--zero") == 0) {
+      if (parse6(v, 0, 16383, six) != 0) return fail("--zero: six counts 0..16383, comma-separated", v);
+      for (int k = 0; k < 6; ++k) c.zero_counts[k] = (uint16_t)six[k];
+      c.zeroed = 1;
+    } else if (strcmp(a, "--signs") == 0) {
+      if (parse6(v, -1, 1, six) != 0) return fail("--signs: six of +1/-1, comma-separated", v);
+      for (int k = 0; k < 6; ++k) {
+        if (six[k] == 0) return fail("--signs: a sign is +1 or -1", v);
+        c.joint_sign[k] = (int8_t)six[k];
+      }
+    } else if (strcmp(a, "--variant") == 0) {
+      if (strcmp(v, "original") == 0) c.variant = 0;
+      else if (strcmp(v, "double-springs-roll-pitch") == 0) c.variant = 1;
+      else return fail("--variant: original or double-springs-roll-pitch", v);
+    } else if (strcmp(a, "--rate") == 0) {
+      c.rate_hz = (uint16_t)parse_long(v, D6CFG_RATE_MIN_HZ, D6CFG_RATE_MAX_HZ, &ok);
+      if (!ok) return fail("--rate: 1..2000", v);
+    } else if (strcmp(a, "--node") == 0) {
+      c.node_id = (uint8_t)parse_long(v, 0, 15, &ok);
+      if (!ok) return fail("--node: 0..15", v);
+    } else if (strcmp(a, "--content") == 0) {
+      uint8_t m = 0;
+      if (strcmp(v, "all") == 0) m = D6CFG_STREAM_WRENCH | D6CFG_STREAM_POSE | D6CFG_STREAM_RAW;
+      else if (strcmp(v, "wrench+pose") == 0) m = D6CFG_STREAM_WRENCH | D6CFG_STREAM_POSE;
+      else if (strcmp(v, "wrench") == 0) m = D6CFG_STREAM_WRENCH;
+      else if (strcmp(v, "pose") == 0) m = D6CFG_STREAM_POSE;
+      else if (strcmp(v, "raw") == 0) m = D6CFG_STREAM_RAW;
+      else return fail("--content: wrench, pose, raw, wrench+pose or all", v);
+      c.stream_mask = m;
+    }
+  }
+  uint8_t img[D6CFG_IMAGE_BYTES];
+  const d6cfg_status_t st = d6cfg_encode(&c, img, sizeof img);
+  if (st != D6CFG_OK) {
+    fprintf(stderr, "delta6-cfg: %s\n", d6cfg_status_str(st));
+    return 1;
+  }
+  FILE *f = fopen(out, "wb");
+  if (f == NULL || fwrite(img, 1, sizeof img, f) != sizeof img || fclose(f) != 0) {
+    fprintf(stderr, "delta6-cfg: %s: %s\n", out, strerror(errno));
+    return 1;
+  }
+  print_cfg(&c, d6cfg_crc32(0, img, sizeof img));
+  return 0;
+}

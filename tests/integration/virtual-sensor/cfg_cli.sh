@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# delta6-cfg: writes a record, prints it back, edits it (--from), refuses bad
+# values (exit 2) and reports a corrupted record (exit 1, CRC mismatch).
+set -u
+bin=$1 fail=0
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+check() { if ! eval "$1"; then echo "FAIL: $1"; fail=1; fi; }
+"$bin" --out "$tmp/a" --zero 100,200,300,400,500,600 --variant double-springs-roll-pitch --node 7 --fd >/dev/null
+check '[ "$(stat -c %s "$tmp/a")" -eq 40 ]'
+out=$("$bin" --print "$tmp/a")
+check 'grep -q "zero_counts: 100 200 300 400 500 600" <<<"$out"'
+check 'grep -q "variant: double-springs-roll-pitch" <<<"$out"'
+check 'grep -q "node_id: 7" <<<"$out"'
+check 'grep -q "layout: fd" <<<"$out"'
+"$bin" --out "$tmp/b" --from "$tmp/a" --signs 1,-1,1,-1,1,-1 --classic --rate 500 >/dev/null
+out=$("$bin" --print "$tmp/b")
+check 'grep -q "joint_sign: +1 -1 +1 -1 +1 -1" <<<"$out"'
+check 'grep -q "zero_counts: 100 200" <<<"$out"'
+check 'grep -q "rate_hz: 500" <<<"$out"'
+"$bin" --out "$tmp/c" --zero 1,2,3,4,5,16384 2>/dev/null; check '[ $? -eq 2 ]'
+"$bin" --out "$tmp/c" --signs 1,1,0,1,1,1 2>/dev/null; check '[ $? -eq 2 ]'
+"$bin" --out "$tmp/c" --rate 5000 2>/dev/null; check '[ $? -eq 2 ]'
+printf '\x55' | dd of="$tmp/a" bs=1 seek=12 conv=notrunc 2>/dev/null
+"$bin" --print "$tmp/a" >/dev/null 2>"$tmp/err"; check '[ $? -eq 1 ]'
+check 'grep -q "CRC mismatch" "$tmp/err"'
+[ $fail -eq 0 ] && echo "ok: delta6-cfg"
+exit $fail
