@@ -30,33 +30,50 @@ int popcount8(uint8_t v) {
   return n;
 }
 
-int to_ms(int64_t ns) { return ns <= 0 ? 0 : static_cast<int>((ns + 999999) / 1000000); }
+int to_ms(int64_t ns) {
+  return ns <= 0 ? 0 : static_cast<int>((ns + 999999) / 1000000);
+}
 
 }  // namespace
 
 const char *to_string(CommandError e) {
   switch (e) {
-    case CommandError::Ok: return "ok";
-    case CommandError::Timeout: return "timeout";
-    case CommandError::Nack: return "nack";
-    case CommandError::SendFailed: return "port failed";
-    case CommandError::Closed: return "port closed";
-    case CommandError::BadArgument: return "bad argument";
+    case CommandError::Ok:
+      return "ok";
+    case CommandError::Timeout:
+      return "timeout";
+    case CommandError::Nack:
+      return "nack";
+    case CommandError::SendFailed:
+      return "port failed";
+    case CommandError::Closed:
+      return "port closed";
+    case CommandError::BadArgument:
+      return "bad argument";
   }
   return "unknown";
 }
 
 const char *nack_string(uint8_t result) {
   switch (result) {
-    case D6_CAN_ACK_OK: return "ok";
-    case D6_CAN_NACK_OPCODE: return "unknown opcode";
-    case D6_CAN_NACK_LENGTH: return "wrong command length";
-    case D6_CAN_NACK_ARGUMENT: return "argument out of range";
-    case D6_CAN_NACK_RATE: return "stream rate/content not sustainable";
-    case D6_CAN_NACK_STATE: return "not possible in this state";
-    case D6_CAN_NACK_FAULT: return "refused: sensor fault";
-    case D6_CAN_NACK_STORAGE: return "configuration storage failed";
-    default: return "unknown nack code";
+    case D6_CAN_ACK_OK:
+      return "ok";
+    case D6_CAN_NACK_OPCODE:
+      return "unknown opcode";
+    case D6_CAN_NACK_LENGTH:
+      return "wrong command length";
+    case D6_CAN_NACK_ARGUMENT:
+      return "argument out of range";
+    case D6_CAN_NACK_RATE:
+      return "stream rate/content not sustainable";
+    case D6_CAN_NACK_STATE:
+      return "not possible in this state";
+    case D6_CAN_NACK_FAULT:
+      return "refused: sensor fault";
+    case D6_CAN_NACK_STORAGE:
+      return "configuration storage failed";
+    default:
+      return "unknown nack code";
   }
 }
 
@@ -126,8 +143,11 @@ void SensorClient::handle(const TimedFrame &tf) {
         ack_seen_ = true;
       }
       break;
-    case D6_CAN_MSG_COMMAND: break;  // another host talking to our sensor
-    default: handle_stream(m, tf.t_ns); break;
+    case D6_CAN_MSG_COMMAND:
+      break;  // another host talking to our sensor
+    default:
+      handle_stream(m, tf.t_ns);
+      break;
   }
 }
 
@@ -145,20 +165,22 @@ void SensorClient::begin_sample(d6_can_layout_t layout, uint32_t wire, int64_t t
   const bool classic = layout == D6_CAN_LAYOUT_CLASSIC;
   const uint64_t modulo = classic ? 256U : (1ULL << 32);
   uint64_t d = (static_cast<uint64_t>(wire) + modulo - last_wire_) % modulo;
-  if (d == 0 || d > modulo / 2) {
+  // An 8-bit counter aliases after 256 samples: the time since the last
+  // sample and the stream rate pick the number of wraps.
+  const uint16_t rate = hb_.status_t_ns != 0 ? hb_.status.rate_hz : 0;
+  bool timed = false;
+  if (classic && rate != 0) {
+    const double expected = static_cast<double>(t_ns - last_t_ns_) * 1e-9 * rate;
+    if (expected > 64.0) {
+      const double wraps = std::floor((expected - static_cast<double>(d)) / 256.0 + 0.5);
+      if (wraps > 0) d += static_cast<uint64_t>(wraps) * 256U;
+      timed = true;
+    }
+  }
+  if (d == 0 || (!timed && d > modulo / 2)) {
     ++stats_.seq_restarts;
     cur_.seq = last_seq_ + 1;
     return;
-  }
-  // An 8-bit counter aliases after 256 samples: use the time since the last
-  // sample and the stream rate to pick the right number of wraps.
-  const uint16_t rate = hb_.status_t_ns != 0 ? hb_.status.rate_hz : 0;
-  if (classic && rate != 0) {
-    const double expected = static_cast<double>(t_ns - last_t_ns_) * 1e-9 * rate;
-    if (expected > 128.0) {
-      const double wraps = std::floor((expected - static_cast<double>(d)) / 256.0 + 0.5);
-      if (wraps > 0) d += static_cast<uint64_t>(wraps) * 256U;
-    }
   }
   stats_.lost_samples += d - 1;
   stats_.lost_frames += (d - 1) * frames_per_sample(expected_content(), layout);
@@ -195,23 +217,39 @@ void SensorClient::deliver() {
   if (on_sample_) on_sample_(cur_);
 }
 
-void SensorClient::flush() { deliver(); }
+void SensorClient::flush() {
+  deliver();
+}
 
 void SensorClient::handle_stream(const d6_can_msg_t &m, int64_t t_ns) {
   const bool fd = m.type == D6_CAN_MSG_FD_SAMPLE || m.type == D6_CAN_MSG_FD_RAW;
   const d6_can_layout_t layout = fd ? D6_CAN_LAYOUT_FD : D6_CAN_LAYOUT_CLASSIC;
   uint32_t wire = 0;
   switch (m.type) {
-    case D6_CAN_MSG_FD_SAMPLE: wire = m.u.fd_sample.seq; break;
-    case D6_CAN_MSG_FD_RAW: wire = m.u.fd_raw.seq; break;
+    case D6_CAN_MSG_FD_SAMPLE:
+      wire = m.u.fd_sample.seq;
+      break;
+    case D6_CAN_MSG_FD_RAW:
+      wire = m.u.fd_raw.seq;
+      break;
     case D6_CAN_MSG_RAW_A:
-    case D6_CAN_MSG_RAW_B: wire = m.u.raw3.seq; break;
-    default: wire = m.u.vec3.seq; break;
+    case D6_CAN_MSG_RAW_B:
+      wire = m.u.raw3.seq;
+      break;
+    default:
+      wire = m.u.vec3.seq;
+      break;
   }
   if (!(pending_ && layout == cur_.layout && wire == cur_.wire_seq)) {
     if (!pending_ && have_last_ && layout == last_layout_ && wire == last_wire_) {
-      ++stats_.late_frames;
-      return;
+      // Same counter as the last delivered sample: a late frame of it, unless
+      // so much time passed that the 8-bit counter went round (256·k lost).
+      const uint16_t rate = hb_.status_t_ns != 0 ? hb_.status.rate_hz : 0;
+      const double periods = static_cast<double>(t_ns - last_t_ns_) * 1e-9 * rate;
+      if (layout != D6_CAN_LAYOUT_CLASSIC || periods <= 64.0) {
+        ++stats_.late_frames;
+        return;
+      }
     }
     deliver();
     begin_sample(layout, wire, t_ns);
@@ -268,7 +306,8 @@ void SensorClient::handle_stream(const d6_can_msg_t &m, int64_t t_ns) {
       cur_.status |= m.u.fd_raw.status;
       learned_content_ |= D6_CAN_CONTENT_RAW;
       break;
-    default: return;
+    default:
+      return;
   }
   cur_.parts |= bit;
   // Without a STATUS or an acknowledged SET_STREAM the content is learned from
@@ -366,12 +405,24 @@ d6_can_command_t simple(d6_can_opcode_t op) {
 }
 }  // namespace
 
-CommandResult SensorClient::tare(int t) { return command(simple(D6_CAN_OP_TARE), t); }
-CommandResult SensorClient::clear_tare(int t) { return command(simple(D6_CAN_OP_CLEAR_TARE), t); }
-CommandResult SensorClient::zero(int t) { return command(simple(D6_CAN_OP_ZERO), t); }
-CommandResult SensorClient::start(int t) { return command(simple(D6_CAN_OP_START), t); }
-CommandResult SensorClient::stop(int t) { return command(simple(D6_CAN_OP_STOP), t); }
-CommandResult SensorClient::reboot(int t) { return command(simple(D6_CAN_OP_REBOOT), t); }
+CommandResult SensorClient::tare(int t) {
+  return command(simple(D6_CAN_OP_TARE), t);
+}
+CommandResult SensorClient::clear_tare(int t) {
+  return command(simple(D6_CAN_OP_CLEAR_TARE), t);
+}
+CommandResult SensorClient::zero(int t) {
+  return command(simple(D6_CAN_OP_ZERO), t);
+}
+CommandResult SensorClient::start(int t) {
+  return command(simple(D6_CAN_OP_START), t);
+}
+CommandResult SensorClient::stop(int t) {
+  return command(simple(D6_CAN_OP_STOP), t);
+}
+CommandResult SensorClient::reboot(int t) {
+  return command(simple(D6_CAN_OP_REBOOT), t);
+}
 
 CommandResult SensorClient::set_stream(uint16_t rate_hz, uint8_t content, d6_can_layout_t layout,
                                        int t) {
@@ -392,10 +443,10 @@ CommandResult SensorClient::query(int timeout_ms) {
   const int64_t deadline = monotonic_ns() + static_cast<int64_t>(timeout_ms) * 1000000LL;
   CommandResult r = command(simple(D6_CAN_OP_QUERY), timeout_ms);
   if (!r.ok()) return r;
-  while (hb_.status_t_ns < ack_t_ns_) {
+  while (hb_.status_t_ns < ack_t_ns_ || hb_.info_t_ns < ack_t_ns_) {
     const int64_t left = deadline - monotonic_ns();
     if (left <= 0) {
-      r.error = CommandError::Timeout;  // ACK came, the STATUS after it did not
+      r.error = CommandError::Timeout;  // ACK came, STATUS/INFO after it did not
       return r;
     }
     TimedFrame tf;
