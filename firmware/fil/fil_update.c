@@ -15,7 +15,7 @@
 #include "app.h"
 
 #ifndef FIL_SAMPLES
-#define FIL_SAMPLES 32
+#define FIL_SAMPLES 101
 #endif
 
 void fil_write(const char *s);
