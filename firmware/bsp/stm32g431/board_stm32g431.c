@@ -65,8 +65,16 @@ void d6_board_read_encoders(d6_board_t *b, uint8_t frames[D6_ERCK_ENCODERS][D6_E
   }
 }
 
+/* The Tx FIFO has 3 elements and a tick sends up to 6 frames (heartbeat +
+ * sample): wait for a free element, at most two classic frame times. */
+#define CAN_TX_WAIT_US 300u
+
 bool d6_board_can_send(d6_board_t *b, const d6_can_frame_t *f) {
   if (!b->can_ok) return false;
+  const uint32_t t0 = g4_tim2_us();
+  while (!g4_fdcan_tx_free()) {
+    if ((uint32_t)(g4_tim2_us() - t0) > CAN_TX_WAIT_US) return false;
+  }
   return g4_fdcan_send(f->id, f->data, f->len, f->fd && b->fd, f->brs);
 }
 

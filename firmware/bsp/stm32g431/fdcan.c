@@ -99,6 +99,8 @@ bool g4_fdcan_send(uint32_t id, const uint8_t *data, uint8_t len, bool fd, bool 
   return true;
 }
 
+bool g4_fdcan_tx_free(void) { return (FDCAN_TXFQS & FDCAN_TXFQS_TFQF) == 0u; }
+
 bool g4_fdcan_recv(uint32_t *id, uint8_t *data, uint8_t *len, bool *fd, bool *brs) {
   const uint32_t s = FDCAN_RXF0S;
   if ((s & FDCAN_RXF0S_F0FL_MASK) == 0u) return false;

@@ -68,6 +68,8 @@ bool g4_fdcan_init(const g4_fdcan_config_t *cfg);
 /// Queues one frame (standard id). len: 0..8, or FD 12..64 in DLC steps.
 /// false when the Tx FIFO is full or the length is not a DLC length.
 bool g4_fdcan_send(uint32_t id, const uint8_t *data, uint8_t len, bool fd, bool brs);
+/// true when the Tx FIFO has a free element (3 in the fixed message RAM).
+bool g4_fdcan_tx_free(void);
 /// Takes one frame from Rx FIFO 0. false when empty.
 bool g4_fdcan_recv(uint32_t *id, uint8_t *data, uint8_t *len, bool *fd, bool *brs);
 /// true when the controller is error passive or bus off; starts the bus-off
