@@ -21,10 +21,10 @@
 
 /* Nibble table: 64 bytes of flash instead of 1 KB, ~2x slower than a byte
  * table; the record is 36 bytes, read once at boot. */
-static const uint32_t crc_nibble[16] = {
-    0x00000000u, 0x1DB71064u, 0x3B6E20C8u, 0x26D930ACu, 0x76DC4190u, 0x6B6B51F4u,
-    0x4DB26158u, 0x5005713Cu, 0xEDB88320u, 0xF00F9344u, 0xD6D6A3E8u, 0xCB61B38Cu,
-    0x9B64C2B0u, 0x86D3D2D4u, 0xA00AE278u, 0xBDBDF21Cu};
+static const uint32_t crc_nibble[16] = {0x00000000u, 0x1DB71064u, 0x3B6E20C8u, 0x26D930ACu,
+                                        0x76DC4190u, 0x6B6B51F4u, 0x4DB26158u, 0x5005713Cu,
+                                        0xEDB88320u, 0xF00F9344u, 0xD6D6A3E8u, 0xCB61B38Cu,
+                                        0x9B64C2B0u, 0x86D3D2D4u, 0xA00AE278u, 0xBDBDF21Cu};
 
 uint32_t d6cfg_crc32(uint32_t crc, const uint8_t *data, size_t n) {
   crc = ~crc;
@@ -44,8 +44,12 @@ static void put32(uint8_t *p, uint32_t v) {
   put16(p, (uint16_t)v);
   put16(p + 2, (uint16_t)(v >> 16));
 }
-static uint16_t get16(const uint8_t *p) { return (uint16_t)(p[0] | ((unsigned)p[1] << 8)); }
-static uint32_t get32(const uint8_t *p) { return get16(p) | ((uint32_t)get16(p + 2) << 16); }
+static uint16_t get16(const uint8_t *p) {
+  return (uint16_t)(p[0] | ((unsigned)p[1] << 8));
+}
+static uint32_t get32(const uint8_t *p) {
+  return get16(p) | ((uint32_t)get16(p + 2) << 16);
+}
 
 void d6cfg_default(d6cfg_t *cfg) {
   static const int8_t sign[D6CFG_JOINTS] = {1, 1, 1, -1, -1, -1};
@@ -68,8 +72,8 @@ d6cfg_status_t d6cfg_validate(const d6cfg_t *cfg) {
     if (cfg->joint_sign[i] != 1 && cfg->joint_sign[i] != -1) return D6CFG_ERR_VALUE;
   }
   if (cfg->variant > 1u) return D6CFG_ERR_VALUE;
-  if ((cfg->stream_mask & ~(unsigned)(D6CFG_STREAM_WRENCH | D6CFG_STREAM_POSE | D6CFG_STREAM_RAW)) !=
-      0u)
+  if ((cfg->stream_mask &
+       ~(unsigned)(D6CFG_STREAM_WRENCH | D6CFG_STREAM_POSE | D6CFG_STREAM_RAW)) != 0u)
     return D6CFG_ERR_VALUE;
   if (cfg->rate_hz < D6CFG_RATE_MIN_HZ || cfg->rate_hz > D6CFG_RATE_MAX_HZ) return D6CFG_ERR_VALUE;
   if (cfg->node_id > 15u) return D6CFG_ERR_VALUE;
@@ -138,13 +142,20 @@ d6cfg_status_t d6cfg_decode(const uint8_t *image, size_t image_bytes, d6cfg_t *c
 
 const char *d6cfg_status_str(d6cfg_status_t s) {
   switch (s) {
-    case D6CFG_OK: return "ok";
-    case D6CFG_ERR_EMPTY: return "empty (erased)";
-    case D6CFG_ERR_MAGIC: return "bad magic";
-    case D6CFG_ERR_VERSION: return "version mismatch";
-    case D6CFG_ERR_CRC: return "CRC mismatch";
-    case D6CFG_ERR_VALUE: return "value out of range";
-    case D6CFG_ERR_ARG: return "bad argument";
+    case D6CFG_OK:
+      return "ok";
+    case D6CFG_ERR_EMPTY:
+      return "empty (erased)";
+    case D6CFG_ERR_MAGIC:
+      return "bad magic";
+    case D6CFG_ERR_VERSION:
+      return "version mismatch";
+    case D6CFG_ERR_CRC:
+      return "CRC mismatch";
+    case D6CFG_ERR_VALUE:
+      return "value out of range";
+    case D6CFG_ERR_ARG:
+      return "bad argument";
   }
   return "unknown";
 }

@@ -28,33 +28,33 @@ extern "C" {
 
 /// Stream content bits (what the sensor transmits each sample).
 enum {
-  D6CFG_STREAM_WRENCH = 1u << 0, ///< wrench frames
-  D6CFG_STREAM_POSE = 1u << 1,   ///< pose frames
-  D6CFG_STREAM_RAW = 1u << 2     ///< raw encoder counts
+  D6CFG_STREAM_WRENCH = 1u << 0,  ///< wrench frames
+  D6CFG_STREAM_POSE = 1u << 1,    ///< pose frames
+  D6CFG_STREAM_RAW = 1u << 2      ///< raw encoder counts
 };
 /// Sampling rate range in Hz.
 #define D6CFG_RATE_MIN_HZ 1u
 #define D6CFG_RATE_MAX_HZ 2000u
 
 typedef struct {
-  uint16_t zero_counts[D6CFG_JOINTS]; ///< raw encoder angle at the neutral pose, 0..16383
-  int8_t joint_sign[D6CFG_JOINTS];    ///< +1 or −1 per joint
-  uint8_t variant;                    ///< d6_variant_t: 0 original, 1 double springs roll/pitch
-  uint8_t stream_mask;                ///< D6CFG_STREAM_* bits
-  uint16_t rate_hz;                   ///< sampling/stream rate, D6CFG_RATE_MIN_HZ..MAX
-  uint8_t node_id;                    ///< CAN node id, 0..15
-  uint8_t can_fd;                     ///< 0 classic CAN, 1 CAN FD with bit-rate switching
-  uint8_t zeroed;                     ///< 1 once zero offsets were taken (ZERO command), else 0
+  uint16_t zero_counts[D6CFG_JOINTS];  ///< raw encoder angle at the neutral pose, 0..16383
+  int8_t joint_sign[D6CFG_JOINTS];     ///< +1 or −1 per joint
+  uint8_t variant;                     ///< d6_variant_t: 0 original, 1 double springs roll/pitch
+  uint8_t stream_mask;                 ///< D6CFG_STREAM_* bits
+  uint16_t rate_hz;                    ///< sampling/stream rate, D6CFG_RATE_MIN_HZ..MAX
+  uint8_t node_id;                     ///< CAN node id, 0..15
+  uint8_t can_fd;                      ///< 0 classic CAN, 1 CAN FD with bit-rate switching
+  uint8_t zeroed;                      ///< 1 once zero offsets were taken (ZERO command), else 0
 } d6cfg_t;
 
 typedef enum {
   D6CFG_OK = 0,
-  D6CFG_ERR_EMPTY = 1,   ///< erased flash (all 0xFF)
-  D6CFG_ERR_MAGIC = 2,   ///< not a config record
-  D6CFG_ERR_VERSION = 3, ///< record of another layout version
-  D6CFG_ERR_CRC = 4,     ///< CRC mismatch (corrupted record)
-  D6CFG_ERR_VALUE = 5,   ///< a field out of range
-  D6CFG_ERR_ARG = 6      ///< NULL pointer or buffer too short
+  D6CFG_ERR_EMPTY = 1,    ///< erased flash (all 0xFF)
+  D6CFG_ERR_MAGIC = 2,    ///< not a config record
+  D6CFG_ERR_VERSION = 3,  ///< record of another layout version
+  D6CFG_ERR_CRC = 4,      ///< CRC mismatch (corrupted record)
+  D6CFG_ERR_VALUE = 5,    ///< a field out of range
+  D6CFG_ERR_ARG = 6       ///< NULL pointer or buffer too short
 } d6cfg_status_t;
 
 /// CRC-32 (IEEE) of n bytes, continuing from crc (start with 0).

@@ -2,7 +2,9 @@
 
 #include <stddef.h>
 
-static uint16_t word_at(const uint8_t *p) { return (uint16_t)(((unsigned)p[0] << 8) | p[1]); }
+static uint16_t word_at(const uint8_t *p) {
+  return (uint16_t)(((unsigned)p[0] << 8) | p[1]);
+}
 
 static void put_word(uint8_t *p, uint16_t w) {
   p[0] = (uint8_t)(w >> 8);

@@ -47,13 +47,13 @@ extern "C" {
 
 /// Fault flags of one frame (a bit mask; 0 = valid angle).
 enum {
-  D6_ERCK_F_DISCONNECTED = 1u << 0, ///< all-zeros or all-ones reply
-  D6_ERCK_F_MISMATCH = 1u << 1,     ///< inverted word is not the complement of the data word
-  D6_ERCK_F_DIAG = 1u << 2,         ///< diagnostic word (status 10)
-  D6_ERCK_F_FIELD_STRONG = 1u << 3, ///< diagnostic: magnetic field too strong
-  D6_ERCK_F_FIELD_WEAK = 1u << 4,   ///< diagnostic: magnetic field too weak
-  D6_ERCK_F_BAD_STATUS = 1u << 5,   ///< status bits 00 or 11
-  D6_ERCK_F_BUS = 1u << 6           ///< the SPI transfer itself failed (set by the driver)
+  D6_ERCK_F_DISCONNECTED = 1u << 0,  ///< all-zeros or all-ones reply
+  D6_ERCK_F_MISMATCH = 1u << 1,      ///< inverted word is not the complement of the data word
+  D6_ERCK_F_DIAG = 1u << 2,          ///< diagnostic word (status 10)
+  D6_ERCK_F_FIELD_STRONG = 1u << 3,  ///< diagnostic: magnetic field too strong
+  D6_ERCK_F_FIELD_WEAK = 1u << 4,    ///< diagnostic: magnetic field too weak
+  D6_ERCK_F_BAD_STATUS = 1u << 5,    ///< status bits 00 or 11
+  D6_ERCK_F_BUS = 1u << 6            ///< the SPI transfer itself failed (set by the driver)
 };
 
 /// Decodes one four-byte reply. Returns the fault flags (0 when the frame
@@ -92,16 +92,16 @@ typedef struct {
 /// The six encoders' counters. Zero-initialise (d6_erck_bank_init).
 typedef struct {
   d6_erck_counters_t enc[D6_ERCK_ENCODERS];
-  uint32_t samples;         ///< samples decoded
-  uint32_t invalid_samples; ///< samples with at least one faulty encoder
+  uint32_t samples;          ///< samples decoded
+  uint32_t invalid_samples;  ///< samples with at least one faulty encoder
 } d6_erck_bank_t;
 
 /// One decoded sample of all six encoders.
 typedef struct {
-  uint16_t angle_counts[D6_ERCK_ENCODERS]; ///< raw angles; 0 where the encoder is faulty
-  uint8_t flags[D6_ERCK_ENCODERS];         ///< per-encoder fault flags
-  uint8_t fault_mask;                      ///< bit i set when encoder i is faulty
-  bool valid;                              ///< true iff fault_mask == 0
+  uint16_t angle_counts[D6_ERCK_ENCODERS];  ///< raw angles; 0 where the encoder is faulty
+  uint8_t flags[D6_ERCK_ENCODERS];          ///< per-encoder fault flags
+  uint8_t fault_mask;                       ///< bit i set when encoder i is faulty
+  bool valid;                               ///< true iff fault_mask == 0
 } d6_erck_sample_t;
 
 void d6_erck_bank_init(d6_erck_bank_t *bank);

@@ -54,8 +54,10 @@ static int32_t wire_value(int16_t v, uint16_t sat_mask, unsigned bit) {
 
 static uint8_t stream_status(const d6_app_t *app) {
   uint8_t st = 0;
-  if (!app->sample.valid) st |= D6_CAN_ST_ENC_FAULT;
-  else if (!app->have_state) st |= D6_CAN_ST_KIN_FAULT;
+  if (!app->sample.valid)
+    st |= D6_CAN_ST_ENC_FAULT;
+  else if (!app->have_state)
+    st |= D6_CAN_ST_KIN_FAULT;
   if (app->tared) st |= D6_CAN_ST_TARED;
   if (!app->cfg.zeroed) st |= D6_CAN_ST_NOT_ZEROED;
   return st;
@@ -67,8 +69,8 @@ size_t d6_app_update(d6_app_t *app, const uint8_t frames[D6_ERCK_ENCODERS][D6_ER
   d6_erck_bank_decode(&app->enc, frames, bus_flags_or_null, &app->sample);
   app->have_state = false;
   if (app->sample.valid) {
-    app->fix_status = d6fix_update(&app->fix, app->sample.angle_counts, app->cfg.zero_counts,
-                                   &app->state);
+    app->fix_status =
+        d6fix_update(&app->fix, app->sample.angle_counts, app->cfg.zero_counts, &app->state);
     if (app->fix_status == D6FIX_OK) {
       app->have_state = true;
       for (int i = 0; i < 3; ++i) {
@@ -156,7 +158,8 @@ void d6_app_command(d6_app_t *app, const d6_can_frame_t *frame, d6_app_reply_t *
         r->ack.result = D6_CAN_NACK_FAULT;
         break;
       }
-      for (int i = 0; i < D6_ERCK_ENCODERS; ++i) app->cfg.zero_counts[i] = app->sample.angle_counts[i];
+      for (int i = 0; i < D6_ERCK_ENCODERS; ++i)
+        app->cfg.zero_counts[i] = app->sample.angle_counts[i];
       app->cfg.zeroed = 1;
       app->tared = false; /* the bias was taken against the old neutral pose */
       prepare_store(app, r, &before);

@@ -54,50 +54,50 @@ enum {
 
 typedef struct {
   /* configuration */
-  d6cfg_t cfg;                   ///< active persistent configuration
-  d6cfg_status_t cfg_status;     ///< result of loading it at boot (defaults unless OK)
-  uint32_t cfg_crc;              ///< CRC-32 of the active record's image (INFO frame)
-  uint8_t image[D6CFG_IMAGE_BYTES]; ///< image to store (D6_APP_FX_STORE)
-  d6cfg_t cfg_before_store;      ///< restored when the store fails
-  d6fix_params_t fix;            ///< pipeline parameters derived from cfg
-  bool watchdog_reset;           ///< the last reset was the watchdog's
+  d6cfg_t cfg;                       ///< active persistent configuration
+  d6cfg_status_t cfg_status;         ///< result of loading it at boot (defaults unless OK)
+  uint32_t cfg_crc;                  ///< CRC-32 of the active record's image (INFO frame)
+  uint8_t image[D6CFG_IMAGE_BYTES];  ///< image to store (D6_APP_FX_STORE)
+  d6cfg_t cfg_before_store;          ///< restored when the store fails
+  d6fix_params_t fix;                ///< pipeline parameters derived from cfg
+  bool watchdog_reset;               ///< the last reset was the watchdog's
   /* encoders and pipeline */
-  d6_erck_bank_t enc;            ///< per-encoder fault flags and counters
-  d6_erck_sample_t sample;       ///< latest decoded sample
-  d6fix_status_t fix_status;     ///< pipeline status of the latest valid sample
-  d6fix_state_t state;           ///< latest pipeline state, wrench tared (valid iff have_state)
-  d6q_n_t untared_force[3];      ///< the state's force before the tare (TARE takes it)
-  d6q_nm_t untared_moment[3];    ///< the state's moment before the tare
-  bool have_state;               ///< latest sample was valid and the pipeline succeeded
-  d6fix_wire_t wire;             ///< last good wire values (held while faulty)
+  d6_erck_bank_t enc;          ///< per-encoder fault flags and counters
+  d6_erck_sample_t sample;     ///< latest decoded sample
+  d6fix_status_t fix_status;   ///< pipeline status of the latest valid sample
+  d6fix_state_t state;         ///< latest pipeline state, wrench tared (valid iff have_state)
+  d6q_n_t untared_force[3];    ///< the state's force before the tare (TARE takes it)
+  d6q_nm_t untared_moment[3];  ///< the state's moment before the tare
+  bool have_state;             ///< latest sample was valid and the pipeline succeeded
+  d6fix_wire_t wire;           ///< last good wire values (held while faulty)
   /* stream */
   bool streaming;
-  uint8_t content;               ///< D6_CAN_CONTENT_* bits
+  uint8_t content;  ///< D6_CAN_CONTENT_* bits
   d6_can_layout_t layout;
   uint16_t rate_hz;
-  uint32_t seq;                  ///< sequence number of the next streamed sample
+  uint32_t seq;  ///< sequence number of the next streamed sample
   /* tare (bias, TCP frame, pipeline formats) */
   bool tared;
   d6q_n_t bias_force[3];
   d6q_nm_t bias_moment[3];
   /* faults and counters */
-  uint16_t latched;              ///< D6_CAN_FAULT_* latched until the next STATUS
-  uint32_t samples;              ///< ticks processed
-  uint32_t kin_faults;           ///< samples whose pipeline failed
-  uint32_t tx_dropped;           ///< frames the board could not queue
-  uint32_t deadline_misses;      ///< ticks missed
-  uint32_t bad_commands;         ///< commands answered with a NACK
-  int64_t boot_ns;               ///< board time at init
-  int64_t next_heartbeat_ns;     ///< board time of the next STATUS + INFO
+  uint16_t latched;           ///< D6_CAN_FAULT_* latched until the next STATUS
+  uint32_t samples;           ///< ticks processed
+  uint32_t kin_faults;        ///< samples whose pipeline failed
+  uint32_t tx_dropped;        ///< frames the board could not queue
+  uint32_t deadline_misses;   ///< ticks missed
+  uint32_t bad_commands;      ///< commands answered with a NACK
+  int64_t boot_ns;            ///< board time at init
+  int64_t next_heartbeat_ns;  ///< board time of the next STATUS + INFO
 } d6_app_t;
 
 /// What the caller must do after d6_app_command: carry out `effects` (in the
 /// order STORE, then send the ACK, then RATE/BUS/REBOOT), then send `ack`
 /// and, if `status_info`, one STATUS and one INFO frame.
 typedef struct {
-  uint8_t effects;     ///< D6_APP_FX_*
-  bool respond;        ///< false: the frame was not for us, nothing to send
-  bool status_info;    ///< QUERY: STATUS and INFO follow the ACK
+  uint8_t effects;   ///< D6_APP_FX_*
+  bool respond;      ///< false: the frame was not for us, nothing to send
+  bool status_info;  ///< QUERY: STATUS and INFO follow the ACK
   d6_can_ack_t ack;
 } d6_app_reply_t;
 

@@ -22,14 +22,15 @@ static uint32_t semihost(uint32_t op, const void *arg) {
 #define ADP_STOPPED_APPLICATION_EXIT 0x20026u
 #define ADP_STOPPED_RUNTIME_ERROR 0x20023u
 
-void fil_write(const char *s) { (void)semihost(SYS_WRITE0, s); }
+void fil_write(const char *s) {
+  (void)semihost(SYS_WRITE0, s);
+}
 
 static void fil_exit(int code) {
   /* AArch32 SYS_EXIT takes the reason itself: ApplicationExit → QEMU exit 0,
    * anything else → exit 1. */
-  (void)semihost(SYS_EXIT,
-                 (const void *)(uintptr_t)(code == 0 ? ADP_STOPPED_APPLICATION_EXIT
-                                                     : ADP_STOPPED_RUNTIME_ERROR));
+  (void)semihost(SYS_EXIT, (const void *)(uintptr_t)(code == 0 ? ADP_STOPPED_APPLICATION_EXIT
+                                                               : ADP_STOPPED_RUNTIME_ERROR));
   for (;;) {
   }
 }
@@ -52,7 +53,19 @@ void Reset_Handler(void) {
 
 typedef void (*vector_t)(void);
 __attribute__((section(".isr_vector"), used)) static const vector_t fil_vectors[16] = {
-    (vector_t)(uintptr_t)&_estack, Reset_Handler, Fault_Handler, Fault_Handler,
-    Fault_Handler,                 Fault_Handler, Fault_Handler, 0,
-    0,                             0,             0,             Fault_Handler,
-    Fault_Handler,                 0,             Fault_Handler, Fault_Handler};
+    (vector_t)(uintptr_t)&_estack,
+    Reset_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    0,
+    0,
+    0,
+    0,
+    Fault_Handler,
+    Fault_Handler,
+    0,
+    Fault_Handler,
+    Fault_Handler};

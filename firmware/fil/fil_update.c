@@ -25,8 +25,12 @@ void d6_insn_stop(void);
 
 /* Markers: never inlined, never merged; their addresses are the plugin's
  * start and stop. */
-__attribute__((noinline, used)) void d6_insn_start(void) { __asm__ volatile("" ::: "memory"); }
-__attribute__((noinline, used)) void d6_insn_stop(void) { __asm__ volatile("nop" ::: "memory"); }
+__attribute__((noinline, used)) void d6_insn_start(void) {
+  __asm__ volatile("" ::: "memory");
+}
+__attribute__((noinline, used)) void d6_insn_stop(void) {
+  __asm__ volatile("nop" ::: "memory");
+}
 
 static uint32_t lcg(uint32_t *s) {
   *s = *s * 1664525u + 1013904223u;
@@ -84,6 +88,10 @@ int fil_main(void) {
 
 #if defined(FIL_HOST)
 #include <stdio.h>
-void fil_write(const char *s) { fputs(s, stdout); }
-int main(void) { return fil_main(); }
+void fil_write(const char *s) {
+  fputs(s, stdout);
+}
+int main(void) {
+  return fil_main();
+}
 #endif

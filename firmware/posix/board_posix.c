@@ -193,7 +193,9 @@ static bool check_signals(d6_board_t *b) {
 
 /* ---- board.h ---------------------------------------------------------------- */
 
-int64_t d6_board_time_ns(d6_board_t *b) { return mono_ns() - b->t0_ns; }
+int64_t d6_board_time_ns(d6_board_t *b) {
+  return mono_ns() - b->t0_ns;
+}
 
 void d6_board_set_rate_hz(d6_board_t *b, uint32_t rate_hz) {
   if (rate_hz == 0u) rate_hz = 1u;
@@ -289,9 +291,15 @@ bool d6_board_can_recv(d6_board_t *b, d6_can_frame_t *frame) {
   return true;
 }
 
-void d6_board_can_filter(d6_board_t *b, uint8_t node) { b->node = node; }
-void d6_board_can_set_fd(d6_board_t *b, bool fd) { b->fd = fd; }
-bool d6_board_can_error_seen(d6_board_t *b) { return d6v_can_error_seen(b->can); }
+void d6_board_can_filter(d6_board_t *b, uint8_t node) {
+  b->node = node;
+}
+void d6_board_can_set_fd(d6_board_t *b, bool fd) {
+  b->fd = fd;
+}
+bool d6_board_can_error_seen(d6_board_t *b) {
+  return d6v_can_error_seen(b->can);
+}
 
 bool d6_board_cfg_read(d6_board_t *b, uint8_t *image, size_t n) {
   if (n > sizeof b->page) return false;
@@ -317,12 +325,16 @@ bool d6_board_cfg_write(d6_board_t *b, const uint8_t *image, size_t n) {
   return true;
 }
 
-void d6_board_watchdog_kick(d6_board_t *b) { (void)b; }
+void d6_board_watchdog_kick(d6_board_t *b) {
+  (void)b;
+}
 bool d6_board_reset_by_watchdog(d6_board_t *b) {
   (void)b;
   return false;
 }
-void d6_board_reboot(d6_board_t *b) { b->reboot = true; }
+void d6_board_reboot(d6_board_t *b) {
+  b->reboot = true;
+}
 
 uint32_t d6_board_boot_rate_hz(d6_board_t *b, uint32_t stored_rate_hz) {
   return b->opt.rate_override_hz != 0u ? b->opt.rate_override_hz : stored_rate_hz;
@@ -406,4 +418,6 @@ void d6_posix_board_stats(const d6_board_t *b, d6_posix_stats_t *out) {
   out->can_received = b->can_received;
 }
 
-uint32_t d6_posix_board_rate_hz(const d6_board_t *b) { return b->rate_hz; }
+uint32_t d6_posix_board_rate_hz(const d6_board_t *b) {
+  return b->rate_hz;
+}

@@ -17,12 +17,12 @@ extern "C" {
 #endif
 
 typedef struct {
-  const char *can_url;      ///< host CAN port URL (required)
-  const char *counts_src;   ///< "-" / "stdin" or "udp:HOST:PORT" (bound here)
-  const char *flash_path;   ///< config page file, or NULL: in memory, erased at start
-  bool fast;                ///< one tick per input sample, no clock (else real time)
-  uint32_t rate_override_hz;///< 0: the stored/commanded rate; else this rate at boot
-  uint64_t max_samples;     ///< stop after this many ticks (0: no limit)
+  const char *can_url;        ///< host CAN port URL (required)
+  const char *counts_src;     ///< "-" / "stdin" or "udp:HOST:PORT" (bound here)
+  const char *flash_path;     ///< config page file, or NULL: in memory, erased at start
+  bool fast;                  ///< one tick per input sample, no clock (else real time)
+  uint32_t rate_override_hz;  ///< 0: the stored/commanded rate; else this rate at boot
+  uint64_t max_samples;       ///< stop after this many ticks (0: no limit)
 } d6_posix_options_t;
 
 /// Opens the ports. On failure returns NULL and writes a one-line reason.

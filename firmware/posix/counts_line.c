@@ -43,9 +43,15 @@ d6v_line_status_t d6v_parse_counts_line(const char *line,
     bus_flags[i] = 0;
     uint8_t *f = frames[i];
     switch (kind) {
-      case 0: d6_erck_encode_angle((uint16_t)count, f); break;
-      case 'D': memset(f, 0x00, D6_ERCK_FRAME_BYTES); break;
-      case 'U': memset(f, 0xFF, D6_ERCK_FRAME_BYTES); break;
+      case 0:
+        d6_erck_encode_angle((uint16_t)count, f);
+        break;
+      case 'D':
+        memset(f, 0x00, D6_ERCK_FRAME_BYTES);
+        break;
+      case 'U':
+        memset(f, 0xFF, D6_ERCK_FRAME_BYTES);
+        break;
       case 'M':
         d6_erck_encode_angle((uint16_t)count, f);
         f[3] ^= 0x10u; /* inverse no longer the complement */
@@ -54,13 +60,18 @@ d6v_line_status_t d6v_parse_counts_line(const char *line,
         d6_erck_encode_angle((uint16_t)count, f);
         f[0] ^= 0x20u; /* a data bit flipped on the wire */
         break;
-      case 'S': d6_erck_encode_diag(D6_ERCK_DIAG_FIELD_STRONG, f); break;
-      case 'W': d6_erck_encode_diag(D6_ERCK_DIAG_FIELD_WEAK, f); break;
+      case 'S':
+        d6_erck_encode_diag(D6_ERCK_DIAG_FIELD_STRONG, f);
+        break;
+      case 'W':
+        d6_erck_encode_diag(D6_ERCK_DIAG_FIELD_WEAK, f);
+        break;
       case 'B':
         memset(f, 0xFF, D6_ERCK_FRAME_BYTES);
         bus_flags[i] = D6_ERCK_F_BUS;
         break;
-      default: return D6V_LINE_ERROR;
+      default:
+        return D6V_LINE_ERROR;
     }
   }
   p = skip_ws(p);

@@ -23,9 +23,9 @@ extern "C" {
 #endif
 
 typedef enum {
-  D6V_LINE_SAMPLE = 0, ///< six fields parsed, frames built
-  D6V_LINE_SKIP = 1,   ///< blank or comment
-  D6V_LINE_ERROR = 2   ///< malformed (wrong field count, bad number, count > 16383)
+  D6V_LINE_SAMPLE = 0,  ///< six fields parsed, frames built
+  D6V_LINE_SKIP = 1,    ///< blank or comment
+  D6V_LINE_ERROR = 2    ///< malformed (wrong field count, bad number, count > 16383)
 } d6v_line_status_t;
 
 /// Parses one line (NUL-terminated, trailing newline allowed) into the six

@@ -151,7 +151,8 @@ int main(int argc, char **argv) {
     long six[6];
     int ok = 1;
     if (strcmp(a, "--zero") == 0) {
-      if (parse6(v, 0, 16383, six) != 0) return fail("--zero: six counts 0..16383, comma-separated", v);
+      if (parse6(v, 0, 16383, six) != 0)
+        return fail("--zero: six counts 0..16383, comma-separated", v);
       for (int k = 0; k < 6; ++k) c.zero_counts[k] = (uint16_t)six[k];
       c.zeroed = 1;
     } else if (strcmp(a, "--signs") == 0) {
@@ -161,9 +162,12 @@ int main(int argc, char **argv) {
         c.joint_sign[k] = (int8_t)six[k];
       }
     } else if (strcmp(a, "--variant") == 0) {
-      if (strcmp(v, "original") == 0) c.variant = 0;
-      else if (strcmp(v, "double-springs-roll-pitch") == 0) c.variant = 1;
-      else return fail("--variant: original or double-springs-roll-pitch", v);
+      if (strcmp(v, "original") == 0)
+        c.variant = 0;
+      else if (strcmp(v, "double-springs-roll-pitch") == 0)
+        c.variant = 1;
+      else
+        return fail("--variant: original or double-springs-roll-pitch", v);
     } else if (strcmp(a, "--rate") == 0) {
       c.rate_hz = (uint16_t)parse_long(v, D6CFG_RATE_MIN_HZ, D6CFG_RATE_MAX_HZ, &ok);
       if (!ok) return fail("--rate: 1..2000", v);
@@ -172,12 +176,18 @@ int main(int argc, char **argv) {
       if (!ok) return fail("--node: 0..15", v);
     } else if (strcmp(a, "--content") == 0) {
       uint8_t m = 0;
-      if (strcmp(v, "all") == 0) m = D6CFG_STREAM_WRENCH | D6CFG_STREAM_POSE | D6CFG_STREAM_RAW;
-      else if (strcmp(v, "wrench+pose") == 0) m = D6CFG_STREAM_WRENCH | D6CFG_STREAM_POSE;
-      else if (strcmp(v, "wrench") == 0) m = D6CFG_STREAM_WRENCH;
-      else if (strcmp(v, "pose") == 0) m = D6CFG_STREAM_POSE;
-      else if (strcmp(v, "raw") == 0) m = D6CFG_STREAM_RAW;
-      else return fail("--content: wrench, pose, raw, wrench+pose or all", v);
+      if (strcmp(v, "all") == 0)
+        m = D6CFG_STREAM_WRENCH | D6CFG_STREAM_POSE | D6CFG_STREAM_RAW;
+      else if (strcmp(v, "wrench+pose") == 0)
+        m = D6CFG_STREAM_WRENCH | D6CFG_STREAM_POSE;
+      else if (strcmp(v, "wrench") == 0)
+        m = D6CFG_STREAM_WRENCH;
+      else if (strcmp(v, "pose") == 0)
+        m = D6CFG_STREAM_POSE;
+      else if (strcmp(v, "raw") == 0)
+        m = D6CFG_STREAM_RAW;
+      else
+        return fail("--content: wrench, pose, raw, wrench+pose or all", v);
       c.stream_mask = m;
     }
   }

@@ -5,10 +5,10 @@
 #include "regs.h"
 
 struct d6_board {
-  uint32_t period_us;   /* sampling period */
-  uint32_t next_us;     /* TIM2 time of the next tick */
-  uint32_t last_us;     /* for the 64-bit extension of TIM2 */
-  uint64_t high_us;     /* accumulated wraps */
+  uint32_t period_us; /* sampling period */
+  uint32_t next_us;   /* TIM2 time of the next tick */
+  uint32_t last_us;   /* for the 64-bit extension of TIM2 */
+  uint64_t high_us;   /* accumulated wraps */
   bool fd;
   uint8_t node;
   bool watchdog_reset;
@@ -24,7 +24,9 @@ static uint64_t now_us(d6_board_t *b) {
   return b->high_us | t;
 }
 
-int64_t d6_board_time_ns(d6_board_t *b) { return (int64_t)now_us(b) * 1000; }
+int64_t d6_board_time_ns(d6_board_t *b) {
+  return (int64_t)now_us(b) * 1000;
+}
 
 void d6_board_set_rate_hz(d6_board_t *b, uint32_t rate_hz) {
   if (rate_hz == 0u) rate_hz = 1u;
@@ -56,7 +58,8 @@ int32_t d6_board_wait_tick(d6_board_t *b) {
 void d6_board_read_encoders(d6_board_t *b, uint8_t frames[D6_ERCK_ENCODERS][D6_ERCK_FRAME_BYTES],
                             uint8_t bus_flags[D6_ERCK_ENCODERS]) {
   (void)b;
-  static const uint8_t tx[D6_ERCK_XFER_BYTES] = {D6_ERCK_CMD0, D6_ERCK_CMD1, 0xFF, 0xFF, 0xFF, 0xFF};
+  static const uint8_t tx[D6_ERCK_XFER_BYTES] = {D6_ERCK_CMD0, D6_ERCK_CMD1, 0xFF,
+                                                 0xFF,         0xFF,         0xFF};
   for (unsigned i = 0; i < D6_ERCK_ENCODERS; ++i) {
     uint8_t rx[D6_ERCK_XFER_BYTES] = {0};
     const bool ok = g4_spi_xfer(i, tx, rx, sizeof rx);
@@ -104,7 +107,9 @@ void d6_board_can_set_fd(d6_board_t *b, bool fd) {
   can_start(b);
 }
 
-bool d6_board_can_error_seen(d6_board_t *b) { return !b->can_ok || g4_fdcan_error(); }
+bool d6_board_can_error_seen(d6_board_t *b) {
+  return !b->can_ok || g4_fdcan_error();
+}
 
 bool d6_board_cfg_read(d6_board_t *b, uint8_t *image, size_t n) {
   (void)b;
@@ -125,7 +130,9 @@ void d6_board_watchdog_kick(d6_board_t *b) {
   g4_iwdg_kick();
 }
 
-bool d6_board_reset_by_watchdog(d6_board_t *b) { return b->watchdog_reset; }
+bool d6_board_reset_by_watchdog(d6_board_t *b) {
+  return b->watchdog_reset;
+}
 
 void d6_board_reboot(d6_board_t *b) {
   (void)b;

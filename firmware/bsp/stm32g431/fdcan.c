@@ -67,8 +67,8 @@ bool g4_fdcan_init(const g4_fdcan_config_t *cfg) {
 
   /* One standard filter: our COMMAND id → Rx FIFO 0; everything else,
    * remote frames and extended ids rejected. */
-  RAM(SRAMCAN_FLS_OFF) = SF_DUAL | SF_FIFO0 | ((uint32_t)(cfg->accept_id & 0x7FFu) << 16) |
-                         (cfg->accept_id & 0x7FFu);
+  RAM(SRAMCAN_FLS_OFF) =
+      SF_DUAL | SF_FIFO0 | ((uint32_t)(cfg->accept_id & 0x7FFu) << 16) | (cfg->accept_id & 0x7FFu);
   FDCAN_RXGFC = (1u << FDCAN_RXGFC_LSS_SHIFT) | FDCAN_RXGFC_ANFS_REJECT | FDCAN_RXGFC_ANFE_REJECT |
                 FDCAN_RXGFC_RRFS | FDCAN_RXGFC_RRFE;
   FDCAN_TXBC &= ~FDCAN_TXBC_TFQM; /* Tx FIFO: frames leave in queueing order */
@@ -99,7 +99,9 @@ bool g4_fdcan_send(uint32_t id, const uint8_t *data, uint8_t len, bool fd, bool 
   return true;
 }
 
-bool g4_fdcan_tx_free(void) { return (FDCAN_TXFQS & FDCAN_TXFQS_TFQF) == 0u; }
+bool g4_fdcan_tx_free(void) {
+  return (FDCAN_TXFQS & FDCAN_TXFQS_TFQF) == 0u;
+}
 
 bool g4_fdcan_recv(uint32_t *id, uint8_t *data, uint8_t *len, bool *fd, bool *brs) {
   const uint32_t s = FDCAN_RXF0S;

@@ -49,7 +49,9 @@ uint32_t g4_fdcan_dbtp(const g4_bit_timing_t *t) {
 
 static const uint8_t dlc_len[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24, 32, 48, 64};
 
-uint8_t g4_fdcan_dlc_to_len(uint8_t dlc) { return dlc_len[dlc & 0xFu]; }
+uint8_t g4_fdcan_dlc_to_len(uint8_t dlc) {
+  return dlc_len[dlc & 0xFu];
+}
 
 uint8_t g4_fdcan_len_to_dlc(uint8_t len) {
   for (uint8_t d = 0; d < 16u; ++d)

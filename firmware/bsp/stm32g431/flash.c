@@ -12,7 +12,9 @@ static bool wait_idle(void) {
   return false;
 }
 
-static void lock(void) { FLASH_CR |= FLASH_CR_LOCK; }
+static void lock(void) {
+  FLASH_CR |= FLASH_CR_LOCK;
+}
 
 static bool unlock(void) {
   if (FLASH_CR & FLASH_CR_LOCK) {

@@ -55,11 +55,11 @@ bool g4_spi_xfer(unsigned cs, const uint8_t *tx, uint8_t *rx, size_t n);
 
 /// FDCAN1 configuration.
 typedef struct {
-  uint32_t nominal_bps;   ///< arbitration bit rate, e.g. 1 000 000
-  uint32_t data_bps;      ///< data-phase bit rate (FD with BRS), e.g. 5 000 000
-  bool fd;                ///< enable CAN FD frames with bit-rate switching
-  bool loopback;          ///< internal loopback (self test, no bus needed)
-  uint16_t accept_id;     ///< the one standard id accepted into Rx FIFO 0
+  uint32_t nominal_bps;  ///< arbitration bit rate, e.g. 1 000 000
+  uint32_t data_bps;     ///< data-phase bit rate (FD with BRS), e.g. 5 000 000
+  bool fd;               ///< enable CAN FD frames with bit-rate switching
+  bool loopback;         ///< internal loopback (self test, no bus needed)
+  uint16_t accept_id;    ///< the one standard id accepted into Rx FIFO 0
 } g4_fdcan_config_t;
 /// Initialises FDCAN1 (kernel clock PCLK1 = 170 MHz): bit timing from
 /// fdcan_timing.h, filter: accept_id only → Rx FIFO 0, reject everything
@@ -93,6 +93,8 @@ bool g4_reset_was_iwdg(void);
 void g4_system_reset(void) __attribute__((noreturn));
 
 #include "regs.h"
-static inline uint32_t g4_tim2_us(void) { return TIM2_CNT; }
+static inline uint32_t g4_tim2_us(void) {
+  return TIM2_CNT;
+}
 
 #endif /* D6_G4_H */

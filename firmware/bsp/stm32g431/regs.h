@@ -43,12 +43,12 @@
 #define RCC_PLLCFGR D6_REG(RCC_BASE + 0x0Cu)
 #define RCC_PLLCFGR_PLLSRC_HSI (2u << 0)
 #define RCC_PLLCFGR_PLLSRC_HSE (3u << 0)
-#define RCC_PLLCFGR_PLLM_SHIFT 4     /* value M-1, 4 bits */
-#define RCC_PLLCFGR_PLLN_SHIFT 8     /* value N, 7 bits, 8..127 */
+#define RCC_PLLCFGR_PLLM_SHIFT 4 /* value M-1, 4 bits */
+#define RCC_PLLCFGR_PLLN_SHIFT 8 /* value N, 7 bits, 8..127 */
 #define RCC_PLLCFGR_PLLQEN (1u << 20)
-#define RCC_PLLCFGR_PLLQ_SHIFT 21    /* 00 /2, 01 /4, 10 /6, 11 /8 */
+#define RCC_PLLCFGR_PLLQ_SHIFT 21 /* 00 /2, 01 /4, 10 /6, 11 /8 */
 #define RCC_PLLCFGR_PLLREN (1u << 24)
-#define RCC_PLLCFGR_PLLR_SHIFT 25    /* 00 /2, 01 /4, 10 /6, 11 /8 */
+#define RCC_PLLCFGR_PLLR_SHIFT 25 /* 00 /2, 01 /4, 10 /6, 11 /8 */
 #define RCC_AHB2ENR D6_REG(RCC_BASE + 0x4Cu)
 #define RCC_AHB2ENR_GPIOAEN (1u << 0)
 #define RCC_AHB2ENR_GPIOBEN (1u << 1)
@@ -88,7 +88,8 @@
 #define FLASH_KEY2 0xCDEF89ABu
 #define FLASH_SR D6_REG(FLASH_R_BASE + 0x10u)
 #define FLASH_SR_EOP (1u << 0)
-#define FLASH_SR_ERRORS 0xC3FAu /* OPERR PROGERR WRPERR PGAERR SIZERR PGSERR MISSERR FASTERR RDERR OPTVERR */
+#define FLASH_SR_ERRORS \
+  0xC3FAu /* OPERR PROGERR WRPERR PGAERR SIZERR PGSERR MISSERR FASTERR RDERR OPTVERR */
 #define FLASH_SR_BSY (1u << 16)
 #define FLASH_CR D6_REG(FLASH_R_BASE + 0x14u)
 #define FLASH_CR_PG (1u << 0)
@@ -151,7 +152,8 @@
 #define SPI_SR_TXE (1u << 1)
 #define SPI_SR_OVR (1u << 6)
 #define SPI_SR_BSY (1u << 7)
-#define SPI1_DR8 (*(volatile uint8_t *)(uintptr_t)(SPI1_BASE + 0x0Cu)) /* byte access: 8-bit frames */
+#define SPI1_DR8 \
+  (*(volatile uint8_t *)(uintptr_t)(SPI1_BASE + 0x0Cu)) /* byte access: 8-bit frames */
 
 /* ---- FDCAN1 (0x4000 6400) and its message RAM (0x4000 A400) ------------- */
 #define FDCAN1_BASE 0x40006400u

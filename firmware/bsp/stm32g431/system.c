@@ -31,7 +31,9 @@ void g4_iwdg_start(uint32_t timeout_ms) {
   IWDG_KR = IWDG_KEY_RELOAD;
 }
 
-void g4_iwdg_kick(void) { IWDG_KR = IWDG_KEY_RELOAD; }
+void g4_iwdg_kick(void) {
+  IWDG_KR = IWDG_KEY_RELOAD;
+}
 
 bool g4_reset_was_iwdg(void) {
   const bool wd = (RCC_CSR & RCC_CSR_IWDGRSTF) != 0u;

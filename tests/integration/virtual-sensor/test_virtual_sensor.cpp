@@ -14,9 +14,9 @@
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
-#include <sys/socket.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -42,12 +42,12 @@ extern char **environ;
 namespace {
 
 int failures = 0;
-#define CHECK(cond)                                                          \
-  do {                                                                       \
-    if (!(cond)) {                                                           \
-      std::fprintf(stderr, "FAIL %s:%d: %s\n", __FILE__, __LINE__, #cond);   \
-      ++failures;                                                            \
-    }                                                                        \
+#define CHECK(cond)                                                        \
+  do {                                                                     \
+    if (!(cond)) {                                                         \
+      std::fprintf(stderr, "FAIL %s:%d: %s\n", __FILE__, __LINE__, #cond); \
+      ++failures;                                                          \
+    }                                                                      \
   } while (0)
 
 uint32_t rng_state = 0x5EED1234u;
@@ -143,7 +143,9 @@ std::optional<d6::can::Sample> wait_any(d6::can::SensorClient &c,
   return last;
 }
 
-bool near(double a, double b, double tol) { return std::fabs(a - b) <= tol; }
+bool near(double a, double b, double tol) {
+  return std::fabs(a - b) <= tol;
+}
 
 }  // namespace
 
@@ -255,7 +257,8 @@ int main() {
       std::array<uint16_t, 6> raw = zero;
       raw[0] = static_cast<uint16_t>((zero[0] + 100) % 16384);  // would move the pose
       std::string l;
-      for (int i = 0; i < 6; ++i) l += (i == f ? std::string(faults[f]) : std::to_string(raw[i])) + " ";
+      for (int i = 0; i < 6; ++i)
+        l += (i == f ? std::string(faults[f]) : std::to_string(raw[i])) + " ";
       vs.line(l);
       ++seq;
       auto s = wait_sample(client, seq, last);

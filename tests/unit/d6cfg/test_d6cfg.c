@@ -1,12 +1,13 @@
 // Config record: CRC-32 check value, encode/decode round trips over random
 // records, every single-bit corruption caught, version mismatch, erased
 // flash, bad magic, out-of-range fields; a failed load always gives defaults.
+// clang-format off
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <setjmp.h>
 #include <cmocka.h>
-
+// clang-format on
 #include <string.h>
 
 #include "d6cfg/d6cfg.h"

@@ -1,12 +1,13 @@
 // ERCK-05 frame decoding: valid angles round trip, every single-bit flip is
 // caught, mismatched inverted words, diagnostic bits, disconnected lines, the
 // wrapped zero-offset difference and the six-encoder bank with its counters.
+// clang-format off
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <setjmp.h>
 #include <cmocka.h>
-
+// clang-format on
 #include <string.h>
 
 #include "erck/d6_erck.h"
@@ -142,7 +143,8 @@ static void test_bank_flags_invalid_sample_and_counts(void **state) {
   d6_erck_bank_t bank;
   d6_erck_bank_init(&bank);
   uint8_t frames[D6_ERCK_ENCODERS][D6_ERCK_FRAME_BYTES];
-  for (int i = 0; i < D6_ERCK_ENCODERS; ++i) d6_erck_encode_angle((uint16_t)(1000 * i + 1), frames[i]);
+  for (int i = 0; i < D6_ERCK_ENCODERS; ++i)
+    d6_erck_encode_angle((uint16_t)(1000 * i + 1), frames[i]);
   d6_erck_sample_t s;
   d6_erck_bank_decode(&bank, frames, NULL, &s);
   assert_true(s.valid);

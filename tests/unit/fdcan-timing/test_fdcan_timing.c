@@ -1,11 +1,13 @@
 // FDCAN bit timing of the STM32G431 driver: exact bit rates at 170 MHz for
 // the protocol's 1 Mbit/s + 5 Mbit/s, limits of both phases, register
 // encodings, DLC table.
+// clang-format off
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <setjmp.h>
 #include <cmocka.h>
+// clang-format on
 
 #include "fdcan_timing.h"
 

@@ -1,10 +1,12 @@
 // The virtual sensor's counts line: valid samples, every fault token through
 // the real ERCK decoder, malformed lines.
+// clang-format off
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <setjmp.h>
 #include <cmocka.h>
+// clang-format on
 
 #include "counts_line.h"
 
@@ -49,9 +51,9 @@ static void test_malformed(void **state) {
   assert_int_equal(d6v_parse_counts_line("", f, bus), D6V_LINE_SKIP);
   assert_int_equal(d6v_parse_counts_line("   \n", f, bus), D6V_LINE_SKIP);
   assert_int_equal(d6v_parse_counts_line("# 1 2 3", f, bus), D6V_LINE_SKIP);
-  const char *bad[] = {"1 2 3 4 5",       "1 2 3 4 5 6 7", "1 2 3 4 5 16384", "1 2 3 4 5 -1",
-                       "1 2 3 4 5 6x",    "1 2 3 4 5 Q",   "1,2,3,4,5,6",     "1 2 3 4 5 99999999999",
-                       "1 2 3 4 5 M-3"};
+  const char *bad[] = {"1 2 3 4 5",    "1 2 3 4 5 6 7",         "1 2 3 4 5 16384",
+                       "1 2 3 4 5 -1", "1 2 3 4 5 6x",          "1 2 3 4 5 Q",
+                       "1,2,3,4,5,6",  "1 2 3 4 5 99999999999", "1 2 3 4 5 M-3"};
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i)
     assert_int_equal(d6v_parse_counts_line(bad[i], f, bus), D6V_LINE_ERROR);
 }

@@ -3,12 +3,13 @@
 // quantisation; invalid samples (held values, ENC_FAULT, unbroken sequence);
 // tare; zero at neutral with storage (and its failure); stream settings and
 // NACKs; query, reboot, node id; config faults; heartbeat timing.
+// clang-format off
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <setjmp.h>
 #include <cmocka.h>
-
+// clang-format on
 #include <math.h>
 #include <string.h>
 
@@ -345,7 +346,7 @@ static void test_config_faults(void **state) {
   assert_true(f & D6_CAN_FAULT_CONFIG_DEFAULT);
   assert_true(f & D6_CAN_FAULT_NOT_ZEROED);
   assert_int_equal(app.cfg.zero_counts[0], 0); /* defaults */
-  memset(img, 0xFF, sizeof img);             /* erased: factory state, not a fault */
+  memset(img, 0xFF, sizeof img);               /* erased: factory state, not a fault */
   d6_app_init(&app, img, sizeof img, true, 0);
   f = d6_app_faults(&app);
   assert_false(f & D6_CAN_FAULT_CONFIG_DEFAULT);
