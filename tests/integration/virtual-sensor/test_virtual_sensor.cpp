@@ -350,6 +350,25 @@ int main() {
       }
     }
     CHECK(client.stats().lost_samples == 0);
+    // 5c. REBOOT: ACK, then the application restarts from the stored record
+    //     (classic wrench + pose, zeroed), its sample counter from 0.
+    std::thread feeder4([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(30));
+      vs.line(counts_line(zero));
+    });
+    const auto rb = client.reboot(1000);
+    feeder4.join();
+    CHECK(rb.ok());
+    last.reset();
+    vs.line(counts_line(zero));
+    vs.line(counts_line(zero));
+    const auto s_rb = wait_any(client, last);
+    CHECK(s_rb.has_value());
+    if (s_rb) {
+      CHECK(s_rb->layout == D6_CAN_LAYOUT_CLASSIC);
+      CHECK(s_rb->wire_seq <= 1u);
+      CHECK(s_rb->status == 0);  // zero offsets came back from the flash file
+    }
     CHECK(vs.finish() == 0);  // end of input: clean exit
   }
   // 6. Restart from the flash file: zeroed at once, neutral reads zero wrench.
