@@ -28,6 +28,7 @@ void d6_app_init(d6_app_t *app, const uint8_t *cfg_image_or_null, size_t n, bool
   app->cfg_status = d6cfg_decode(cfg_image_or_null, n, &app->cfg);
   app->watchdog_reset = watchdog_reset;
   apply_cfg(app);
+  app->stored_node_id = app->cfg.node_id;
   d6_erck_bank_init(&app->enc);
   app->fix_status = D6FIX_OK;
   reset_stream_from_cfg(app);
@@ -119,10 +120,17 @@ size_t d6_app_update(d6_app_t *app, const uint8_t frames[D6_ERCK_ENCODERS][D6_ER
 
 /* ---- commands ------------------------------------------------------------ */
 
-static void prepare_store(d6_app_t *app, d6_app_reply_t *r, const d6cfg_t *before) {
+/* The stored record is the running configuration with the node id that
+ * takes effect at the next boot (SET_NODE_ID). */
+static void prepare_store(d6_app_t *app, d6_app_reply_t *r, const d6cfg_t *before,
+                          uint8_t node_before) {
   app->cfg_before_store = *before;
-  if (d6cfg_encode(&app->cfg, app->image, sizeof app->image) != D6CFG_OK) {
+  app->node_before_store = node_before;
+  d6cfg_t rec = app->cfg;
+  rec.node_id = app->stored_node_id;
+  if (d6cfg_encode(&rec, app->image, sizeof app->image) != D6CFG_OK) {
     app->cfg = *before;
+    app->stored_node_id = node_before;
     r->ack.result = D6_CAN_NACK_ARGUMENT;
     return;
   }
@@ -147,6 +155,7 @@ void d6_app_command(d6_app_t *app, const d6_can_frame_t *frame, d6_app_reply_t *
     return;
   }
   const d6cfg_t before = app->cfg;
+  const uint8_t node_before = app->stored_node_id;
   switch ((d6_can_opcode_t)c.opcode) {
     case D6_CAN_OP_TARE:
       if (!app->have_state) {
@@ -171,7 +180,7 @@ void d6_app_command(d6_app_t *app, const d6_can_frame_t *frame, d6_app_reply_t *
         app->cfg.zero_counts[i] = app->sample.angle_counts[i];
       app->cfg.zeroed = 1;
       app->tared = false; /* the bias was taken against the old neutral pose */
-      prepare_store(app, r, &before);
+      prepare_store(app, r, &before, node_before);
       break;
     case D6_CAN_OP_SET_STREAM: {
       const uint8_t content = c.content;
@@ -203,24 +212,20 @@ void d6_app_command(d6_app_t *app, const d6_can_frame_t *frame, d6_app_reply_t *
       r->ack.detail = app->cfg_crc;
       break;
     case D6_CAN_OP_SET_NODE_ID:
-      app->cfg.node_id = c.node_id;
-      prepare_store(app, r, &before);
-      /* The new id takes effect after a reboot: keep answering on the old one. */
+      /* Stored; the running id stays until the next boot. */
+      app->stored_node_id = c.node_id;
+      prepare_store(app, r, &before, node_before);
       break;
     default:
       r->ack.result = D6_CAN_NACK_OPCODE;
       break;
-  }
-  if (c.opcode == D6_CAN_OP_SET_NODE_ID && (r->effects & D6_APP_FX_STORE)) {
-    /* Keep the running node id until reboot; the stored record has the new one. */
-    app->cfg.node_id = before.node_id;
-    apply_cfg(app);
   }
   if (r->ack.result != D6_CAN_ACK_OK) ++app->bad_commands;
 }
 
 void d6_app_store_failed(d6_app_t *app, d6_app_reply_t *reply) {
   app->cfg = app->cfg_before_store;
+  app->stored_node_id = app->node_before_store;
   apply_cfg(app);
   reply->ack.result = D6_CAN_NACK_STORAGE;
   reply->effects &= (uint8_t)~D6_APP_FX_STORE;

@@ -59,8 +59,10 @@ typedef struct {
   uint32_t cfg_crc;                  ///< CRC-32 of the active record's image (INFO frame)
   uint8_t image[D6CFG_IMAGE_BYTES];  ///< image to store (D6_APP_FX_STORE)
   d6cfg_t cfg_before_store;          ///< restored when the store fails
-  d6fix_params_t fix;                ///< pipeline parameters derived from cfg
-  bool watchdog_reset;               ///< the last reset was the watchdog's
+  uint8_t stored_node_id;     ///< node id of the stored record (SET_NODE_ID: used after reboot)
+  uint8_t node_before_store;  ///< restored when the store fails
+  d6fix_params_t fix;         ///< pipeline parameters derived from cfg
+  bool watchdog_reset;        ///< the last reset was the watchdog's
   /* encoders and pipeline */
   d6_erck_bank_t enc;          ///< per-encoder fault flags and counters
   d6_erck_sample_t sample;     ///< latest decoded sample

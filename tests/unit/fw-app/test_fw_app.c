@@ -448,6 +448,17 @@ static void test_commands_and_nacks(void **state) {
   d6_app_t next;
   d6_app_init(&next, app.image, sizeof app.image, false, 0);
   assert_int_equal(next.cfg.node_id, 5);
+  /* A later ZERO in the same session keeps the new id in the record. */
+  uint16_t nraw[6] = {7, 7, 7, 7, 7, 7};
+  make_frames(nraw, fr);
+  (void)d6_app_update(&app, fr, NULL, out, 6);
+  f = command(0, D6_CAN_OP_ZERO, 8);
+  d6_app_command(&app, &f, &r);
+  assert_int_equal(r.ack.result, D6_CAN_ACK_OK);
+  d6_app_init(&next, app.image, sizeof app.image, false, 0);
+  assert_int_equal(next.cfg.node_id, 5);
+  assert_int_equal(next.cfg.zero_counts[0], 7);
+  assert_int_equal(app.cfg.node_id, 0);
   assert_true(app.bad_commands >= 5);
 }
 
