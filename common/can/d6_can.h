@@ -40,8 +40,9 @@ extern "C" {
 // ---------------------------------------------------------------------------
 // Protocol constants
 
-/// Version of this frame layout, sent in the INFO frame.
-#define D6_CAN_PROTOCOL_VERSION 1U
+/// Version of this frame layout, sent in the INFO frame (2: wire scales of
+/// 2 mN, 50 µN·m, 2 µm, 50 µrad; 1 had 1 mN, 25 µN·m, 1 µm, 25 µrad).
+#define D6_CAN_PROTOCOL_VERSION 2U
 
 /// Node ids 0..D6_CAN_NODE_MAX (low 4 bits of the CAN id).
 #define D6_CAN_NODE_MAX 15U
@@ -66,16 +67,21 @@ extern "C" {
 #define D6_CAN_HEARTBEAT_PERIOD_MS 100U
 
 // Fixed wire scales (integers; the physical value is LSB × raw [+ offset]).
-/// Force: 1 LSB = 1 mN = 1000 µN (int16: ±32.767 N).
-#define D6_CAN_FORCE_LSB_UN 1000
-/// Moment: 1 LSB = 25 µN·m = 25000 nN·m (int16: ±0.819 N·m).
-#define D6_CAN_MOMENT_LSB_NNM 25000
-/// Position: 1 LSB = 1 µm = 1000 nm (int16: ±32.767 mm around the offset).
-#define D6_CAN_POSITION_LSB_NM 1000
-/// Position z offset: wire z = (z − 0.167 m) / 1 µm; x and y have none.
+// These constants are the one definition of the scales: d6fix_to_wire, the
+// physical-units layer (d6_can_phys.h) and the tests derive theirs from them;
+// proto/delta6.dbc repeats them as factors. Chosen so that the whole joint
+// range (|θ_i| ≤ 0.6 rad, both spring variants) uses at most 2/3 of the int16
+// window while half an LSB stays ≤ 1/5 of the error budget (README.md).
+/// Force: 1 LSB = 2 mN = 2000 µN (int16: ±65.534 N).
+#define D6_CAN_FORCE_LSB_UN 2000
+/// Moment: 1 LSB = 50 µN·m = 50000 nN·m (int16: ±1.638 N·m).
+#define D6_CAN_MOMENT_LSB_NNM 50000
+/// Position: 1 LSB = 2 µm = 2000 nm (int16: ±65.534 mm around the offset).
+#define D6_CAN_POSITION_LSB_NM 2000
+/// Position z offset: wire z = (z − 0.167 m) / LSB; x and y have none.
 #define D6_CAN_POSITION_Z_OFFSET_UM 167000
-/// Orientation (roll, pitch, yaw): 1 LSB = 25 µrad = 25000 nrad (±0.819 rad).
-#define D6_CAN_ORIENTATION_LSB_NRAD 25000
+/// Orientation (roll, pitch, yaw): 1 LSB = 50 µrad = 50000 nrad (±1.638 rad).
+#define D6_CAN_ORIENTATION_LSB_NRAD 50000
 /// Raw encoder counts: 14 bits, 0..16383 for one turn.
 #define D6_CAN_RAW_COUNT_MAX 16383U
 
@@ -389,10 +395,10 @@ d6_can_err_t d6_can_unpack(const d6_can_frame_t *frame, d6_can_msg_t *out);
 typedef struct {
   uint32_t seq;            ///< sample counter, +1 per sample
   uint8_t status;          ///< D6_CAN_ST_* except SATURATED (set per frame by the codec)
-  int32_t force[3];        ///< Fx Fy Fz, 1 LSB = 1 mN
-  int32_t moment[3];       ///< Mx My Mz, 1 LSB = 25 µN·m
-  int32_t position[3];     ///< x, y, z − 0.167 m, 1 LSB = 1 µm
-  int32_t orientation[3];  ///< roll pitch yaw, 1 LSB = 25 µrad
+  int32_t force[3];        ///< Fx Fy Fz, 1 LSB = D6_CAN_FORCE_LSB_UN µN
+  int32_t moment[3];       ///< Mx My Mz, 1 LSB = D6_CAN_MOMENT_LSB_NNM nN·m
+  int32_t position[3];     ///< x, y, z − 0.167 m, 1 LSB = D6_CAN_POSITION_LSB_NM nm
+  int32_t orientation[3];  ///< roll pitch yaw, 1 LSB = D6_CAN_ORIENTATION_LSB_NRAD nrad
   uint16_t raw[6];         ///< encoder counts 0..16383
   uint8_t raw_err;         ///< bit i: encoder i+1 invalid
 } d6_can_sample_t;

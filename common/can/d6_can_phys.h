@@ -16,12 +16,13 @@
 extern "C" {
 #endif
 
-/// Scale factors of one wire LSB (the DBC `factor`s).
-#define D6_CAN_FORCE_N_PER_LSB 1e-3
-#define D6_CAN_MOMENT_NM_PER_LSB 25e-6
-#define D6_CAN_POSITION_M_PER_LSB 1e-6
-#define D6_CAN_POSITION_Z_OFFSET_M 0.167
-#define D6_CAN_ORIENTATION_RAD_PER_LSB 25e-6
+/// Scale factors of one wire LSB in SI (the DBC `factor`s), from the integer
+/// constants of d6_can.h.
+#define D6_CAN_FORCE_N_PER_LSB ((double)D6_CAN_FORCE_LSB_UN / 1e6)
+#define D6_CAN_MOMENT_NM_PER_LSB ((double)D6_CAN_MOMENT_LSB_NNM / 1e9)
+#define D6_CAN_POSITION_M_PER_LSB ((double)D6_CAN_POSITION_LSB_NM / 1e9)
+#define D6_CAN_POSITION_Z_OFFSET_M ((double)D6_CAN_POSITION_Z_OFFSET_UM / 1e6)
+#define D6_CAN_ORIENTATION_RAD_PER_LSB ((double)D6_CAN_ORIENTATION_LSB_NRAD / 1e9)
 
 /// A sample in SI units: wrench [Fx Fy Fz (N), Mx My Mz (N·m)], pose
 /// [x y z (m), roll pitch yaw (rad)].

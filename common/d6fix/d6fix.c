@@ -710,33 +710,49 @@ static int16_t to_i16(int32_t v, uint16_t bit, uint16_t *mask) {
   return (int16_t)c;
 }
 
-/* Scale factors: every product is int32×int32 → int64, and each shifted
- * result fits int32 for any input (|v|·factor/2^shift < 2^31), so the clamp to
- * int16 is a plain int32 compare.
- *   pos, force: Q16 → 1e-3:  ·1000/2^16
- *   rpy: BAM → 25 µrad:      ·(2π/2^32/25e-6)·2^36 = ·4021239 / 2^36
- *   moment: Q24 → 25 µN·m:   ·40000/2^24 = ·625/2^18 */
-#define RPY_25URAD_Q36 4021239
+/* Scale factors, derived from the wire LSBs of can/d6_can.h (the one place
+ * they are defined). Each is v·M / 2^sh rounded, with M an int32 and every
+ * product int32×int32 → int64; each shifted result fits int32 for any input
+ * (|v|·M/2^sh < 2^31), so the clamp to int16 is a plain int32 compare.
+ *   pos (Q16 mm → LSB nm), force (Q16 N → LSB µN): M = 10^6·2^16/LSB, sh 32
+ *   moment (Q24 N·m → LSB nN·m):                 M = 10^9·2^8/LSB,  sh 32
+ *   rpy (BAM → LSB nrad): M = round(2π·(10^9/LSB)·2^14),            sh 46
+ * (2π·2^40 = 6908435304715.27). The checks below fail to compile when an LSB
+ * does not give an exact integer M (or M ≥ 2^31, or z's offset is not a
+ * whole number of position LSBs). */
+#define WIRE_POS_M ((int64_t)1000000 * 65536 / D6_CAN_POSITION_LSB_NM)
+#define WIRE_FORCE_M ((int64_t)1000000 * 65536 / D6_CAN_FORCE_LSB_UN)
+#define WIRE_MOMENT_M ((int64_t)1000000000 * 256 / D6_CAN_MOMENT_LSB_NNM)
+#define WIRE_RPY_Q (1000000000 / D6_CAN_ORIENTATION_LSB_NRAD)
+#define WIRE_RPY_M ((INT64_C(6908435304715) * WIRE_RPY_Q + ((int64_t)1 << 25)) >> 26)
+#define WIRE_Z_OFFSET_LSB ((int32_t)((int64_t)D6_CAN_POSITION_Z_OFFSET_UM * 1000 / D6_CAN_POSITION_LSB_NM))
+#define WIRE_CHECK(name, cond) typedef char wire_check_##name[(cond) ? 1 : -1]
+WIRE_CHECK(pos, WIRE_POS_M * D6_CAN_POSITION_LSB_NM == (int64_t)1000000 * 65536 && WIRE_POS_M <= INT32_MAX);
+WIRE_CHECK(force, WIRE_FORCE_M * D6_CAN_FORCE_LSB_UN == (int64_t)1000000 * 65536 && WIRE_FORCE_M <= INT32_MAX);
+WIRE_CHECK(moment, WIRE_MOMENT_M * D6_CAN_MOMENT_LSB_NNM == (int64_t)1000000000 * 256 && WIRE_MOMENT_M <= INT32_MAX);
+WIRE_CHECK(rpy, WIRE_RPY_Q * D6_CAN_ORIENTATION_LSB_NRAD == 1000000000 && WIRE_RPY_M <= INT32_MAX);
+WIRE_CHECK(z, (int64_t)WIRE_Z_OFFSET_LSB * D6_CAN_POSITION_LSB_NM == (int64_t)D6_CAN_POSITION_Z_OFFSET_UM * 1000);
 
-static int32_t wire_len(d6q_mm_t v) { return (int32_t)rshift_round(smul64(v, 1000), 16); }
-static int32_t wire_rpy(d6q_bam_t v) { return (int32_t)rshift_round(smul64(v, RPY_25URAD_Q36), 36); }
-static int32_t wire_force(d6q_n_t v) { return (int32_t)rshift_round(smul64(v, 1000), 16); }
-static int32_t wire_moment(d6q_nm_t v) { return (int32_t)rshift_round(smul64(v, 625), 18); }
+static int32_t wire_scale(int32_t v, int32_t m, int sh) { return (int32_t)rshift_round(smul64(v, m), sh); }
+#define wire_len(v) wire_scale((v), (int32_t)WIRE_POS_M, 32)
+#define wire_force(v) wire_scale((v), (int32_t)WIRE_FORCE_M, 32)
+#define wire_moment(v) wire_scale((v), (int32_t)WIRE_MOMENT_M, 32)
+#define wire_rpy(v) wire_scale((v), (int32_t)WIRE_RPY_M, 46)
 
 uint16_t d6fix_to_wire(const d6fix_state_t *s, d6fix_wire_t *w) {
   uint16_t m = 0;
-  w->pos_um[0] = to_i16(wire_len(s->pos_mm[0]), D6FIX_SAT_POS(0), &m);
-  w->pos_um[1] = to_i16(wire_len(s->pos_mm[1]), D6FIX_SAT_POS(1), &m);
-  w->pos_um[2] = to_i16(wire_len(s->pos_mm[2]) - D6FIX_WIRE_Z_OFFSET_UM, D6FIX_SAT_POS(2), &m);
-  w->rpy_25urad[0] = to_i16(wire_rpy(s->rpy[0]), D6FIX_SAT_RPY(0), &m);
-  w->rpy_25urad[1] = to_i16(wire_rpy(s->rpy[1]), D6FIX_SAT_RPY(1), &m);
-  w->rpy_25urad[2] = to_i16(wire_rpy(s->rpy[2]), D6FIX_SAT_RPY(2), &m);
-  w->force_mn[0] = to_i16(wire_force(s->force_n[0]), D6FIX_SAT_FORCE(0), &m);
-  w->force_mn[1] = to_i16(wire_force(s->force_n[1]), D6FIX_SAT_FORCE(1), &m);
-  w->force_mn[2] = to_i16(wire_force(s->force_n[2]), D6FIX_SAT_FORCE(2), &m);
-  w->moment_25unm[0] = to_i16(wire_moment(s->moment_nm[0]), D6FIX_SAT_MOMENT(0), &m);
-  w->moment_25unm[1] = to_i16(wire_moment(s->moment_nm[1]), D6FIX_SAT_MOMENT(1), &m);
-  w->moment_25unm[2] = to_i16(wire_moment(s->moment_nm[2]), D6FIX_SAT_MOMENT(2), &m);
+  w->pos_lsb[0] = to_i16(wire_len(s->pos_mm[0]), D6FIX_SAT_POS(0), &m);
+  w->pos_lsb[1] = to_i16(wire_len(s->pos_mm[1]), D6FIX_SAT_POS(1), &m);
+  w->pos_lsb[2] = to_i16(wire_len(s->pos_mm[2]) - WIRE_Z_OFFSET_LSB, D6FIX_SAT_POS(2), &m);
+  w->rpy_lsb[0] = to_i16(wire_rpy(s->rpy[0]), D6FIX_SAT_RPY(0), &m);
+  w->rpy_lsb[1] = to_i16(wire_rpy(s->rpy[1]), D6FIX_SAT_RPY(1), &m);
+  w->rpy_lsb[2] = to_i16(wire_rpy(s->rpy[2]), D6FIX_SAT_RPY(2), &m);
+  w->force_lsb[0] = to_i16(wire_force(s->force_n[0]), D6FIX_SAT_FORCE(0), &m);
+  w->force_lsb[1] = to_i16(wire_force(s->force_n[1]), D6FIX_SAT_FORCE(1), &m);
+  w->force_lsb[2] = to_i16(wire_force(s->force_n[2]), D6FIX_SAT_FORCE(2), &m);
+  w->moment_lsb[0] = to_i16(wire_moment(s->moment_nm[0]), D6FIX_SAT_MOMENT(0), &m);
+  w->moment_lsb[1] = to_i16(wire_moment(s->moment_nm[1]), D6FIX_SAT_MOMENT(1), &m);
+  w->moment_lsb[2] = to_i16(wire_moment(s->moment_nm[2]), D6FIX_SAT_MOMENT(2), &m);
   w->sat_mask = m;
   return m;
 }

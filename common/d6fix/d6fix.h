@@ -27,13 +27,20 @@
 /// 0.02 N, moment 0.5 mN·m) and the ranges hold the mechanism's whole joint
 /// range with margin (analysis in d6fix.c next to each internal quantity).
 ///
-/// ## Wire scales (CAN, fixed with the CAN engineer), int16, saturated and flagged
+/// ## Wire scales (CAN), int16, saturated and flagged
+/// The scales are the integer constants of can/d6_can.h (D6_CAN_*_LSB_*, the
+/// only place they are defined); d6fix_to_wire derives its multipliers from
+/// them at compile time. With the current constants:
 /// | field          | 1 LSB        | offset                          | range            |
 /// |----------------|--------------|---------------------------------|------------------|
-/// | pos x, y, z    | 1 µm         | z: wire = (z − 0.167 m)/1 µm    | ±32.767 mm       |
-/// | roll/pitch/yaw | 25 µrad      |                                 | ±0.819 rad       |
-/// | force          | 1 mN         |                                 | ±32.767 N        |
-/// | moment         | 25 µN·m      |                                 | ±0.819 N·m       |
+/// | pos x, y, z    | 2 µm         | z: wire = (z − 0.167 m)/LSB     | ±65.534 mm       |
+/// | roll/pitch/yaw | 50 µrad      |                                 | ±1.638 rad       |
+/// | force          | 2 mN         |                                 | ±65.534 N        |
+/// | moment         | 50 µN·m      |                                 | ±1.638 N·m       |
+/// Every in-range sample of either spring variant fits with ≥ 1.25× margin
+/// (largest use: |x| 42.8 mm = 65 %, |Mx| 0.878 N·m = 54 % with double springs;
+/// tests/unit/d6fix/test_d6fix_wire_range), so sat_mask flags only samples
+/// outside the joint range or a tare far from the neutral pose.
 /// Rounding is to nearest (ties toward +∞); a value outside int16 is clamped
 /// to INT16_MIN/INT16_MAX and its bit is set in d6fix_wire_t.sat_mask.
 ///
@@ -45,6 +52,8 @@
 
 #include <stdint.h>
 
+#include "can/d6_can.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -54,8 +63,8 @@ extern "C" {
 /// Encoder counts per turn (14 bit) and the SDK's conversion divisor (16383).
 #define D6FIX_COUNTS_PER_TURN 16384
 #define D6FIX_COUNTS_SDK_DIVISOR 16383
-/// Wire offset of z: 0.167 m, in µm.
-#define D6FIX_WIRE_Z_OFFSET_UM 167000
+/// Wire offset of z in µm (the CAN protocol's, d6_can.h).
+#define D6FIX_WIRE_Z_OFFSET_UM D6_CAN_POSITION_Z_OFFSET_UM
 
 typedef int32_t d6q_bam_t;   ///< angle: binary, 2^32 LSB per turn (table above)
 typedef int32_t d6q_trig_t;  ///< dimensionless Q2.30
@@ -142,13 +151,14 @@ typedef struct {
   d6q_nm_t moment_nm[3];         ///< moment on the TCP, TCP frame
 } d6fix_state_t;
 
-/// Wire values (scales in the file comment). sat_mask bit i (0..11) is set
-/// when field i was clamped, fields in the order pos x,y,z, rpy, force, moment.
+/// Wire values in wire LSBs (scales in the file comment: D6_CAN_*_LSB_*).
+/// sat_mask bit i (0..11) is set when field i was clamped, fields in the order
+/// pos x,y,z, rpy, force, moment.
 typedef struct {
-  int16_t pos_um[3];
-  int16_t rpy_25urad[3];
-  int16_t force_mn[3];
-  int16_t moment_25unm[3];
+  int16_t pos_lsb[3];    ///< x, y, z − 0.167 m; 1 LSB = D6_CAN_POSITION_LSB_NM nm
+  int16_t rpy_lsb[3];    ///< roll, pitch, yaw; 1 LSB = D6_CAN_ORIENTATION_LSB_NRAD nrad
+  int16_t force_lsb[3];  ///< Fx Fy Fz; 1 LSB = D6_CAN_FORCE_LSB_UN µN
+  int16_t moment_lsb[3]; ///< Mx My Mz; 1 LSB = D6_CAN_MOMENT_LSB_NNM nN·m
   uint16_t sat_mask;
 } d6fix_wire_t;
 #define D6FIX_SAT_POS(i) ((uint16_t)(1u << (i)))

@@ -97,17 +97,17 @@ size_t d6_app_update(d6_app_t *app, const uint8_t frames[D6_ERCK_ENCODERS][D6_ER
   s.status = stream_status(app);
   if (m == 0u) { /* the usual case: nothing clamped */
     for (unsigned i = 0; i < 3; ++i) {
-      s.position[i] = app->wire.pos_um[i];
-      s.orientation[i] = app->wire.rpy_25urad[i];
-      s.force[i] = app->wire.force_mn[i];
-      s.moment[i] = app->wire.moment_25unm[i];
+      s.position[i] = app->wire.pos_lsb[i];
+      s.orientation[i] = app->wire.rpy_lsb[i];
+      s.force[i] = app->wire.force_lsb[i];
+      s.moment[i] = app->wire.moment_lsb[i];
     }
   } else {
     for (unsigned i = 0; i < 3; ++i) {
-      s.position[i] = wire_value(app->wire.pos_um[i], m, i);
-      s.orientation[i] = wire_value(app->wire.rpy_25urad[i], m, 3 + i);
-      s.force[i] = wire_value(app->wire.force_mn[i], m, 6 + i);
-      s.moment[i] = wire_value(app->wire.moment_25unm[i], m, 9 + i);
+      s.position[i] = wire_value(app->wire.pos_lsb[i], m, i);
+      s.orientation[i] = wire_value(app->wire.rpy_lsb[i], m, 3 + i);
+      s.force[i] = wire_value(app->wire.force_lsb[i], m, 6 + i);
+      s.moment[i] = wire_value(app->wire.moment_lsb[i], m, 9 + i);
     }
   }
   for (int i = 0; i < D6_ERCK_ENCODERS; ++i) s.raw[i] = app->sample.angle_counts[i];

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "can/d6_can_phys.h"
 #include "d6fix/d6fix.h"
 #include "d6fix/d6fix_params.h"
 
@@ -92,10 +93,10 @@ WrenchSample FixedPointPipeline::process(int64_t t_ns, const int32_t counts[D6_J
     d6fix_wire_t w;
     d6fix_to_wire(&st, &w);
     for (int i = 0; i < 3; ++i) {
-      s.pose_rel[i] = 1e-6 * w.pos_um[i] + (i == 2 ? 1e-6 * D6FIX_WIRE_Z_OFFSET_UM : 0.0);
-      s.pose_rel[3 + i] = 25e-6 * w.rpy_25urad[i];
-      s.wrench_tcp[i] = 1e-3 * w.force_mn[i];
-      s.wrench_tcp[3 + i] = 25e-6 * w.moment_25unm[i];
+      s.pose_rel[i] = D6_CAN_POSITION_M_PER_LSB * w.pos_lsb[i] + (i == 2 ? D6_CAN_POSITION_Z_OFFSET_M : 0.0);
+      s.pose_rel[3 + i] = D6_CAN_ORIENTATION_RAD_PER_LSB * w.rpy_lsb[i];
+      s.wrench_tcp[i] = D6_CAN_FORCE_N_PER_LSB * w.force_lsb[i];
+      s.wrench_tcp[3 + i] = D6_CAN_MOMENT_NM_PER_LSB * w.moment_lsb[i];
     }
     s.valid = w.sat_mask == 0;
     return s;

@@ -22,7 +22,7 @@ static void one(void *c) {
   int k = x->k++ & (NV - 1);
   if (d6fix_update(&x->p, x->raw[k], x->zero, &s) == D6FIX_OK)
     (void)d6fix_to_wire(&s, &w);
-  d6_bench_sink((double)w.force_mn[0]);
+  d6_bench_sink((double)w.force_lsb[0]);
 }
 
 int main(void) {

@@ -47,13 +47,13 @@ static uint8_t *put_state(uint8_t *o, const d6fix_state_t *s) {
 
 static uint8_t *put_wire(uint8_t *o, const d6fix_wire_t *w) {
   for (int i = 0; i < 3; ++i)
-    o = put16(o, (uint16_t)w->pos_um[i]);
+    o = put16(o, (uint16_t)w->pos_lsb[i]);
   for (int i = 0; i < 3; ++i)
-    o = put16(o, (uint16_t)w->rpy_25urad[i]);
+    o = put16(o, (uint16_t)w->rpy_lsb[i]);
   for (int i = 0; i < 3; ++i)
-    o = put16(o, (uint16_t)w->force_mn[i]);
+    o = put16(o, (uint16_t)w->force_lsb[i]);
   for (int i = 0; i < 3; ++i)
-    o = put16(o, (uint16_t)w->moment_25unm[i]);
+    o = put16(o, (uint16_t)w->moment_lsb[i]);
   return put16(o, w->sat_mask);
 }
 

@@ -703,14 +703,18 @@ static void test_bit_budget(void **state) {
 // Physical layer: scales and offsets as in the DBC; inverse rounds and clips.
 static void test_phys(void **state) {
   (void)state;
-  assert_true(d6_can_force_n(1000) == 1.0);
+  // 1 LSB is the integer constant of d6_can.h in µN, nN·m, nm, nrad.
+  assert_true(fabs(d6_can_force_n(1000) - 1000 * D6_CAN_FORCE_LSB_UN * 1e-6) < 1e-12);
   assert_true(d6_can_position_m(2, 0) == 0.167);
-  assert_true(fabs(d6_can_position_m(0, -5) + 5e-6) < 1e-18);
-  assert_true(d6_can_moment_nm(4) == 100e-6);
+  assert_true(fabs(d6_can_position_m(0, -5) + 5 * D6_CAN_POSITION_LSB_NM * 1e-9) < 1e-18);
+  assert_true(fabs(d6_can_moment_nm(4) - 4 * D6_CAN_MOMENT_LSB_NNM * 1e-9) < 1e-15);
+  assert_true(fabs(d6_can_orientation_rad(-7) + 7 * D6_CAN_ORIENTATION_LSB_NRAD * 1e-9) < 1e-15);
   bool sat = false;
-  assert_int_equal(d6_can_force_wire(-1.2344, &sat), -1234);
-  assert_int_equal(d6_can_position_wire(2, 0.167 + 0.001, &sat), 1000);
-  assert_int_equal(d6_can_orientation_wire(0.5, &sat), 20000);
+  // −1.2344 N, 1 mm above the offset, 0.5 rad, on the wire.
+  assert_int_equal(d6_can_force_wire(-1.2344, &sat),
+                   (int32_t)floor(-1.2344e6 / D6_CAN_FORCE_LSB_UN + 0.5));
+  assert_int_equal(d6_can_position_wire(2, 0.167 + 0.001, &sat), 1000000 / D6_CAN_POSITION_LSB_NM);
+  assert_int_equal(d6_can_orientation_wire(0.5, &sat), 500000000 / D6_CAN_ORIENTATION_LSB_NRAD);
   assert_false(sat);
   assert_int_equal(d6_can_force_wire(1e300, &sat), INT32_MAX);
   assert_true(sat);

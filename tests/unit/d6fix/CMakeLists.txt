@@ -10,3 +10,6 @@ d6_add_script_test(NAME test_d6fix_nofloat
 d6_add_script_test(NAME test_delta6_model_fixed
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_delta6_model_fixed.sh $<TARGET_FILE:delta6-model>
   LABELS d6fix)
+# The wire scales cover the joint range: no in-range sample is clamped (both variants).
+d6_add_test(NAME test_d6fix_wire_range SOURCES test_d6fix_wire_range.c LIBS d6fix_host d6_can_phys m
+  LABELS d6fix)

@@ -5,6 +5,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "can/d6_can_phys.h"
 #include "d6fix/d6fix_params.h"
 
 #define EB_PI 3.14159265358979323846
@@ -64,16 +65,16 @@ static void compare(const d6_params_t *dp, const d6fix_params_t *fp, const int16
     upd(&e->rot_mrad, wrap_pi(d6fix_bam_to_rad(s.rpy[i]) - pose[3 + i]) * 1e3);
     upd(&e->force_n, d6fix_n_to_n(s.force_n[i]) - w[i]);
     upd(&e->moment_mnm, (d6fix_nm_to_nm(s.moment_nm[i]) - w[3 + i]) * 1e3);
-    double z_off = i == 2 ? 0.167 : 0.0;
+    double z_off = i == 2 ? D6_CAN_POSITION_Z_OFFSET_M : 0.0;
     /* wire fields that were clamped (flagged) carry no number to compare */
     if (!(sat & D6FIX_SAT_POS(i)))
-      upd(&e->wpos_um, (wi.pos_um[i] * 1e-6 + z_off - pose[i]) * 1e6);
+      upd(&e->wpos_um, (wi.pos_lsb[i] * D6_CAN_POSITION_M_PER_LSB + z_off - pose[i]) * 1e6);
     if (!(sat & D6FIX_SAT_RPY(i)))
-      upd(&e->wrot_mrad, (wi.rpy_25urad[i] * 25e-6 - pose[3 + i]) * 1e3);
+      upd(&e->wrot_mrad, (wi.rpy_lsb[i] * D6_CAN_ORIENTATION_RAD_PER_LSB - pose[3 + i]) * 1e3);
     if (!(sat & D6FIX_SAT_FORCE(i)))
-      upd(&e->wforce_n, wi.force_mn[i] * 1e-3 - w[i]);
+      upd(&e->wforce_n, wi.force_lsb[i] * D6_CAN_FORCE_N_PER_LSB - w[i]);
     if (!(sat & D6FIX_SAT_MOMENT(i)))
-      upd(&e->wmoment_mnm, (wi.moment_25unm[i] * 25e-6 - w[3 + i]) * 1e3);
+      upd(&e->wmoment_mnm, (wi.moment_lsb[i] * D6_CAN_MOMENT_NM_PER_LSB - w[3 + i]) * 1e3);
     upd(&e->max_force_n, w[i]);
     upd(&e->max_moment_nm, w[3 + i]);
   }

@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "can/d6_can_phys.h"
 #include "d6fix/d6fix.h"
 #include "d6fix/d6fix_params.h"
 #include "errbudget.h"
@@ -237,50 +238,54 @@ static void test_wire(void **state) {
     for (int i = 0; i < 3; ++i) {
       st = st * 6364136223846793005ull + 1442695040888963407ull;
       int32_t r = (int32_t)(st >> 32);
-      s.pos_mm[i] = (i == 2 ? 167 * D6Q_MM_ONE : 0) + r % (32 * D6Q_MM_ONE);
-      s.rpy[i] = r % (d6q_bam_t)(0.8 / (2 * PI) * 4294967296.0);
-      s.force_n[i] = r % (32 * D6Q_N_ONE);
-      s.moment_nm[i] = r % (d6q_nm_t)(0.8 * 16777216);
+      /* inside 0.98 × the int16 window of each scale */
+      s.pos_mm[i] = (i == 2 ? 167 * D6Q_MM_ONE : 0) +
+                    r % (d6q_mm_t)(0.98 * 32767 * D6_CAN_POSITION_M_PER_LSB * 1e3 * D6Q_MM_ONE);
+      s.rpy[i] = r % (d6q_bam_t)(0.98 * 32767 * D6_CAN_ORIENTATION_RAD_PER_LSB / (2 * PI) * 4294967296.0);
+      s.force_n[i] = r % (d6q_n_t)(0.98 * 32767 * D6_CAN_FORCE_N_PER_LSB * D6Q_N_ONE);
+      s.moment_nm[i] = r % (d6q_nm_t)(0.98 * 32767 * D6_CAN_MOMENT_NM_PER_LSB * D6Q_NM_ONE);
     }
     assert_int_equal(d6fix_to_wire(&s, &w), 0);
     assert_int_equal(w.sat_mask, 0);
     for (int i = 0; i < 3; ++i) {
-      double um = s.pos_mm[i] * 1000.0 / 65536.0 - (i == 2 ? 167000 : 0);
-      assert_true(fabs(w.pos_um[i] - round_half_up(um)) < 1e-9);
-      double rr = d6fix_bam_to_rad(s.rpy[i]) / 25e-6;
-      assert_true(fabs(w.rpy_25urad[i] - rr) <= 0.5 + 5e-3); /* scale rounded to 1e-7 */
-      assert_true(fabs(w.force_mn[i] - round_half_up(s.force_n[i] * 1000.0 / 65536.0)) < 1e-9);
-      double mm = s.moment_nm[i] / 16777216.0 / 25e-6;
-      assert_true(fabs(w.moment_25unm[i] - round_half_up(mm)) < 1e-9);
+      /* exact in double: integer ratios times a power of two */
+      double lsb = s.pos_mm[i] * (1e6 / D6_CAN_POSITION_LSB_NM) / 65536.0 -
+                   (i == 2 ? (double)D6_CAN_POSITION_Z_OFFSET_UM * 1000 / D6_CAN_POSITION_LSB_NM : 0);
+      assert_true(fabs(w.pos_lsb[i] - round_half_up(lsb)) < 1e-9);
+      double rr = d6fix_bam_to_rad(s.rpy[i]) / D6_CAN_ORIENTATION_RAD_PER_LSB;
+      assert_true(fabs(w.rpy_lsb[i] - rr) <= 0.5 + 1e-5); /* scale rounded to 2^-31 */
+      assert_true(fabs(w.force_lsb[i] - round_half_up(s.force_n[i] * (1e6 / D6_CAN_FORCE_LSB_UN) / 65536.0)) < 1e-9);
+      double mm = s.moment_nm[i] * (1e9 / D6_CAN_MOMENT_LSB_NNM) / 16777216.0;
+      assert_true(fabs(w.moment_lsb[i] - round_half_up(mm)) < 1e-9);
     }
   }
-  /* ties round half up */
-  s.pos_mm[0] = 4096;  /* 62.5 µm */
-  s.pos_mm[1] = -4096; /* −62.5 µm */
+  /* ties round half up (125 µm and 500 mN are ties or exact for 1 and 2 µm / mN) */
+  s.pos_mm[0] = 8192;  /* 125 µm */
+  s.pos_mm[1] = -8192; /* −125 µm */
   s.pos_mm[2] = 167 * D6Q_MM_ONE;
   s.force_n[0] = 32768; /* 500 mN exactly */
   (void)d6fix_to_wire(&s, &w);
-  assert_int_equal(w.pos_um[0], 63);
-  assert_int_equal(w.pos_um[1], -62);
-  assert_int_equal(w.pos_um[2], 0);
-  assert_int_equal(w.force_mn[0], 500);
-  /* saturation: clamped and flagged per field */
+  assert_int_equal(w.pos_lsb[0], (int)floor(125000.0 / D6_CAN_POSITION_LSB_NM + 0.5));
+  assert_int_equal(w.pos_lsb[1], (int)floor(-125000.0 / D6_CAN_POSITION_LSB_NM + 0.5));
+  assert_int_equal(w.pos_lsb[2], 0);
+  assert_int_equal(w.force_lsb[0], (int)floor(500000.0 / D6_CAN_FORCE_LSB_UN + 0.5));
+  /* saturation: clamped and flagged per field (values 1.1 × the window) */
   memset(&s, 0, sizeof s);
   s.pos_mm[2] = 167 * D6Q_MM_ONE;
-  s.rpy[2] = (d6q_bam_t)(1.0 / (2 * PI) * 4294967296.0); /* 1 rad: beyond 0.819 rad */
-  s.force_n[1] = -40 * D6Q_N_ONE;                         /* beyond −32.768 N */
+  s.rpy[2] = (d6q_bam_t)(1.1 * 32767 * D6_CAN_ORIENTATION_RAD_PER_LSB / (2 * PI) * 4294967296.0);
+  s.force_n[1] = -(d6q_n_t)(1.1 * 32767 * D6_CAN_FORCE_N_PER_LSB * D6Q_N_ONE);
   s.moment_nm[2] = INT32_MAX;
   uint16_t m = d6fix_to_wire(&s, &w);
   assert_int_equal(m, w.sat_mask);
   assert_int_equal(m, D6FIX_SAT_RPY(2) | D6FIX_SAT_FORCE(1) | D6FIX_SAT_MOMENT(2));
-  assert_int_equal(w.rpy_25urad[2], INT16_MAX);
-  assert_int_equal(w.force_mn[1], INT16_MIN);
-  assert_int_equal(w.moment_25unm[2], INT16_MAX);
-  assert_int_equal(w.pos_um[2], 0);
-  /* z below the wire window (167 ± 32.767 mm) */
-  s.pos_mm[2] = 100 * D6Q_MM_ONE;
+  assert_int_equal(w.rpy_lsb[2], INT16_MAX);
+  assert_int_equal(w.force_lsb[1], INT16_MIN);
+  assert_int_equal(w.moment_lsb[2], INT16_MAX);
+  assert_int_equal(w.pos_lsb[2], 0);
+  /* z below the wire window (167 mm − 32767 LSB) */
+  s.pos_mm[2] = (d6q_mm_t)((167 - 1.1 * 32767 * D6_CAN_POSITION_M_PER_LSB * 1e3) * D6Q_MM_ONE);
   assert_int_equal(d6fix_to_wire(&s, &w) & D6FIX_SAT_POS(2), D6FIX_SAT_POS(2));
-  assert_int_equal(w.pos_um[2], INT16_MIN);
+  assert_int_equal(w.pos_lsb[2], INT16_MIN);
   /* every int32 input converts without overflow (UBSan checks in the ASan build) */
   for (int k = 0; k < 3; ++k) {
     s.pos_mm[k] = k ? INT32_MIN : INT32_MAX;

@@ -147,9 +147,9 @@ static void test_wire_bit_exact_with_d6fix(void **state) {
     d6_can_vec3_t v;
     d6_can_msg_type_t ty;
     assert_int_equal(d6_can_unpack_vec3(&out[0], &ty, NULL, &v), D6_CAN_OK);
-    assert_memory_equal(v.v, w.force_mn, sizeof v.v);
+    assert_memory_equal(v.v, w.force_lsb, sizeof v.v);
     assert_int_equal(d6_can_unpack_vec3(&out[2], &ty, NULL, &v), D6_CAN_OK);
-    assert_memory_equal(v.v, w.pos_um, sizeof v.v);
+    assert_memory_equal(v.v, w.pos_lsb, sizeof v.v);
   }
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "can/d6_can_phys.h"
 #include "world/hand.hpp"
 #include "world/world.hpp"
 // CMocka last: its fail() macro clashes with the standard library headers.
@@ -179,10 +180,12 @@ static void test_fixed_pipeline_matches_double(void **state) {
       assert_true(std::fabs(a.pose_rel[3 + i] - b.pose_rel[3 + i]) < 1e-4);
       assert_true(std::fabs(a.wrench_tcp[i] - b.wrench_tcp[i]) < 0.02);
       assert_true(std::fabs(a.wrench_tcp[3 + i] - b.wrench_tcp[3 + i]) < 5e-4);
-      if (w.valid) {
-        assert_true(std::fabs(a.wrench_tcp[i] - w.wrench_tcp[i]) < 0.021);
-        assert_true(std::fabs(a.pose_rel[i] - w.pose_rel[i]) < 6e-6);
-      }
+      // The wire scales cover the joint range: no field is clamped (valid).
+      assert_true(w.valid);
+      assert_true(std::fabs(a.pose_rel[i] - w.pose_rel[i]) < 5e-6 + 0.5 * D6_CAN_POSITION_M_PER_LSB);
+      assert_true(std::fabs(a.pose_rel[3 + i] - w.pose_rel[3 + i]) < 1e-4 + 0.5 * D6_CAN_ORIENTATION_RAD_PER_LSB);
+      assert_true(std::fabs(a.wrench_tcp[i] - w.wrench_tcp[i]) < 0.02 + 0.5 * D6_CAN_FORCE_N_PER_LSB);
+      assert_true(std::fabs(a.wrench_tcp[3 + i] - w.wrench_tcp[3 + i]) < 5e-4 + 0.5 * D6_CAN_MOMENT_NM_PER_LSB);
     }
   }
   bool threw = false;
