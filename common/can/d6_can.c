@@ -154,6 +154,75 @@ static d6_can_err_t begin(d6_can_msg_type_t type, uint8_t node, d6_can_frame_t *
   return D6_CAN_OK;
 }
 
+// Sets id/len/format of a frame the caller fills completely (data[0..len−1]);
+// the stream packer's path (no payload clearing, no id lookup).
+static void head(d6_can_frame_t *frame, uint32_t id, uint8_t len, bool fd) {
+  frame->id = id;
+  frame->len = len;
+  frame->fd = fd;
+  frame->brs = fd;
+}
+
+#if defined(__GNUC__)
+#define D6_CAN_INLINE static inline __attribute__((always_inline))
+#else
+#define D6_CAN_INLINE static inline
+#endif
+
+// Three values clipped to int16, as 16-bit two's complement words: w[0] =
+// v0 | v1 << 16, w[1] = v2. Returns bit i set when value i was clipped. One
+// unsigned compare in the usual case (all in range).
+D6_CAN_INLINE uint32_t clip3(const int32_t v[3], uint32_t w[2]) {
+  const uint32_t off = 0x8000U;  // (uint32)v + 2^15 ≤ 0xFFFF  ⇔  v ∈ int16
+  const uint32_t u0 = (uint32_t)v[0], u1 = (uint32_t)v[1], u2 = (uint32_t)v[2];
+  if ((((u0 + off) | (u1 + off) | (u2 + off)) <= 0xFFFFU)) {
+    w[0] = (u0 & 0xFFFFU) | (u1 << 16);
+    w[1] = u2 & 0xFFFFU;
+    return 0U;
+  }
+  uint32_t sat = 0U;
+  uint32_t u[3];
+  for (int i = 0; i < 3; ++i) {
+    const int32_t x = v[i];
+    const int32_t c = x < INT16_MIN ? INT16_MIN : x > INT16_MAX ? INT16_MAX : x;
+    sat |= (uint32_t)(c != x) << i;
+    u[i] = (uint32_t)c & 0xFFFFU;  // modulo 2^32, low 16 bits
+  }
+  w[0] = u[0] | (u[1] << 16);
+  w[1] = u[2];
+  return sat;
+}
+
+// Three values clipped to int16 into d[0..5] (little-endian). Returns the clip bits.
+D6_CAN_INLINE uint32_t put_clip3(uint8_t *d, const int32_t v[3]) {
+  uint32_t w[2];
+  const uint32_t sat = clip3(v, w);
+  put_u32(d, w[0]);
+  put_u16(&d[4], (uint16_t)w[1]);
+  return sat;
+}
+
+// Layout of FORCE/MOMENT/POSITION/ORIENTATION: three int16, seq, status (with
+// SATURATED set when a value was clipped). Returns the clip bits.
+D6_CAN_INLINE uint32_t put_vec3(uint8_t *d, const int32_t v[3], uint8_t seq, uint8_t status) {
+  uint32_t w[2];
+  const uint32_t sat = clip3(v, w);
+  const uint32_t st = (uint32_t)status | (sat != 0U ? D6_CAN_ST_SATURATED : 0U);
+  put_u32(d, w[0]);
+  put_u32(&d[4], w[1] | ((uint32_t)seq << 16) | (st << 24));
+  return sat;
+}
+
+#define RAW_ERR_BIT 0x4000U
+#define RAW_RESERVED_BIT 0x8000U
+
+// n raw words (count | error bit) into d[0..2n−1].
+static void put_raw(uint8_t *d, const uint16_t *count, uint32_t err_mask, int n) {
+  for (int i = 0; i < n; ++i) {
+    put_u16(&d[2 * i], (uint16_t)(count[i] | (((err_mask >> i) & 1U) != 0U ? RAW_ERR_BIT : 0U)));
+  }
+}
+
 // ---------------------------------------------------------------------------
 // Stream frames
 
@@ -169,9 +238,8 @@ d6_can_err_t d6_can_pack_vec3(d6_can_msg_type_t type, uint8_t node, const d6_can
   }
   const d6_can_err_t e = begin(type, node, frame);
   if (e != D6_CAN_OK) return e;
-  for (int i = 0; i < 3; ++i) put_i16(&frame->data[2 * i], in->v[i]);
-  frame->data[6] = in->seq;
-  frame->data[7] = in->status;
+  const int32_t v[3] = {in->v[0], in->v[1], in->v[2]};  // int16: never clipped
+  (void)put_vec3(frame->data, v, in->seq, in->status);
   return D6_CAN_OK;
 }
 
@@ -192,9 +260,6 @@ d6_can_err_t d6_can_unpack_vec3(const d6_can_frame_t *frame, d6_can_msg_type_t *
   return D6_CAN_OK;
 }
 
-#define RAW_ERR_BIT 0x4000U
-#define RAW_RESERVED_BIT 0x8000U
-
 d6_can_err_t d6_can_pack_raw3(d6_can_msg_type_t type, uint8_t node, const d6_can_raw3_t *in,
                               d6_can_frame_t *frame) {
   if (in == NULL || (type != D6_CAN_MSG_RAW_A && type != D6_CAN_MSG_RAW_B) ||
@@ -206,10 +271,7 @@ d6_can_err_t d6_can_pack_raw3(d6_can_msg_type_t type, uint8_t node, const d6_can
   }
   const d6_can_err_t e = begin(type, node, frame);
   if (e != D6_CAN_OK) return e;
-  for (int i = 0; i < 3; ++i) {
-    const uint16_t w = (uint16_t)(in->count[i] | (((in->err_mask >> i) & 1U) ? RAW_ERR_BIT : 0U));
-    put_u16(&frame->data[2 * i], w);
-  }
+  put_raw(frame->data, in->count, in->err_mask, 3);
   frame->data[6] = in->seq;
   frame->data[7] = in->status;
   return D6_CAN_OK;
@@ -308,10 +370,7 @@ d6_can_err_t d6_can_pack_fd_raw(uint8_t node, const d6_can_fd_raw_t *in, d6_can_
   }
   const d6_can_err_t e = begin(D6_CAN_MSG_FD_RAW, node, frame);
   if (e != D6_CAN_OK) return e;
-  for (int i = 0; i < 6; ++i) {
-    const uint16_t w = (uint16_t)(in->count[i] | (((in->err_mask >> i) & 1U) ? RAW_ERR_BIT : 0U));
-    put_u16(&frame->data[2 * i], w);
-  }
+  put_raw(frame->data, in->count, in->err_mask, 6);
   put_u32(&frame->data[12], in->seq);
   frame->data[16] = in->status;
   return D6_CAN_OK;
@@ -629,95 +688,86 @@ int16_t d6_can_sat16(int32_t v, bool *saturated) {
   return (int16_t)v;
 }
 
-// Clips three values; returns the status byte with SATURATED set if any clipped.
-static uint8_t clip3(const int32_t in[3], int16_t out[3], uint8_t status) {
-  bool sat = false;
-  for (int i = 0; i < 3; ++i) out[i] = d6_can_sat16(in[i], &sat);
-  return (uint8_t)((status & (uint8_t)~D6_CAN_ST_SATURATED) | (sat ? D6_CAN_ST_SATURATED : 0U));
-}
-
+// The sensor's per-sample path: validates once, then writes every byte of
+// each frame with the same field writers as the typed packers (put_vec3,
+// put_raw, put_u32), without clearing the 64-byte payload buffers or looking
+// ids up: the frames equal those of d6_can_pack_vec3/raw3/fd_sample/fd_raw
+// on data[0..len−1] (bytes beyond len are left as they were).
 size_t d6_can_pack_sample(uint8_t node, const d6_can_sample_t *sample, uint8_t content,
                           d6_can_layout_t layout, d6_can_frame_t *frames, size_t max_frames) {
   if (sample == NULL || frames == NULL || node > D6_CAN_NODE_MAX || !content_valid(content) ||
       (sample->raw_err & ~0x3FU) != 0U || (sample->status & D6_CAN_ST_RESERVED) != 0U) {
     return 0U;
   }
+  uint32_t raw_or = 0U;
+  for (int i = 0; i < 6; ++i) raw_or |= sample->raw[i];
+  if (raw_or > D6_CAN_RAW_COUNT_MAX) return 0U;
   const bool want_w = (content & D6_CAN_CONTENT_WRENCH) != 0U;
   const bool want_p = (content & D6_CAN_CONTENT_POSE) != 0U;
   const bool want_r = (content & D6_CAN_CONTENT_RAW) != 0U;
-  size_t need = 0U;
-  if (layout == D6_CAN_LAYOUT_CLASSIC) {
-    need = (want_w ? 2U : 0U) + (want_p ? 2U : 0U) + (want_r ? 2U : 0U);
-  } else if (layout == D6_CAN_LAYOUT_FD) {
-    need = ((want_w || want_p) ? 1U : 0U) + (want_r ? 1U : 0U);
-  } else {
-    return 0U;
-  }
-  if (max_frames < need) return 0U;
-  for (int i = 0; i < 6; ++i) {
-    if (sample->raw[i] > D6_CAN_RAW_COUNT_MAX) return 0U;
-  }
   const uint8_t base = (uint8_t)(sample->status & (uint8_t)~D6_CAN_ST_SATURATED);
   size_t k = 0U;
   if (layout == D6_CAN_LAYOUT_CLASSIC) {
-    const int32_t *src[4] = {sample->force, sample->moment, sample->position, sample->orientation};
-    const d6_can_msg_type_t types[4] = {D6_CAN_MSG_FORCE, D6_CAN_MSG_MOMENT, D6_CAN_MSG_POSITION,
-                                        D6_CAN_MSG_ORIENTATION};
-    for (int q = 0; q < 4; ++q) {
-      if ((q < 2 && !want_w) || (q >= 2 && !want_p)) continue;
-      d6_can_vec3_t v;
-      v.seq = (uint8_t)(sample->seq & 0xFFU);
-      v.status = clip3(src[q], v.v, base);
-      if (d6_can_pack_vec3(types[q], node, &v, &frames[k]) != D6_CAN_OK) return 0U;
-      ++k;
+    const size_t need = (want_w ? 2U : 0U) + (want_p ? 2U : 0U) + (want_r ? 2U : 0U);
+    if (max_frames < need) return 0U;
+    const uint8_t seq = (uint8_t)(sample->seq & 0xFFU);
+    if (want_w) {
+      head(&frames[k], ((uint32_t)D6_CAN_MSG_FORCE << 4) | node, 8U, false);
+      (void)put_vec3(frames[k++].data, sample->force, seq, base);
+      head(&frames[k], ((uint32_t)D6_CAN_MSG_MOMENT << 4) | node, 8U, false);
+      (void)put_vec3(frames[k++].data, sample->moment, seq, base);
+    }
+    if (want_p) {
+      head(&frames[k], ((uint32_t)D6_CAN_MSG_POSITION << 4) | node, 8U, false);
+      (void)put_vec3(frames[k++].data, sample->position, seq, base);
+      head(&frames[k], ((uint32_t)D6_CAN_MSG_ORIENTATION << 4) | node, 8U, false);
+      (void)put_vec3(frames[k++].data, sample->orientation, seq, base);
     }
     if (want_r) {
       for (int h = 0; h < 2; ++h) {
-        d6_can_raw3_t r;
-        for (int i = 0; i < 3; ++i) r.count[i] = sample->raw[3 * h + i];
-        r.err_mask = (uint8_t)((sample->raw_err >> (3 * h)) & 0x07U);
-        r.seq = (uint8_t)(sample->seq & 0xFFU);
-        r.status = base;
-        if (d6_can_pack_raw3(h == 0 ? D6_CAN_MSG_RAW_A : D6_CAN_MSG_RAW_B, node, &r, &frames[k]) !=
-            D6_CAN_OK) {
-          return 0U;
-        }
-        ++k;
+        d6_can_frame_t *f = &frames[k++];
+        head(f, ((uint32_t)(h == 0 ? D6_CAN_MSG_RAW_A : D6_CAN_MSG_RAW_B) << 4) | node, 8U, false);
+        put_raw(f->data, &sample->raw[3 * h], (uint32_t)sample->raw_err >> (3 * h), 3);
+        f->data[6] = seq;
+        f->data[7] = base;
       }
     }
     return k;
   }
+  if (layout != D6_CAN_LAYOUT_FD) return 0U;
+  const size_t need = ((want_w || want_p) ? 1U : 0U) + (want_r ? 1U : 0U);
+  if (max_frames < need) return 0U;
   if (want_w || want_p) {
-    d6_can_fd_sample_t s;
-    memset(&s, 0, sizeof s);
-    const int32_t *src[4] = {sample->force, sample->moment, sample->position, sample->orientation};
-    bool any = false;
-    for (int q = 0; q < 4; ++q) {
-      if ((q < 2 && !want_w) || (q >= 2 && !want_p)) continue;
-      int16_t *dst = q < 2 ? &s.wrench[3 * q] : &s.pose[3 * (q - 2)];
-      for (int i = 0; i < 3; ++i) {
-        bool sat = false;
-        dst[i] = d6_can_sat16(src[q][i], &sat);
-        if (sat) {
-          s.sat_mask = (uint16_t)(s.sat_mask | (1U << (3 * q + i)));
-          any = true;
-        }
-      }
+    d6_can_frame_t *f = &frames[k++];
+    uint8_t *d = f->data;
+    head(f, ((uint32_t)D6_CAN_MSG_FD_SAMPLE << 4) | node, (uint8_t)D6_CAN_FD_SAMPLE_LEN, true);
+    uint32_t sat = 0U;
+    if (want_w) {
+      sat |= put_clip3(&d[0], sample->force);
+      sat |= put_clip3(&d[6], sample->moment) << 3;
+    } else {
+      memset(&d[0], 0, 12U);
     }
-    s.seq = sample->seq;
-    s.status = (uint8_t)(base | (any ? D6_CAN_ST_SATURATED : 0U));
-    s.content = (uint8_t)(content & FD_CONTENT_MASK);
-    if (d6_can_pack_fd_sample(node, &s, &frames[k]) != D6_CAN_OK) return 0U;
-    ++k;
+    if (want_p) {
+      sat |= put_clip3(&d[12], sample->position) << 6;
+      sat |= put_clip3(&d[18], sample->orientation) << 9;
+    } else {
+      memset(&d[12], 0, 12U);
+    }
+    put_u32(&d[24], sample->seq);
+    d[28] = (uint8_t)(base | (sat != 0U ? D6_CAN_ST_SATURATED : 0U));
+    d[29] = (uint8_t)(content & FD_CONTENT_MASK);
+    put_u16(&d[30], (uint16_t)sat);
   }
   if (want_r) {
-    d6_can_fd_raw_t r;
-    for (int i = 0; i < 6; ++i) r.count[i] = sample->raw[i];
-    r.err_mask = sample->raw_err;
-    r.seq = sample->seq;
-    r.status = base;
-    if (d6_can_pack_fd_raw(node, &r, &frames[k]) != D6_CAN_OK) return 0U;
-    ++k;
+    d6_can_frame_t *f = &frames[k++];
+    head(f, ((uint32_t)D6_CAN_MSG_FD_RAW << 4) | node, (uint8_t)D6_CAN_FD_RAW_LEN, true);
+    put_raw(f->data, sample->raw, sample->raw_err, 6);
+    put_u32(&f->data[12], sample->seq);
+    f->data[16] = base;
+    f->data[17] = 0U;
+    f->data[18] = 0U;
+    f->data[19] = 0U;
   }
   return k;
 }

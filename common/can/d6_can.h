@@ -412,7 +412,10 @@ int16_t d6_can_sat16(int32_t v, bool *saturated);
 /// POSITION, ORIENTATION, RAW_A, RAW_B (those selected); FD: FD_SAMPLE (if
 /// wrench or pose), FD_RAW (if raw). Returns the number of frames written,
 /// or 0 on a bad argument (NULL, node > 15, bad content/layout, raw count
-/// > 16383, max_frames too small).
+/// > 16383, max_frames too small). Each frame's id, len, fd, brs and
+/// data[0..len−1] are written (equal to what the typed packers produce);
+/// data beyond len is not touched (receivers never read it). This is the
+/// sensor's per-sample hot path: one validation, no payload clearing.
 size_t d6_can_pack_sample(uint8_t node, const d6_can_sample_t *sample, uint8_t content,
                           d6_can_layout_t layout, d6_can_frame_t *frames, size_t max_frames);
 
