@@ -300,6 +300,49 @@ static void test_known_layout(void **state) {
   assert_memory_equal(f.data, wantr, 8);
 }
 
+// The sample packer's frames are those of the typed packers (unpack, repack
+// with d6_can_pack: same header and data[0..len-1]), and it leaves the
+// payload bytes beyond len untouched.
+static void test_pack_sample_matches_typed(void **state) {
+  (void)state;
+  rng_seed(0xD6CA07);
+  for (int r = 0; r < N_RANDOM; ++r) {
+    d6_can_sample_t s;
+    memset(&s, 0, sizeof s);
+    s.seq = rng_u32();
+    s.status = rng_status();
+    int32_t *vals[4] = {s.force, s.moment, s.position, s.orientation};
+    for (int q = 0; q < 4; ++q) {
+      for (int i = 0; i < 3; ++i) {
+        vals[q][i] = (rng_u32() % 4U) == 0U ? (int32_t)rng_u32() : (int32_t)rng_i16();
+      }
+    }
+    for (int i = 0; i < 6; ++i) s.raw[i] = rng_count();
+    s.raw_err = (uint8_t)(rng_u32() & 0x3FU);
+    const uint8_t node = rng_node();
+    for (int layout = 0; layout < 2; ++layout) {
+      for (uint8_t content = 1; content <= 7; ++content) {
+        d6_can_frame_t fr[D6_CAN_MAX_FRAMES_PER_SAMPLE];
+        memset(fr, 0xA5, sizeof fr);
+        const size_t n = d6_can_pack_sample(node, &s, content, (d6_can_layout_t)layout, fr, 6);
+        assert_true(n > 0U);
+        for (size_t k = 0; k < n; ++k) {
+          d6_can_msg_t m;
+          assert_int_equal(d6_can_unpack(&fr[k], &m), D6_CAN_OK);
+          d6_can_frame_t g;
+          assert_int_equal(d6_can_pack(&m, &g), D6_CAN_OK);
+          assert_int_equal(g.id, fr[k].id);
+          assert_int_equal(g.len, fr[k].len);
+          assert_int_equal(g.fd, fr[k].fd);
+          assert_int_equal(g.brs, fr[k].brs);
+          assert_memory_equal(g.data, fr[k].data, g.len);
+          for (size_t b = g.len; b < sizeof g.data; ++b) assert_int_equal(fr[k].data[b], 0xA5);
+        }
+      }
+    }
+  }
+}
+
 // Sample packer: values within int16 pass unchanged, others clip and flag.
 static void test_pack_sample_saturation(void **state) {
   (void)state;
@@ -734,6 +777,7 @@ int main(void) {
       cmocka_unit_test(test_round_trip_every_type),
       cmocka_unit_test(test_known_layout),
       cmocka_unit_test(test_pack_sample_saturation),
+      cmocka_unit_test(test_pack_sample_matches_typed),
       cmocka_unit_test(test_malformed_frames),
       cmocka_unit_test(test_reserved_bits),
       cmocka_unit_test(test_command_validation),
