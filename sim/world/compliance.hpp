@@ -92,7 +92,8 @@ class DoubleModelPipeline : public SensingPipeline {
 /// offsets, then d6fix_update (range check, angles, FK, wrench) as on the
 /// sensor MCU; outputs converted to SI. Wire quantisation is not applied
 /// (the full-resolution state is used, as delta6d would get it over CAN at
-/// 1 mN / 1 µm only after d6fix_to_wire; see `wire` below).
+/// the wire scales of can/d6_can.h, 2 mN / 2 µm, only after d6fix_to_wire;
+/// see `wire` below).
 class FixedPointPipeline : public SensingPipeline {
  public:
   /// wire: also round through the CAN wire scales (d6fix_to_wire).

@@ -110,7 +110,7 @@ static void test_stream_values_classic(void **) {
     if (k > 0) assert_true(s.t_ns >= rig.samples[k - 1].t_ns);
     saturated += (s.sat_mask & 1U) != 0;
   }
-  assert_true(saturated >= 1);  // every 97th sample clips Fx at +32.767 N
+  assert_true(saturated >= 1);  // every 97th sample clips Fx at INT16_MAX (wire, +65.534 N)
 }
 
 static void test_loss_counting_wraparound(void **) {
