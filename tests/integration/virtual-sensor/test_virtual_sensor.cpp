@@ -32,6 +32,7 @@
 #include <thread>
 #include <vector>
 
+#include "can/d6_can_phys.h"
 #include "can/port.hpp"
 #include "can/sensor_client.hpp"
 #include "d6cfg/d6cfg.h"
@@ -241,10 +242,10 @@ int main() {
       if (s->status & D6_CAN_ST_SATURATED) continue;
       CHECK(s->status == 0);
       for (int i = 0; i < 3; ++i) {
-        CHECK(near(s->pose[i], x[i], 0.5e-6 + 5e-6));
-        CHECK(near(s->pose[3 + i], x[3 + i], 12.5e-6 + 1e-4));
-        CHECK(near(s->wrench[i], w[i], 0.5e-3 + 0.02));
-        CHECK(near(s->wrench[3 + i], w[3 + i], 12.5e-6 + 0.5e-3));
+        CHECK(near(s->pose[i], x[i], 0.5 * D6_CAN_POSITION_M_PER_LSB + 5e-6));
+        CHECK(near(s->pose[3 + i], x[3 + i], 0.5 * D6_CAN_ORIENTATION_RAD_PER_LSB + 1e-4));
+        CHECK(near(s->wrench[i], w[i], 0.5 * D6_CAN_FORCE_N_PER_LSB + 0.02));
+        CHECK(near(s->wrench[3 + i], w[3 + i], 0.5 * D6_CAN_MOMENT_NM_PER_LSB + 0.5e-3));
       }
       ++compared;
       prev = s;
@@ -343,10 +344,10 @@ int main() {
       if (last->status & D6_CAN_ST_SATURATED) continue;
       CHECK(last->status == 0);
       for (int i = 0; i < 3; ++i) {
-        CHECK(near(last->pose[i], x[i], 0.5e-6 + 5e-6));
-        CHECK(near(last->pose[3 + i], x[3 + i], 12.5e-6 + 1e-4));
-        CHECK(near(last->wrench[i], w[i], 0.5e-3 + 0.02));
-        CHECK(near(last->wrench[3 + i], w[3 + i], 12.5e-6 + 0.5e-3));
+        CHECK(near(last->pose[i], x[i], 0.5 * D6_CAN_POSITION_M_PER_LSB + 5e-6));
+        CHECK(near(last->pose[3 + i], x[3 + i], 0.5 * D6_CAN_ORIENTATION_RAD_PER_LSB + 1e-4));
+        CHECK(near(last->wrench[i], w[i], 0.5 * D6_CAN_FORCE_N_PER_LSB + 0.02));
+        CHECK(near(last->wrench[3 + i], w[3 + i], 0.5 * D6_CAN_MOMENT_NM_PER_LSB + 0.5e-3));
       }
     }
     CHECK(client.stats().lost_samples == 0);

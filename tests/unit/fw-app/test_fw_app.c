@@ -116,12 +116,12 @@ static void test_samples_match_double_model(void **state) {
     double th[6], w_ref[6], x_ref[6];
     d6_theta_from_counts(&p, delta, th);
     assert_int_equal(d6_wrench(&p, th, w_ref, x_ref), D6_OK);
-    /* Wire LSB/2 plus the fixed-point budget (d6fix.h): 5 µm, 0.1 mrad, 0.02 N, 0.5 mN·m. */
+    /* Wire LSB/2 (d6_can.h) plus the fixed-point budget (d6fix.h): 5 µm, 0.1 mrad, 0.02 N, 0.5 mN·m. */
     for (int i = 0; i < 3; ++i) {
-      assert_true(fabs(x[i] - x_ref[i]) <= 0.5e-6 + 5e-6);
-      assert_true(fabs(x[3 + i] - x_ref[3 + i]) <= 12.5e-6 + 1e-4);
-      assert_true(fabs(w[i] - w_ref[i]) <= 0.5e-3 + 0.02);
-      assert_true(fabs(w[3 + i] - w_ref[3 + i]) <= 12.5e-6 + 0.5e-3);
+      assert_true(fabs(x[i] - x_ref[i]) <= 0.5 * D6_CAN_POSITION_M_PER_LSB + 5e-6);
+      assert_true(fabs(x[3 + i] - x_ref[3 + i]) <= 0.5 * D6_CAN_ORIENTATION_RAD_PER_LSB + 1e-4);
+      assert_true(fabs(w[i] - w_ref[i]) <= 0.5 * D6_CAN_FORCE_N_PER_LSB + 0.02);
+      assert_true(fabs(w[3 + i] - w_ref[3 + i]) <= 0.5 * D6_CAN_MOMENT_NM_PER_LSB + 0.5e-3);
     }
   }
   assert_int_equal(app.enc.invalid_samples, 0);
