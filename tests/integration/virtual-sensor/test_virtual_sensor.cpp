@@ -283,6 +283,15 @@ int main() {
     CHECK(client.stats().malformed == 0);
 
     // 5. QUERY: the stored record's CRC.
+    // The command is answered in a tick (one input line): the feeder's sample
+    // may reach the client before or after the reply, so wait for it
+    // explicitly before counting deliveries again.
+    const auto settle = [&](uint64_t since) {
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+      while (delivered == since && std::chrono::steady_clock::now() < deadline) client.poll(1);
+      CHECK(delivered == since + 1);
+    };
+    const uint64_t before_query = delivered;
     std::thread feeder2([&] {
       std::this_thread::sleep_for(std::chrono::milliseconds(30));
       vs.line(counts_line(zero));
@@ -290,6 +299,7 @@ int main() {
     const auto q = client.query(1000);
     feeder2.join();
     CHECK(q.ok());
+    settle(before_query);
     uint8_t img[D6CFG_IMAGE_BYTES];
     FILE *fp = std::fopen(flash.c_str(), "rb");
     CHECK(fp != nullptr);
@@ -303,6 +313,7 @@ int main() {
       CHECK(q.detail == d6cfg_crc32(0, img, sizeof img));
     }
     // 5b. CAN FD layout (FD_SAMPLE + FD_RAW with bit-rate switching), same checks.
+    const uint64_t before_stream = delivered;
     std::thread feeder3([&] {
       std::this_thread::sleep_for(std::chrono::milliseconds(30));
       vs.line(counts_line(zero));
@@ -310,6 +321,7 @@ int main() {
     const auto fr = client.set_stream(1000, D6_CAN_CONTENT_ALL, D6_CAN_LAYOUT_FD, 1000);
     feeder3.join();
     CHECK(fr.ok());
+    settle(before_stream);
     last.reset();
     for (int k = 0; k < 40; ++k) {
       std::array<uint16_t, 6> raw{};
