@@ -16,7 +16,7 @@ endif()
 # Subdirectories with their own CMakeLists.txt, added in name order, so each
 # component owns its build file and nobody edits a shared list.
 function(d6_add_subdirectories)
-  file(GLOB _children RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt")
+  file(GLOB _children CONFIGURE_DEPENDS RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt")
   list(SORT _children)
   foreach(_c IN LISTS _children)
     get_filename_component(_d "${_c}" DIRECTORY)
