@@ -9,6 +9,8 @@
 /// SDK's delta-frame construction mapped by x = −y0, y = x0, z = z_off − z0.
 #include "delta6/delta6.h"
 
+#include "se3/se3.h"
+
 #include <math.h>
 #include <stddef.h>
 
@@ -410,37 +412,13 @@ static void d6_rot_zxy(const double th[D6_JOINTS], double R[3][3]) {
   R[2][2] = cb * cc;
 }
 
-/// Intrinsic XYZ angles of R = Rx(φ)·Ry(ϑ)·Rz(ψ), ϑ in [−π/2, π/2]; at the
-/// gimbal lock ψ = 0 (as scipy).
+/// Intrinsic XYZ angles (se3's vec_XYZ branch, which is scipy's), with −0
+/// turned into +0 so the neutral pose prints as 0.
 static void d6_rpy_from_rot(double R[3][3], double rpy[3]) {
-  const double cp = sqrt(R[1][2] * R[1][2] + R[2][2] * R[2][2]);
-  rpy[1] = atan2(R[0][2], cp);
-  if (cp > D6_GIMBAL_EPS) {
-    rpy[0] = atan2(-R[1][2], R[2][2]);
-    rpy[2] = atan2(-R[0][1], R[0][0]);
-  } else {
-    rpy[0] = atan2(R[2][1], R[1][1]);
-    rpy[2] = 0.0;
-  }
+  se3_rpy_from_rot((const double(*)[3])R, rpy);
   for (int i = 0; i < 3; ++i) {
-    rpy[i] += 0.0; // −0 → +0 (the neutral pose prints as 0, not −0)
+    rpy[i] += 0.0;
   }
-}
-
-/// R = Rx(φ)·Ry(ϑ)·Rz(ψ).
-static void d6_rot_xyz(const double rpy[3], double R[3][3]) {
-  const double sf = sin(rpy[0]), cf = cos(rpy[0]);
-  const double st = sin(rpy[1]), ct = cos(rpy[1]);
-  const double sp = sin(rpy[2]), cp = cos(rpy[2]);
-  R[0][0] = ct * cp;
-  R[0][1] = -ct * sp;
-  R[0][2] = st;
-  R[1][0] = cf * sp + sf * st * cp;
-  R[1][1] = cf * cp - sf * st * sp;
-  R[1][2] = -sf * ct;
-  R[2][0] = sf * sp - cf * st * cp;
-  R[2][1] = sf * cp + cf * st * sp;
-  R[2][2] = cf * ct;
 }
 
 /// (θ4, θ5, θ6) with Rz(θ6)·Rx(θ4)·Ry(θ5) = R, θ4 in [−π/2, π/2]; at the
@@ -501,7 +479,7 @@ d6_status_t d6_ik(const d6_params_t *p, const double pose[6], double theta_rad[D
     }
   }
   double R[3][3], zxy[3];
-  d6_rot_xyz(pose + 3, R);
+  se3_rot_from_rpy(pose + 3, R);
   d6_zxy_from_rot(R, zxy);
   theta_rad[0] = th[0];
   theta_rad[1] = th[1];
