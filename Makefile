@@ -63,6 +63,7 @@ flash: firmware
 	@bash firmware/flash.sh $(BUILD)/firmware/delta6-fw.elf
 
 format:
+	@command -v clang-format >/dev/null || { echo 'make format needs clang-format: apt-get install clang-format'; exit 1; }
 	@find common firmware host sim tests \( -name '*.c' -o -name '*.h' -o -name '*.cpp' -o -name '*.hpp' \) -print0 | xargs -0 -r clang-format -i
 
 clean:
