@@ -5,6 +5,16 @@
 namespace d6 {
 namespace control {
 
+const char *damping_on_name(DampingOn d) {
+  switch (d) {
+    case DampingOn::Velocity:
+      return "velocity";
+    case DampingOn::VelocityError:
+      return "velocity_error";
+  }
+  return "?";
+}
+
 ParamError FollowerParams::validate() const {
   ParamError e = detail::check_nonnegative("stiffness", stiffness);
   if (!e.ok()) return e;
@@ -15,6 +25,9 @@ ParamError FollowerParams::validate() const {
   if (!(e = detail::check_nonnegative("kd", kd)).ok()) return e;
   if (!(e = detail::check_positive("max_step", max_step)).ok()) return e;
   if (!(e = detail::check_nonnegative("integral_limit", integral_limit)).ok()) return e;
+  if (!(e = detail::check_nonnegative("contact_wrench", contact_wrench)).ok()) return e;
+  if (damping_on != DampingOn::Velocity && damping_on != DampingOn::VelocityError)
+    return ParamError::bad("damping_on", "expected velocity or velocity_error");
   if (!(e = detail::check_positive("max_input_wrench", max_input_wrench)).ok()) return e;
   if (!(e = detail::check_positive("max_target_distance_m", max_target_distance_m)).ok()) return e;
   if (!(e = detail::check_positive("dt_max_s", dt_max_s)).ok()) return e;
@@ -54,8 +67,12 @@ bool FollowerController::activate(const FrameState &flange_measured,
   pid_.reset();
   vel_filter_.reset();
   prev_pose_error_.setZero();
+  prev_tcp_pose_ = x0;
   have_prev_error_ = false;
+  in_contact_ = false;
+  for (Sent &h : history_) h = Sent{};  // seq_ keeps counting: old reports never match
   last_ = FollowerCommand{};
+  last_.seq = seq_;
   last_.flange = FrameState::at(flange_measured.pose);
   last_.delta6_target = delta6_measured.pose;
   last_.tcp_pose = x0;
@@ -94,8 +111,20 @@ const FollowerCommand &FollowerController::step(const FollowerInput &in, double 
     }
   }
 
+  // Flange base for eq. 6: the report plus the increments sent after the
+  // command it contains (outstanding), so that no commanded increment is lost.
+  FrameState flange_base = in.flange;
+  bool rebased = false;
+  if (in.flange_command_seq != 0 && in.flange_command_seq < seq_) {
+    const Sent &then = history_[in.flange_command_seq % kHistory];
+    const Sent &now = history_[seq_ % kHistory];
+    if (then.seq == in.flange_command_seq && now.seq == seq_) {
+      flange_base.pose = pose_compose(in.flange.pose, pose_between(then.pose, now.pose));
+      rebased = true;
+    }
+  }
   // Measured TCP state X = ᴳχ_M ⊕ ᴹχ_T.
-  const FrameState tcp = compose(in.flange, in.delta6);
+  const FrameState tcp = compose(flange_base, in.delta6);
   const Vec6 target = fresh ? in.tcp_target : held_target_;
   if ((target.head<3>() - tcp.pose.head<3>()).norm() > params_.max_target_distance_m) {
     hold_with(Fault::InputOutOfRange);
@@ -106,16 +135,31 @@ const FollowerCommand &FollowerController::step(const FollowerInput &in, double 
   // Impedance reference W_d = K ⊙ e_p + B ⊙ ĕ_v, e_p = "X − X_d" in the TCP frame.
   const Vec6 e_p = -pose_between(tcp.pose, target);
   Vec6 raw_v = Vec6::Zero();
-  if (have_prev_error_) raw_v = (e_p - prev_pose_error_) / dt_s;
+  if (have_prev_error_) {
+    raw_v = params_.damping_on == DampingOn::Velocity
+                ? Vec6(pose_between(prev_tcp_pose_, tcp.pose) / dt_s)  // TCP motion (eq. 5)
+                : Vec6((e_p - prev_pose_error_) / dt_s);              // pose-error rate
+  }
   prev_pose_error_ = e_p;
+  prev_tcp_pose_ = tcp.pose;
   have_prev_error_ = true;
   const Vec6 e_v = vel_filter_.step(raw_v, dt_s);
   const Vec6 w_d = params_.stiffness.cwiseProduct(e_p) + params_.damping.cwiseProduct(e_v);
   const Vec6 w_err = in.wrench - w_d;
 
   // PID → incremental pose Δ (TCP frame) → target Delta6 state ᴹχ̂_T = ᴹχ_T ⊕ Δ⁻¹.
+  // Contact state (with hysteresis) gates the integral; losing contact clears it.
+  bool any_on = false, any_above_off = false;
+  for (int i = 0; i < 6; ++i) {
+    const double a = std::fabs(in.wrench[i]), c = params_.contact_wrench[i];
+    any_on = any_on || a >= c;
+    any_above_off = any_above_off || a >= 0.5 * c;
+  }
+  const bool was_in_contact = in_contact_;
+  in_contact_ = any_on || (in_contact_ && any_above_off);
+  if (was_in_contact && !in_contact_) pid_.clear_integral();
   unsigned mask = 0;
-  const Vec6 delta = pid_.step(w_err, dt_s, &mask);
+  const Vec6 delta = pid_.step(w_err, dt_s, &mask, in_contact_);
   const Vec6 delta_inv = pose_between(delta, Vec6::Zero());
   FrameState target_d6;
   target_d6.pose = pose_compose(in.delta6.pose, delta_inv);
@@ -127,6 +171,12 @@ const FollowerCommand &FollowerController::step(const FollowerInput &in, double 
     hold_with(Fault::NumericalFailure);
     return last_;
   }
+  ++seq_;
+  history_[seq_ % kHistory] = Sent{seq_, flange.pose};
+  last_.seq = seq_;
+  last_.flange_base = flange_base.pose;
+  last_.flange_rebased = rebased;
+  last_.in_contact = in_contact_;
   last_.flange = flange;
   last_.delta6_target = target_d6.pose;
   last_.tcp_pose = tcp.pose;

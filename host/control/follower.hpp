@@ -5,13 +5,32 @@
 ///
 ///   X      = ᴳχ_M ⊕ ᴹχ_T                       measured TCP pose (flange ⊕ Delta6)
 ///   e_p    = −vec_XYZ(T(X)⁻¹·T(X_d))           pose error "X − X_d" in the TCP frame
-///   ĕ_v    = LP_τv[(e_p,k − e_p,k−1)/dt]        low-passed finite difference
-///   W_d    = K ⊙ e_p + B ⊙ ĕ_v                 reference wrench (eq. 5 as eq. 4 prescribes
-///                                              the *external* wrench: B·ė + K·(X − X_d) = W_ext)
+///   ĕ_v    = LP_τv[vec(T(X_k−1)⁻¹·T(X_k))/dt]  low-passed finite difference of the TCP pose
+///                                              (damping_on = Velocity, default: eq. 5's B·Ẋ), or
+///            LP_τv[(e_p,k − e_p,k−1)/dt]        of the pose error (VelocityError: B·ė)
+///   W_d    = K ⊙ e_p + B ⊙ ĕ_v                 reference wrench: the *external* wrench eq. 5
+///                                              prescribes, B·Ẋ + K·(X − X_d) = W_ext
 ///   W_err  = W − W_d                           W: measured Delta6 external wrench, TCP frame
 ///   Δ      = PID(W_err) = kp⊙W_err + ki⊙∫W_err dt + kd⊙dW_err/dt   (incremental pose, TCP frame)
 ///   ᴹχ̂_T   = ᴹχ_T ⊕ Δ⁻¹                        target Delta6 state: the TCP pulled back by Δ
 ///   ᴳχ̂_M   = (ᴳχ_M ⊕ ᴹχ_T) ⊖ ᴹχ̂_T             flange command (eq. 6) = flange advanced by Δ
+///
+/// Outstanding increments. Every command carries a sequence number
+/// (FollowerCommand::seq). When the arm's reported flange state says which
+/// command it already contains (FollowerInput::flange_command_seq) and that is
+/// older than the last command sent, the increments sent since are not in the
+/// report yet; eq. 6 then uses ᴳχ_M = report ⊕ vec(T(C_j)⁻¹·T(C_last)) (C_j: the
+/// command the report contains, C_last: the last one sent) — for an arm that
+/// reports its commanded pose, exactly C_last. Without that no increment sent
+/// after the report's sample would survive into the next command.
+///
+/// Integral in contact only. The loop is incremental (the flange integrates Δ),
+/// so the PID's integral term is a steady velocity bias ki·I per step that only
+/// W_err can unwind (τ = kp/ki, 12.5 s in z). In free space W_err = −W_d is the
+/// impedance's virtual force, not a force-regulation error, and integrating it
+/// makes the free TCP drift from eq. 5; so I integrates only while the
+/// measured wrench says the TCP is in contact (|W_i| ≥ contact_wrench_i on some
+/// axis; released below half of it) and is cleared when contact is lost.
 ///
 /// Sign and units. The flange advances by Δ in the TCP frame each step, so in
 /// free space (W ≈ 0) Δ = −kp·K·e_p drives X toward X_d; in contact the
@@ -33,6 +52,9 @@
 /// in leader.hpp. When the input says the target is stale (watchdog), the
 /// previous fresh target is held and target_held is reported.
 
+#include <cstddef>
+#include <cstdint>
+
 #include "control/pid.hpp"
 #include "control/types.hpp"
 
@@ -42,14 +64,24 @@ namespace control {
 /// Paper units → SI factor for kp, ki, kd (mm → m, mrad → rad).
 constexpr double kFollowerGainToSi = 1e-3;
 
+/// What the impedance damping acts on (README.md, "Damping").
+enum class DampingOn : std::uint8_t {
+  Velocity = 0,  ///< B·Ẋ: the TCP velocity (eq. 5), default
+  VelocityError  ///< B·(Ẋ − Ẋ_d): the pose-error rate
+};
+/// "velocity" / "velocity_error".
+const char *damping_on_name(DampingOn d);
+
 /// All follower parameters. Defaults: paper Table II where it gives a value.
 struct FollowerParams {
   /// K^F: N/m (x y z), N·m/rad (roll pitch yaw), ≥ 0.
   Vec6 stiffness = vec6(300.0, 300.0, 500.0, 2.4, 2.4, 1.2);
   /// B^F: N·s/m, N·m·s/rad, ≥ 0.
   Vec6 damping = vec6(2.0, 2.0, 3.0, 0.2, 0.2, 0.1);
-  /// τ_v of the velocity-error low-pass, s, ≥ 0.
+  /// τ_v of the velocity low-pass, s, ≥ 0.
   double tau_v_s = 0.03;
+  /// What B acts on: the TCP velocity (eq. 5, default) or the pose-error rate.
+  DampingOn damping_on = DampingOn::Velocity;
   /// kp per step: mm/N (x y z), mrad/(N·m) (roll pitch yaw), ≥ 0.
   Vec6 kp = vec6(0.1, 0.1, 0.25, 20.0, 20.0, 40.0);
   /// ki per step on ∫W_err dt: mm/(N·s), mrad/(N·m·s), ≥ 0.
@@ -69,6 +101,12 @@ struct FollowerParams {
   Vec6 max_step = vec6(3e-3, 3e-3, 3e-3, 0.02, 0.02, 0.02);
   /// Anti-windup: largest |ki·I| per step, m and rad, ≥ 0.
   Vec6 integral_limit = vec6(1e-3, 1e-3, 1e-3, 0.01, 0.01, 0.01);
+  /// Contact detection for the integral: in contact when some |W_i| reaches
+  /// contact_wrench_i, N (x y z) and N·m (roll pitch yaw); out of contact when
+  /// every |W_i| is below half of it. ≥ 0; all zero: always integrate.
+  /// 0.5 N ≈ 40 encoder counts of Delta6 force, above its noise, below any
+  /// regulated contact force; 0.02 N·m ≈ 5 % of the Delta6's torque range.
+  Vec6 contact_wrench = vec6(0.5, 0.5, 0.5, 0.02, 0.02, 0.02);
   /// Measured wrenches beyond this per-axis magnitude are faults: N, N·m.
   Vec6 max_input_wrench = vec6(60.0, 60.0, 60.0, 2.0, 2.0, 2.0);
   /// Target positions farther than this from the current TCP are faults, m (> 0).
@@ -77,7 +115,8 @@ struct FollowerParams {
 
   /// Ok, or the first offending field: "stiffness[i]", "damping[i]", "tau_v_s",
   /// "kp[i]", "ki[i]", "kd[i]", "max_step[i]", "integral_limit[i]",
-  /// "max_input_wrench[i]", "max_target_distance_m", "dt_max_s", "rate_hz".
+  /// "contact_wrench[i]", "max_input_wrench[i]", "max_target_distance_m", "dt_max_s",
+  /// "rate_hz", "damping_on".
   ParamError validate() const;
 };
 
@@ -90,6 +129,10 @@ struct FollowerInput {
   /// False when the watchdog says the teleop stream is stale: hold the last
   /// fresh target. Before the first fresh target the target is X^F_0.
   bool target_fresh = true;
+  /// FollowerCommand::seq of the newest command the reported flange state
+  /// already contains (an arm that reports its commanded pose knows it);
+  /// 0 = unknown: eq. 6 uses the report as it is.
+  std::uint64_t flange_command_seq = 0;
 };
 
 /// Output of one follower step.
@@ -107,6 +150,12 @@ struct FollowerCommand {
   Vec6 increment = Vec6::Zero();         ///< Δ (m, rad; TCP frame) after limits
   Vec6 wrench_external = Vec6::Zero();   ///< W^F_ext (= measured W) to stream to the leader
   unsigned saturated_mask = 0;           ///< bit i: axis i hit max_step
+  /// Sequence number of this command (1, 2, … over the controller's life; send
+  /// it with the command so the arm's state can report it back).
+  std::uint64_t seq = 0;
+  Vec6 flange_base = Vec6::Zero();       ///< ᴳX_M used in eq. 6 (report ⊕ outstanding increments)
+  bool flange_rebased = false;           ///< the report predated the last command
+  bool in_contact = false;               ///< contact state gating the integral
   bool target_held = false;              ///< stale target: holding the last fresh one
   Fault fault = Fault::None;             ///< latched fault; command is the held safe one
   bool ok() const { return fault == Fault::None; }
@@ -140,7 +189,17 @@ class FollowerController {
   Vec6 tcp_pose_0_ = Vec6::Zero();
   Vec6 held_target_ = Vec6::Zero();
   Vec6 prev_pose_error_ = Vec6::Zero();
+  Vec6 prev_tcp_pose_ = Vec6::Zero();
   bool have_prev_error_ = false;
+  bool in_contact_ = false;
+  /// The last kHistory commands sent (seq, flange pose), ring indexed by seq.
+  static constexpr std::size_t kHistory = 32;
+  struct Sent {
+    std::uint64_t seq = 0;
+    Vec6 pose = Vec6::Zero();
+  };
+  Sent history_[kHistory]{};
+  std::uint64_t seq_ = 0;
   FollowerCommand last_{};
 };
 

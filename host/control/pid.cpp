@@ -44,7 +44,7 @@ void Pid6::reset() {
   primed_ = false;
 }
 
-const Vec6 &Pid6::step(const Vec6 &error, double dt_s, unsigned *saturated_mask) {
+const Vec6 &Pid6::step(const Vec6 &error, double dt_s, unsigned *saturated_mask, bool integrate) {
   Vec6 deriv = Vec6::Zero();
   if (primed_) deriv = (error - prev_error_) / dt_s;
   const Vec6 &d = dfilt_.step(deriv, dt_s);
@@ -57,7 +57,7 @@ const Vec6 &Pid6::step(const Vec6 &error, double dt_s, unsigned *saturated_mask)
     const double lim = params_.output_limit[i];
     const double pd = params_.kp[i] * error[i] + params_.kd[i] * d[i];
     double integ = integral_[i];
-    if (ki > 0.0) {
+    if (ki > 0.0 && integrate) {
       double cand = integ + error[i] * dt_s;
       const double ilim = params_.integral_limit[i] / ki;
       cand = std::clamp(cand, -ilim, ilim);

@@ -54,7 +54,11 @@ class Pid6 {
   ParamError configure(const PidParams &p);
   void reset();
   /// One step; `saturated_mask` (may be null) gets bit i set when axis i was clamped.
-  const Vec6 &step(const Vec6 &error, double dt_s, unsigned *saturated_mask = nullptr);
+  /// With integrate = false the integral is held (conditional integration by the caller).
+  const Vec6 &step(const Vec6 &error, double dt_s, unsigned *saturated_mask = nullptr,
+                   bool integrate = true);
+  /// I ← 0 (the proportional and derivative state are kept).
+  void clear_integral() { integral_.setZero(); }
 
   const Vec6 &output() const { return u_; }
   const Vec6 &integral() const { return integral_; }  ///< I = ∫e dt (error unit · s)

@@ -42,10 +42,12 @@ leader:
 follower:
   K: [300, 300, 500, 2.4, 2.4, 1.2]   # K^F (Table II)
   B: [2, 2, 3, 0.2, 0.2, 0.1]         # B^F (Table II)
-  tau_v_s: 0.03                        # velocity-error low-pass (Table II)
+  tau_v_s: 0.03                        # velocity low-pass (Table II)
+  damping_on: velocity                 # velocity (eq. 5: B*dX/dt, default) | velocity_error (B*de/dt)
   kp: [0.1, 0.1, 0.25, 20, 20, 40]     # k_p (Table II)
   ki: [0.01, 0.01, 0.02, 5, 5, 10]     # k_i (Table II)
   kd: [0, 0, 0, 0, 0, 0]               # k_d (not given in Table II)
+  contact_wrench: [0.5, 0.5, 0.5, 0.02, 0.02, 0.02]  # integral only in contact (|W_i| >= this; 0 = always)
   arm:                    # Franka FR3-like position servo (not calibrated: set from specs)
     profile: fr3
     # The follower reports the flange pose it was last commanded (the WOS

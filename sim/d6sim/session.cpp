@@ -78,6 +78,14 @@ ctl::FollowerParams follower_params(const Params &p) {
   fp.kp = p.vec6("follower.kp");
   fp.ki = p.vec6("follower.ki");
   fp.kd = p.vec6("follower.kd");
+  const std::string damp = p.str("follower.damping_on");
+  if (damp == "velocity")
+    fp.damping_on = ctl::DampingOn::Velocity;
+  else if (damp == "velocity_error")
+    fp.damping_on = ctl::DampingOn::VelocityError;
+  else
+    throw ConfigError("bad value '" + damp + "' for follower.damping_on: expected velocity or velocity_error");
+  fp.contact_wrench = p.vec6("follower.contact_wrench");
   const ctl::ParamError e = fp.validate();
   if (!e.ok()) throw ConfigError("follower: " + e.message());
   return fp;
@@ -169,7 +177,10 @@ uint64_t Session::packets_sent() const { return l2f_.link().sent() + f2l_.link()
 
 void Session::publish_arm_states() {
   if (leader_) lflange_meas_ = flange_state(*leader_);
-  if (follower_) fflange_meas_ = flange_state(*follower_);
+  if (follower_) {
+    fflange_meas_ = flange_state(*follower_);
+    fflange_seq_ = follower_->arm().reported_command_seq();
+  }
 }
 
 void Session::leader_tick() {
@@ -186,6 +197,7 @@ void Session::leader_tick() {
 void Session::follower_tick() {
   ctl::FollowerInput in;
   in.flange = fflange_meas_;
+  in.flange_command_seq = fflange_seq_;
   in.delta6 = delta6_state(*follower_);
   in.wrench = follower_->sample().valid ? follower_->sample().wrench_tcp : Vec6::Zero();
   if (follower_local_target) {
@@ -199,7 +211,7 @@ void Session::follower_tick() {
   const ctl::FollowerCommand &cmd = fctl_.step(in, dt_f_);
   if (!cmd.ok()) ++ffaults_;
   fext_last_ = cmd.wrench_external;
-  follower_->arm().command(cmd.flange.pose);
+  follower_->arm().command(cmd.flange.pose, cmd.seq);
 }
 
 void Session::tele_tick() {

@@ -71,9 +71,9 @@ class Session {
   Vec6 leader_tcp_measured() const;
   Vec6 follower_tcp_measured() const;
   /// The held teleop samples at the receivers.
-  /// (Zero before the first sample: LatestSampleHold<Eigen> leaves its value uninitialised.)
-  Vec6 leader_reference_held() const { return lref_.has_sample() ? lref_.value() : Vec6::Zero(); }
-  Vec6 follower_increment_held() const { return fdx_.has_sample() ? fdx_.value() : Vec6::Zero(); }
+  /// (Zero before the first sample.)
+  Vec6 leader_reference_held() const { return lref_.value(); }
+  Vec6 follower_increment_held() const { return fdx_.value(); }
   /// The initial TCP poses captured at activation (X^L_0, X^F_0).
   const Vec6 &leader_tcp0() const { return lctl_.tcp_pose_0(); }
   const Vec6 &follower_tcp0() const { return fctl_.tcp_pose_0(); }
@@ -97,6 +97,7 @@ class Session {
   d6::control::LeaderController lctl_;
   d6::control::FollowerController fctl_;
   d6::control::FrameState lflange_meas_, fflange_meas_;
+  uint64_t fflange_seq_ = 0;  ///< follower command seq the published state contains (0: measured)
   struct TeleMsg {
     uint64_t seq = 0;
     int64_t stamp_ns = 0;  ///< sender's clock at send time

@@ -29,9 +29,10 @@ ArmServo::ArmServo(const ArmProfile &profile, const Vec6 &pose0)
   delay_ns_ = static_cast<int64_t>(std::llround(prof_.delay_s * 1e9));
 }
 
-bool ArmServo::command(const Vec6 &pose) {
+bool ArmServo::command(const Vec6 &pose, uint64_t seq) {
   if (!pose.allFinite()) return false;
   latest_cmd_ = pose;
+  latest_seq_ = seq;
   return true;
 }
 
@@ -40,6 +41,7 @@ void ArmServo::step(int64_t t_ns, double dt_s) {
   while (next_sample_ns_ <= t_ns) {
     fifo_.push_back({next_sample_ns_ + delay_ns_, latest_cmd_});
     sampled_cmd_ = latest_cmd_;
+    sampled_seq_ = latest_seq_;
     next_sample_ns_ += period_ns_;
     ++sampled_;
   }

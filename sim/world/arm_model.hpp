@@ -47,8 +47,9 @@ class ArmServo {
 
   /// Latest command from the client (held until replaced). Non-finite
   /// commands are rejected (returns false, the previous command stays), as a
-  /// real arm driver refuses them.
-  bool command(const Vec6 &pose);
+  /// real arm driver refuses them. `seq` is the client's number for this
+  /// command (0: none); the state reports the one it contains.
+  bool command(const Vec6 &pose, uint64_t seq = 0);
 
   /// Advances the flange by dt_s to time t_ns + dt_s (t_ns: current time).
   void step(int64_t t_ns, double dt_s);
@@ -56,6 +57,9 @@ class ArmServo {
   const Vec6 &pose() const { return pose_; }
   /// The flange pose the arm's state interface reports (see ArmProfile::report_commanded).
   const Vec6 &reported_pose() const { return prof_.report_commanded ? sampled_cmd_ : pose_; }
+  /// The client's sequence number of the command the reported pose is (commanded
+  /// report); 0 for a measured report, which is no single command.
+  uint64_t reported_command_seq() const { return prof_.report_commanded ? sampled_seq_ : 0; }
   /// Euler-rate vector d/dt pose (linear velocity and XYZ Euler rates).
   const Vec6 &rate() const { return vel_; }
   /// The reference the servo currently tracks (after sampling and delay).
@@ -75,6 +79,7 @@ class ArmServo {
   int64_t delay_ns_;
   int64_t next_sample_ns_ = 0;
   uint64_t sampled_ = 0;
+  uint64_t latest_seq_ = 0, sampled_seq_ = 0;
 };
 
 }  // namespace d6sim
