@@ -178,6 +178,8 @@ class FollowerController {
   const FollowerCommand &last() const { return last_; }
   /// The PID gains in SI as configured (kp in m/N and rad/(N·m), ...).
   const PidParams &pid_params_si() const { return pid_.params(); }
+  /// The PID's integral I = ∫W_err dt (zero out of contact).
+  const Vec6 &pid_integral() const { return pid_.integral(); }
 
  private:
   void hold_with(Fault f);

@@ -278,7 +278,7 @@ Metrics run_collision(const Params &p, const RunOptions &o) {
   const double K = p.vec6("follower.K")[2], B = p.vec6("follower.B")[2];
   const double t_end = t0 + target / v + hold;
   Trace tr({"t_s", "z_d_mm", "z_mm", "z_err_mm", "F_meas_n", "F_ref_n", "F_err_n", "F_contact_n"});
-  std::vector<double> T, zerr, zerr_m, fmeas, fref, fcont;
+  std::vector<double> T, zerr, zerr_m, fmeas, fref, fcont, vel;
   double t_contact = -1;
   while (s.t_s() < t_end - 1e-9) {
     s.step();
@@ -293,10 +293,11 @@ Metrics run_collision(const Params &p, const RunOptions &o) {
     if (t_contact < 0 && Fc > 0.05) t_contact = t;
     T.push_back(t);
     zerr.push_back(zd - z);
-    zerr_m.push_back(zd - (s.follower_tcp_measured()[2] - x0[2]));  // as the arm's state reports it
+    zerr_m.push_back(c.tcp_target[2] - c.tcp_pose[2]);  // the controller's own z_d - z at its last tick
     fmeas.push_back(Fm);
     fref.push_back(Fr);
     fcont.push_back(Fc);
+    vel.push_back(c.velocity_error[2]);
     if (s.world().t_ns() % 2000000 == 0)
       tr.row({t, 1e3 * zd, 1e3 * z, 1e3 * (zd - z), Fm, Fr, -c.wrench_error[2], Fc});
   }
@@ -334,7 +335,9 @@ Metrics run_collision(const Params &p, const RunOptions &o) {
   m.num("precontact_force_n", pre_ref);
   m.num("precontact_z_err_m", pre_zerr);
   m.num("precontact_z_err_true_m", mean_over(zerr, pa, pb));
-  m.num("precontact_force_pred_n", K * pre_zerr + B * v);
+  m.num("precontact_force_pred_n", K * pre_zerr + B * v);      // the paper's printed F = K z_err + B z'_d
+  m.num("precontact_force_eq5_n", K * pre_zerr - B * v);       // eq. 5 along the descent: K z_err - B z'
+  m.num("precontact_velocity_mps", mean_over(vel, pa, pb));     // the controller's filtered z' (e_v)
   m.num("precontact_force_pred_k_only_n", K * pre_zerr);
   m.num("precontact_force_measured_n", mean_over(fmeas, pa, pb));
   m.num("steady_force_n", steady_f);

@@ -1,12 +1,13 @@
 // Follower-side claims (paper Sec. V-C, Fig. 12-14), short runs.
 // Where the simulation disagrees with the paper (sim/README.md), the bound is
 // the simulation's own prediction band, stated next to the paper's number.
-// - bandwidth: local > 2 Hz (paper > 3 Hz), contracting under poor (paper 2.2 Hz);
+// - bandwidth: local > 3 Hz (paper > 3 Hz), contracting under poor (paper 2.2 Hz);
 // - combined delay at 1.5 Hz under good: 110-230 ms (paper ~185 ms);
-// - collision at 0.05 and 0.2 m/s: pre-contact reference force ~ K z_err
-//   (+ B z'_d in the paper), steady F/z_err within 15 % of K = 500 N/m after a
-//   3 s hold (paper: within measurement uncertainty; the sim's integral
-//   unwinds slowly, README), no force overshoot beyond 0.3 N, no faults.
+// - collision at 0.05 and 0.2 m/s: the pre-contact reference force carries the
+//   damping term, F = K z_err - B z' (eq. 5 along the descent; the paper prints
+//   + B z'_d, README), steady F/z_err within 5 % of K = 500 N/m after a 3 s
+//   hold (paper: within measurement uncertainty), no force overshoot beyond
+//   0.1 N, no faults.
 #include <cmath>
 
 #include "sim_test_util.hpp"
@@ -18,7 +19,7 @@ using d6sim::Metrics;
 static void test_follower_bode(void **state) {
   (void)state;
   d6sim::Params p = d6test::params();
-  p.set("follower_bode.freqs_hz=[0.5, 1.5, 2.0, 2.5, 3.0]");
+  p.set("follower_bode.freqs_hz=[0.5, 1.5, 2.0, 3.0, 4.0]");
   p.set("follower_bode.settle_s=0.8");
   p.set("follower_bode.cycles=3");
   p.set("follower_bode.min_measure_s=0.8");
@@ -29,8 +30,10 @@ static void test_follower_bode(void **state) {
     d6test::show("follower", *m, "bandwidth_3db_hz");
     d6test::show("", *m, "delay_ms_at_1p5hz");
   }
-  assert_true(ml.get("bandwidth_3db_hz") > 2.0);
-  assert_true(mp.get("bandwidth_3db_hz") > 1.5 && mp.get("bandwidth_3db_hz") <= ml.get("bandwidth_3db_hz"));
+  // -1: no -3 dB point up to the highest frequency swept.
+  auto bw = [](const Metrics &m) { return m.get("bandwidth_3db_hz") < 0 ? 1e9 : m.get("bandwidth_3db_hz"); };
+  assert_true(bw(ml) > 3.0);
+  assert_true(bw(mp) > 1.5 && bw(mp) <= bw(ml));
   assert_true(mg.get("delay_ms_at_1p5hz") > 110 && mg.get("delay_ms_at_1p5hz") < 230);
   assert_true(mp.get("delay_ms_at_1p5hz") > mg.get("delay_ms_at_1p5hz"));
 }
@@ -41,18 +44,23 @@ static void check_collision(double v) {
   const Metrics m = d6sim::run_collision(p, d6test::options(v < 0.1 ? "coll005" : "coll02"));
   d6test::show("collision", m, "precontact_force_n");
   d6test::show("", m, "precontact_force_pred_n");
+  d6test::show("", m, "precontact_force_eq5_n");
   d6test::show("", m, "precontact_force_pred_k_only_n");
   d6test::show("", m, "stiffness_recovered_npm");
   d6test::show("", m, "force_overshoot_n");
   const double K = 500.0;
   assert_true(m.get("contact_time_s") > 0);
-  // Pre-contact plateau: the impedance reference force matches K z_err (+B z'_d) to 10 %.
-  assert_true(std::fabs(m.get("precontact_force_n") - m.get("precontact_force_pred_n")) <
-              0.1 * m.get("precontact_force_pred_n"));
+  // Pre-contact plateau: F = K z_err - B z' (eq. 5) to 2 %, and the damping
+  // term K z_err - F is B z'_d (0.15 N, 0.6 N) to 10 %.
+  const double B = 3.0;
+  assert_true(std::fabs(m.get("precontact_force_n") - m.get("precontact_force_eq5_n")) <
+              0.02 * m.get("precontact_force_eq5_n"));
+  assert_true(std::fabs(m.get("precontact_force_pred_k_only_n") - m.get("precontact_force_n") - B * v) <
+              0.1 * B * v);
   // Persistent ~8 mm offset against the plate.
   assert_true(std::fabs(m.get("steady_z_err_m") - 0.008) < 5e-4);
-  assert_true(std::fabs(m.get("stiffness_recovered_npm") - K) < 0.15 * K);
-  assert_true(m.get("force_overshoot_n") < 0.3);
+  assert_true(std::fabs(m.get("stiffness_recovered_npm") - K) < 0.05 * K);
+  assert_true(m.get("force_overshoot_n") < 0.1);
   assert_true(m.get("controller_faults") == 0);
   assert_true(m.get("ik_failures") == 0);
 }

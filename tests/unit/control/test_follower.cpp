@@ -108,10 +108,10 @@ static void free_space_tracks_target(void **) {
     const Vec6 kp_si = FollowerParams{}.kp * kFollowerGainToSi;
     const Vec6 e_p = -pose_between(c.tcp_pose_0(), target);
     NEAR6(first.pose_error, e_p, 1e-15);
-    const Vec6 ki_si = FollowerParams{}.ki * kFollowerGainToSi;
-    const Vec6 gain = kp_si + ki_si * kDt;  // P plus the first step of ∫W_err dt
-    NEAR6(first.increment, -(gain.cwiseProduct(FollowerParams{}.stiffness.cwiseProduct(e_p))),
+    // P only: out of contact the integral does not run (follower.hpp).
+    NEAR6(first.increment, -(kp_si.cwiseProduct(FollowerParams{}.stiffness.cwiseProduct(e_p))),
           1e-12);
+    assert_false(first.in_contact);
     arm.flange = first.flange.pose;
     for (int k = 0; k < 150 * 30; ++k) arm.flange = c.step(arm.input(target), kDt).flange.pose;
     const Vec6 err = pose_between(pose_compose(arm.flange, arm.d6), target);
@@ -120,14 +120,21 @@ static void free_space_tracks_target(void **) {
   }
 }
 
-// −3 dB bandwidth of the z axis with a perfect arm and Table II gains: above
-// 3 Hz (the paper's Local figure); the response is bounded at every frequency.
+// −3 dB bandwidth of the z axis with a perfect arm and Table II gains; the
+// response is bounded at every frequency. With the damping on the TCP velocity
+// (eq. 5) the free TCP obeys (dt/kp + B)·Ż + K·(Z − Z_d) = 0: a first-order
+// lag at K/(dt/kp + B) = 16.8 rad/s (2.68 Hz continuous; 2.75 Hz discrete).
+// With the damping on the error rate B·Ż_d feeds forward (a zero at K/B) and
+// the bandwidth is above 3 Hz. (In the ODE sim the Delta6's lightly damped
+// TCP resonance near 9 Hz lifts the Local figure above 3 Hz, sim/README.md.)
 static void free_space_z_bandwidth(void **) {
-  for (bool per_step : {false, true}) {
+  for (int mode = 0; mode < 3; ++mode) {
+    const bool per_step = mode == 1, on_error = mode == 2;
     const double amp = 0.01;
     double bw = 0.0;
     FollowerParams p;
     p.ki_per_step = per_step;
+    if (on_error) p.damping_on = DampingOn::VelocityError;
     for (double f = 1.0; f <= 6.0; f += 0.25) {
       FollowerController c = active(Vec6::Zero(), p);
       FreeSpace arm{Vec6::Zero()};
@@ -148,17 +155,146 @@ static void free_space_z_bandwidth(void **) {
       assert_true(gain_db < 3.0);
       if (gain_db > -3.0) bw = f;
     }
-    print_message("z-axis -3 dB bandwidth (perfect arm, 150 Hz, ki %s): %.2f Hz\n",
-                  per_step ? "per step" : "on integral", bw);
-    assert_true(bw >= 3.0);
+    print_message("z-axis -3 dB bandwidth (perfect arm, 150 Hz, ki %s, damping on %s): %.2f Hz\n",
+                  per_step ? "per step" : "on integral", damping_on_name(p.damping_on), bw);
+    const double dt_kp = kDt / (p.kp[2] * kFollowerGainToSi);
+    const double f_pole = p.stiffness[2] / (dt_kp + p.damping[2]) / (2 * 3.14159265358979);
+    assert_true(bw >= f_pole);
+    if (on_error) assert_true(bw >= 3.0);
   }
+}
+
+// Steady free descent (perfect arm, target ramp at v): the impedance reference
+// is W_d = K·e_p + B·ĕ_v with ĕ_v = Ż = v (eq. 5's B·Ẋ), so along the descent
+// F = −W_d,z = K·z_err − B·v, and the lag is z_err = (dt/kp + B)·v/K (eq. 5 with
+// the loop's own damping dt/kp). With damping on the error rate the B term
+// vanishes (F = K·z_err).
+static void steady_descent_damping_relation(void **) {
+  for (DampingOn d : {DampingOn::Velocity, DampingOn::VelocityError}) {
+    for (double v : {0.05, 0.2}) {
+      FollowerParams p;
+      p.damping_on = d;
+      FollowerController c = active(Vec6::Zero(), p);
+      FreeSpace arm{Vec6::Zero()};
+      FollowerCommand cmd;
+      for (int k = 0; k < 150 * 2; ++k) {
+        Vec6 target = c.tcp_pose_0();
+        target[2] += v * k * kDt;
+        cmd = c.step(arm.input(target), kDt);
+        arm.flange = cmd.flange.pose;
+      }
+      const double K = p.stiffness[2], B = p.damping[2];
+      const double z_err = -cmd.pose_error[2], F = -cmd.wrench_reference[2];
+      const bool vel = d == DampingOn::Velocity;
+      NEAR(cmd.velocity_error[2], vel ? v : 0.0, 1e-6 * v);
+      NEAR(F, K * z_err - (vel ? B * v : 0.0), 1e-6);
+      const double dt_kp = kDt / (p.kp[2] * kFollowerGainToSi);
+      NEAR(z_err, (dt_kp + (vel ? B : 0.0)) * v / K, 1e-6 * v);
+      print_message("damping on %s, v = %.2f m/s: F = %.3f N, K z_err = %.3f N, B v = %.3f N\n",
+                    damping_on_name(d), v, F, K * z_err, B * v);
+    }
+  }
+}
+
+// The arm's state (its commanded pose, at f_c = 250 Hz, one sample behind) updates
+// at a rate incommensurate with the 150 Hz loop, so some ticks see a state that
+// predates the last command. With the command's sequence number echoed in the
+// state the controller adds the outstanding increments: every increment it sent
+// is in the next command (Σ Δ = net motion, exactly as with an always-fresh
+// state). Without it (seq 0) the increments of those ticks are lost.
+static void stale_state_loses_no_increment(void **) {
+  for (bool echo : {true, false}) {
+    FollowerParams p;
+    p.ki.setZero();
+    FollowerController c = active(Vec6::Zero(), p);
+    const Vec6 d6 = neutral_pose();
+    Vec6 target = c.tcp_pose_0();
+    Vec6 latest = Vec6::Zero(), sampled = Vec6::Zero(), reported = Vec6::Zero();
+    std::uint64_t latest_seq = 0, sampled_seq = 0, reported_seq = 0;
+    double sum_dz = 0.0;
+    int stale = 0, rebased = 0;
+    const std::int64_t loop_us = 6667, io_us = 4000;  // 150 Hz loop, 250 Hz arm I/O
+    std::int64_t next_loop = 0;
+    for (std::int64_t t = 0; t < 400000; t += 1000) {  // 1 ms clock, 0.4 s
+      if (t % io_us == 0) {  // the arm publishes what it sampled last time, then samples
+        reported = sampled, reported_seq = sampled_seq;
+        sampled = latest, sampled_seq = latest_seq;
+      }
+      if (t < next_loop) continue;
+      next_loop += loop_us;
+      // The step starts once the state holds a command (the first report, from
+      // before activation, carries no sequence number: 0, unknown).
+      target[2] = c.tcp_pose_0()[2] + (t >= 20000 ? 0.01 : 0.0);
+      FollowerInput in;
+      in.flange = FrameState::at(reported);
+      in.delta6 = FrameState::at(d6);
+      in.tcp_target = target;
+      in.flange_command_seq = echo ? reported_seq : 0;
+      stale += reported_seq != 0 && reported_seq < latest_seq;
+      const FollowerCommand &cmd = c.step(in, kDt);
+      assert_true(cmd.ok());
+      rebased += cmd.flange_rebased;
+      sum_dz += cmd.increment[2];
+      latest = cmd.flange.pose, latest_seq = cmd.seq;
+    }
+    print_message("state echo %d: %d of 60 ticks saw a stale state, net %.4f mm of %.4f mm sent\n",
+                  echo, stale, 1e3 * latest[2], 1e3 * sum_dz);
+    assert_true(stale > 5);
+    if (echo) {
+      assert_int_equal(rebased, stale);
+      NEAR(latest[2], sum_dz, 1e-12);
+    } else {
+      assert_int_equal(rebased, 0);
+      assert_true(latest[2] < 0.9 * sum_dz);
+    }
+  }
+  // A sequence number the controller no longer remembers: the report as it is.
+  FollowerController c = active(Vec6::Zero());
+  FreeSpace arm{Vec6::Zero()};
+  Vec6 target = c.tcp_pose_0();
+  target[2] += 0.01;
+  std::uint64_t first = 0;
+  for (int k = 0; k < 40; ++k) {
+    FollowerInput in = arm.input(target);
+    in.flange_command_seq = first;
+    const FollowerCommand &cmd = c.step(in, kDt);
+    if (k == 0) first = cmd.seq;
+    assert_int_equal(cmd.flange_rebased, k >= 2 && k <= 32);  // 32 remembered
+  }
+}
+
+// The integral runs only in contact: zero during a free approach, active
+// against the plate, cleared when the contact is lost.
+static void integral_only_in_contact(void **) {
+  Plate plate{0.167301 + 0.010};
+  FollowerController c = active(Vec6::Zero());
+  Vec6 target = c.tcp_pose_0();
+  bool touched = false;
+  for (int k = 0; k < 150 * 4; ++k) {
+    // Ramp 15 mm down at 0.05 m/s (contact after 10 mm), hold, then lift off at 3 s.
+    target[2] = c.tcp_pose_0()[2] + (k < 450 ? std::min(0.015, 0.05 * k * kDt) : -0.01);
+    plate.measure();
+    FollowerInput in;
+    in.flange = FrameState::at(plate.flange);
+    in.delta6 = FrameState::at(plate.d6);
+    in.wrench = plate.wrench;
+    in.tcp_target = target;
+    const FollowerCommand &cmd = c.step(in, kDt);
+    plate.flange = cmd.flange.pose;
+    const bool contact = std::fabs(plate.wrench[2]) >= 0.5;
+    if (!cmd.in_contact) NEAR(c.pid_integral()[2], 0.0, 0.0);
+    if (contact) assert_true(cmd.in_contact);
+    touched = touched || (cmd.in_contact && c.pid_integral()[2] != 0.0);
+  }
+  assert_true(touched);
+  assert_false(c.last().in_contact);
 }
 
 // Contact: target 8 mm beyond a rigid plate. At steady state the measured
 // normal force equals K_z·(z − z_d) (the paper's F/z_err = K = 500 N/m), the
 // impact does not overshoot, and the wrench error vanishes. With ki = 0 the
 // relation is exact after 10 s; with Table II's ki the integral's slow trim
-// (time constant ≈ 12 s, README.md) leaves < 1 % after 10 s.
+// (time constant ≈ 12 s, README.md) leaves < 0.2 % after 10 s.
 static void contact_steady_state_stiffness(void **) {
   for (int mode = 0; mode < 3; ++mode) {  // ki = 0, Table II ki on ∫dt, Table II ki per step
     const bool with_ki = mode > 0;
@@ -187,7 +323,9 @@ static void contact_steady_state_stiffness(void **) {
         plate.flange = cmd.flange.pose;
       }
       plate.measure();
-      const double tol = mode == 1 ? 0.01 : 1e-4;
+      // The approach is free (20 mm), so with the integral in contact only
+      // nothing winds up before impact: within 0.2 % even with ki.
+      const double tol = mode == 1 ? 2e-3 : 1e-4;
       NEAR(plate.wrench[2], K * z_err, tol * K * 0.008);
       NEAR(cmd.wrench_error[2], 0.0, tol * K * 0.008);
       NEAR(plate.wrench[2] / z_err, K, tol * K);
@@ -336,6 +474,12 @@ static void configure_rejects_bad_params(void **) {
   p.max_target_distance_m = 0.0;
   EXPECT_PARAM(c.configure(p), "max_target_distance_m");
   p = FollowerParams{};
+  p.contact_wrench[3] = -0.1;
+  EXPECT_PARAM(c.configure(p), "contact_wrench[3]");
+  p = FollowerParams{};
+  p.damping_on = static_cast<DampingOn>(7);
+  EXPECT_PARAM(c.configure(p), "damping_on");
+  p = FollowerParams{};
   p.dt_max_s = NAN;
   EXPECT_PARAM(c.configure(p), "dt_max_s");
   assert_int_equal(static_cast<int>(c.state()), static_cast<int>(Lifecycle::Unconfigured));
@@ -348,6 +492,9 @@ int main(void) {
       cmocka_unit_test(at_rest_commands_measured_flange),
       cmocka_unit_test(free_space_tracks_target),
       cmocka_unit_test(free_space_z_bandwidth),
+      cmocka_unit_test(steady_descent_damping_relation),
+      cmocka_unit_test(stale_state_loses_no_increment),
+      cmocka_unit_test(integral_only_in_contact),
       cmocka_unit_test(contact_steady_state_stiffness),
       cmocka_unit_test(clamped_steady_state_is_k_times_error),
       cmocka_unit_test(stale_target_is_held),

@@ -2,6 +2,9 @@
 #include "control/follower.hpp"
 #include "control/leader.hpp"
 #include "control/watchdog.hpp"
+#include <cstring>
+#include <new>
+
 #include "test_util.hpp"
 
 using namespace d6::control;
@@ -38,6 +41,24 @@ static void holds_latest_and_times_out(void **) {
   assert_true(s.fresh);
   assert_true(s.recovered);
   assert_false(h.poll(220 * kMs).recovered);
+}
+
+// Before the first sample (and after reset()) the held value is zero, also for
+// Eigen vectors, whose default constructor leaves them uninitialised: built
+// over memory filled with NaN bytes, value() must still read as zero.
+static void value_is_zero_before_the_first_sample(void **) {
+  using Hold = LatestSampleHold<Vec6>;
+  alignas(Hold) unsigned char buf[sizeof(Hold)];
+  std::memset(buf, 0xff, sizeof buf);  // 0xff…ff is a NaN double
+  Hold *h = new (buf) Hold(WatchdogParams{0.1});
+  assert_false(h->has_sample());
+  NEAR6(h->value(), Vec6::Zero(), 0);
+  assert_true(h->offer(vec6(1, 2, 3, 4, 5, 6), 1, 0, 0));
+  h->reset();
+  NEAR6(h->value(), Vec6::Zero(), 0);
+  h->~Hold();
+  LatestSampleHold<int> i;
+  assert_int_equal(i.value(), 0);
 }
 
 static void rejects_old_and_duplicate_sequence_numbers(void **) {
@@ -138,6 +159,7 @@ static void leader_zeroes_reference_on_timeout(void **) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(holds_latest_and_times_out),
+      cmocka_unit_test(value_is_zero_before_the_first_sample),
       cmocka_unit_test(rejects_old_and_duplicate_sequence_numbers),
       cmocka_unit_test(follower_holds_pose_target_on_timeout),
       cmocka_unit_test(leader_zeroes_reference_on_timeout),
