@@ -38,6 +38,7 @@ leader:
     w_max_radps: 3.14
     alpha_max_radps2: 20.0
     state_report: measured  # measured | commanded flange pose in the arm's state
+    report_seq: true        # a commanded report names the command (client seq) it is
 
 follower:
   K: [300, 300, 500, 2.4, 2.4, 1.2]   # K^F (Table II)
@@ -60,6 +61,9 @@ follower:
     w_max_radps: 2.5
     alpha_max_radps2: 25.0
     state_report: commanded
+    # The commanded report carries the client's sequence number of the command
+    # it is, so the controller adds the increments sent since (host/control).
+    report_seq: true
 
 hand:                     # operator hand impedance (bilateral runs)
   k_npm: 300
@@ -67,7 +71,11 @@ hand:                     # operator hand impedance (bilateral runs)
   k_rot_nm_per_rad: 1.0
   b_rot_nms_per_rad: 0.05
 
-network:                  # Table I; applied to each direction of the teleop link
+network:                  # Table I; applied to each leg of each direction of the teleop path
+  # legs: 1 = one emulated link per direction (default); 2 = leader-client ->
+  # server -> follower-client (Sec. III-C) with the Table I profile on each leg,
+  # the server relaying on arrival (sensitivity run, sim/README.md).
+  legs: 1
   local: {delay_mean_ms: 0,   delay_std_ms: 0,  loss_pct: 0.0}
   good:  {delay_mean_ms: 40,  delay_std_ms: 10, loss_pct: 0.0}
   fair:  {delay_mean_ms: 80,  delay_std_ms: 20, loss_pct: 0.5}

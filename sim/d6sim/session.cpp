@@ -33,6 +33,7 @@ static ArmProfile arm_profile(const Params &p, const std::string &side) {
   if (rep != "measured" && rep != "commanded")
     throw ConfigError("bad value '" + rep + "' for " + a + "state_report: expected measured or commanded");
   ap.report_commanded = rep == "commanded";
+  ap.report_seq = p.flag(a + "report_seq");
   try {
     validate(ap);
   } catch (const std::invalid_argument &e) {
@@ -124,7 +125,12 @@ static int64_t period_ns(const Params &p, const std::string &key) {
 Session::Session(const Params &p, const SessionConfig &c)
     : world_(1.0 / p.num("rates.f_physics_hz")),
       l2f_(link_params(p, c.net, 2 * c.seed + 1)),
-      f2l_(link_params(p, c.net, 2 * c.seed + 2)) {
+      f2l_(link_params(p, c.net, 2 * c.seed + 2)),
+      l2f2_(link_params(p, c.net, 0x9e3779b97f4a7c15ull ^ (2 * c.seed + 1))),
+      f2l2_(link_params(p, c.net, 0x9e3779b97f4a7c15ull ^ (2 * c.seed + 2))) {
+  const double legs = p.num("network.legs");
+  if (legs != 1.0 && legs != 2.0) throw ConfigError("bad value for network.legs: expected 1 or 2");
+  legs_ = static_cast<int>(legs);
   fc_period_ns_ = period_ns(p, "rates.f_c_hz");
   loop_l_ns_ = period_ns(p, "rates.f_admt_hz");
   loop_f_ns_ = period_ns(p, "rates.f_impd_hz");
@@ -172,7 +178,10 @@ Vec6 Session::follower_tcp_measured() const {
   return follower_ ? pose_compose(fflange_meas_.pose, delta6_state(*follower_).pose) : Vec6::Zero();
 }
 
-uint64_t Session::packets_lost() const { return l2f_.link().lost() + f2l_.link().lost(); }
+uint64_t Session::packets_lost() const {
+  return l2f_.link().lost() + f2l_.link().lost() + l2f2_.link().lost() + f2l2_.link().lost();
+}
+/// Messages sent by the clients (a relayed message is not counted twice).
 uint64_t Session::packets_sent() const { return l2f_.link().sent() + f2l_.link().sent(); }
 
 void Session::publish_arm_states() {
@@ -233,8 +242,14 @@ void Session::deliver() {
   const int64_t now = world_.t_ns();
   TeleMsg m;
   int64_t arr = 0;
-  while (l2f_.receive(now, m, &arr)) fdx_.offer(m.value, m.seq, m.stamp_ns, arr);
-  while (f2l_.receive(now, m, &arr)) lref_.offer(m.value, m.seq, m.stamp_ns, arr);
+  if (legs_ == 2) {  // the server relays each message the moment it arrives
+    while (l2f_.receive(now, m, &arr)) l2f2_.send(m, arr);
+    while (f2l_.receive(now, m, &arr)) f2l2_.send(m, arr);
+  }
+  auto &to_f = legs_ == 2 ? l2f2_ : l2f_;
+  auto &to_l = legs_ == 2 ? f2l2_ : f2l_;
+  while (to_f.receive(now, m, &arr)) fdx_.offer(m.value, m.seq, m.stamp_ns, arr);
+  while (to_l.receive(now, m, &arr)) lref_.offer(m.value, m.seq, m.stamp_ns, arr);
 }
 
 void Session::step() {

@@ -103,7 +103,11 @@ class Session {
     int64_t stamp_ns = 0;  ///< sender's clock at send time
     Vec6 value = Vec6::Zero();
   };
-  d6::netem::DelayLine<TeleMsg> l2f_, f2l_;
+  /// Leader → server and follower → server legs; with network.legs = 2 the
+  /// server forwards each message on arrival over a second, independent leg
+  /// (l2f2_: server → follower, f2l2_: server → leader) with the same profile.
+  d6::netem::DelayLine<TeleMsg> l2f_, f2l_, l2f2_, f2l2_;
+  int legs_ = 1;
   d6::control::LatestSampleHold<Vec6> lref_, fdx_;
   Vec6 fext_last_ = Vec6::Zero();
   int64_t fc_period_ns_, loop_l_ns_, loop_f_ns_, tele_ns_;

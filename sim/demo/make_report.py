@@ -5,6 +5,7 @@ agree (and by how much they differ), with the figures. Combined figures
 (Fig. 9, 10, 12 overlays) are drawn with gnuplot from the runs' bode.csv."""
 import json
 import os
+import math
 import subprocess
 import sys
 
@@ -48,6 +49,16 @@ def overlay(png, title, runs, ylabels=("gain (dB)", "phase (deg)")):
         return False
 
 
+def interp(run, f):
+    """Gain (dB) of a run's Bode plot at f, linear in log f."""
+    fs, gs = run["freq_hz"], run["gain_db"]
+    for i in range(1, len(fs)):
+        if fs[i] >= f:
+            a = (math.log(f) - math.log(fs[i - 1])) / (math.log(fs[i]) - math.log(fs[i - 1]))
+            return (1 - a) * gs[i - 1] + a * gs[i]
+    return gs[-1]
+
+
 rows = []
 
 
@@ -63,7 +74,8 @@ c05, c2 = m("collision_v005"), m("collision_v02")
 bl, bp = m("bilateral_local"), m("bilateral_poor")
 cal = m("calibrate")
 fmeas, cmeas = m("follower_measured_local"), m("collision_v005_measured")
-f1k_l, f1k_p = m("follower_local_fc1000"), m("follower_poor_fc1000")
+fnoseq, cvelerr, cintfree = m("follower_local_noseq"), m("collision_v005_velerr"), m("collision_v005_intfree")
+lg2, fg2, fp2, bp2 = m("leader_notch_good_2legs"), m("follower_good_2legs"), m("follower_poor_2legs"), m("bilateral_poor_2legs")
 
 # ---- leader
 claim("Leader, notch off, local", "B_z=60: gain peak", "~10 dB", f"{fmt(lb60['peak_gain_db'])} dB",
@@ -101,7 +113,7 @@ claim("Leader, notch on, B_z=100", "poor: stable", "stable, distorted reference"
 # ---- follower
 bwl, bwp = fo["local"]["bandwidth_3db_hz"], fo["poor"]["bandwidth_3db_hz"]
 claim("Follower, free space", "-3 dB bandwidth, local", "> 3 Hz", f"{fmt(bwl)} Hz", bwl > 3.0,
-      f"{(bwl - 3) / 3 * 100:+.0f} %; see 'Where the simulation disagrees'")
+      f"{(bwl - 3) / 3 * 100:+.0f} %; see 'What the controller design changes'")
 claim("Follower, free space", "-3 dB bandwidth, poor", "~2.2 Hz", f"{fmt(bwp)} Hz", abs(bwp - 2.2) <= 0.3,
       f"{bwp - 2.2:+.2f} Hz; sim: " + " / ".join(fmt(fo[n]['bandwidth_3db_hz']) for n in fo) + " Hz local/good/fair/poor")
 dgf = fo["good"]["delay_ms_at_1p5hz"]
@@ -111,15 +123,19 @@ claim("Follower, free space", "combined delay at 1.5 Hz, good", "~185 ms", f"{fm
 # ---- collision
 for c, v in ((c05, "0.05"), (c2, "0.2")):
     pre, pred, predk = c["precontact_force_n"], c["precontact_force_pred_n"], c["precontact_force_pred_k_only_n"]
-    claim(f"Collision, {v} m/s", "pre-contact force = K z_err + B dz_d", f"{fmt(pred)} N (from sim z_err)",
-          f"{fmt(pre)} N", abs(pre - pred) <= 0.1 * pred,
-          f"{(pre - pred) / pred * 100:+.0f} %; K z_err alone = {fmt(predk)} N: the damping term acts on the "
-          "velocity *error*, ~0 at steady descent")
+    Bv = pred - predk
+    claim(f"Collision, {v} m/s", "pre-contact force carries the damping term: |F - K z_err| = B dz_d",
+          f"{fmt(Bv)} N", f"{fmt(predk - pre)} N (F {fmt(pre)} N, K z_err {fmt(predk)} N)",
+          abs(abs(pre - predk) - Bv) <= 0.1 * Bv, "damping on the TCP velocity (eq. 5)")
+    claim(f"Collision, {v} m/s", "pre-contact force = K z_err + B dz_d (sign)", f"{fmt(pred)} N (from sim z_err)",
+          f"{fmt(pre)} N = K z_err - B dz", abs(pre - pred) <= 0.05 * pred,
+          f"{(pre - pred) / pred * 100:+.0f} %; eq. 5's damper opposes the descent (F = K z_err - B z'); "
+          "the printed + would need a velocity feed-forward, not damping")
     k = c["stiffness_recovered_npm"]
     claim(f"Collision, {v} m/s", "steady F_z / z_err", "500 N/m within 5 %",
           f"{fmt(k, 0)} N/m (F {fmt(c['steady_force_n'])} N, z_err {1e3 * c['steady_z_err_m']:.2f} mm)",
           abs(k - 500) <= 25, f"{(k - 500) / 5:+.1f} % after a {fmt(c['params']['collision.hold_s'], 0)} s hold; "
-          "integral wind-up during the descent unwinds with time constant kp_z/ki_z = 12.5 s")
+          "the PID integral runs in contact only")
     claim(f"Collision, {v} m/s", "force error converges without overshoot", "no overshoot",
           f"overshoot {fmt(c['force_overshoot_n'])} N, within 5 % after {fmt(c['force_settle_5pct_s'])} s",
           c["force_overshoot_n"] < 0.1 * c["steady_force_n"], "")
@@ -231,39 +247,46 @@ L.append(
     f"{fmt(lb100['peak_freq_hz'])} Hz. That is the paper's trend: more damping, lower and smaller peak, more phase "
     "lag below 1.5 Hz. The notch (1 Hz, κ 1.2, λ 0.27) acts on the reference outside this loop, so it removes "
     "~2 dB of the peak without adding loop phase, and the network delay (also outside the loop) only adds phase.\n")
-L.append("## Where the simulation disagrees, and why\n")
+L.append("## What the controller design changes, and where the simulation still disagrees\n")
 L.append(
-    f"- **Follower bandwidth (local {fmt(bwl)} Hz vs > 3 Hz).** The follower's position-based loop advances the "
-    "flange by Δ = kp·W_err per 150 Hz tick; in free space kp_z·K_z = 0.25 mm/N·500 N/m = 0.125 per tick, a "
-    "continuous-equivalent 18.75 rad/s = 3.0 Hz for an ideal first-order loop. The sample-and-holds (150 Hz loop, "
-    "250 Hz arm I/O, 50 Hz teleop), the τ_v = 30 ms velocity-error filter in the damping term and the FR3 servo "
-    "(10 ms + 15 Hz, specification values, not fitted) bring the simulated −3 dB point to "
-    f"{fmt(bwl)} Hz (the discrete loop's pole 1 − 0.125 alone would give "
-    f"{-math.log(0.875) * 150 / (2 * math.pi):.2f} Hz). The largest single loss is the arm I/O rate: the 150 Hz "
-    "loop composes its increment on the flange state published at f_c = 250 Hz, which is often one loop tick "
-    "old, so increments are partly lost. With the arm I/O at 1 kHz (everything else unchanged) the simulation gives "
-    f"{fmt(f1k_l['bandwidth_3db_hz'])} Hz local and {fmt(f1k_p['bandwidth_3db_hz'])} Hz poor, the paper's "
-    "> 3 Hz and ~2.2 Hz; Table II's f_c = 250 Hz is kept as the default. Which flange "
-    "pose the arm reports matters most: the controller composes its increment on the reported flange pose (eq. 6). "
-    f"We model the follower's state as the commanded (interpolator) pose; with the measured pose the arm's own lag "
-    f"enters the loop and the bandwidth collapses to {fmt(fmeas['bandwidth_3db_hz'])} Hz "
-    f"(pre-contact force {fmt(cmeas['precontact_force_n'])} N instead of {fmt(c05['precontact_force_n'])} N at 0.05 m/s). "
-    "Network jitter and loss barely reduce the simulated magnitude (the latest-sample hold with sequence numbers "
-    "drops stale packets cleanly), so the paper's contraction under poor is only partly reproduced.\n")
+    f"- **Follower bandwidth (local {fmt(bwl)} Hz, poor {fmt(bwp)} Hz; paper > 3 Hz and ~2.2 Hz).** The 150 Hz loop "
+    "composes its increment on the flange state the arm publishes at f_c = 250 Hz (its commanded pose), which on "
+    "about a third of the ticks predates the last command. The follower now numbers its commands and the arm state "
+    "names the command it is; eq. 6 then starts from the report plus the increments sent since (host/control/README.md). "
+    f"Without that (report_seq = false) the increments of those ticks are lost: {fmt(fnoseq['bandwidth_3db_hz'])} Hz "
+    "local. With a perfect arm the loop alone is a first-order lag at K/(dt/kp + B) = 2.7 Hz; the Delta6's lightly "
+    "damped TCP mode (~9 Hz) lifts the simulated local figure above 3 Hz. With the measured (not commanded) flange "
+    f"pose reported the arm's own lag enters eq. 6 and the bandwidth is {fmt(fmeas['bandwidth_3db_hz'])} Hz "
+    f"(pre-contact force {fmt(cmeas['precontact_force_n'])} N instead of {fmt(c05['precontact_force_n'])} N at 0.05 m/s).\n")
 L.append(
-    f"- **Collision stiffness ({fmt(c05['stiffness_recovered_npm'], 0)} / {fmt(c2['stiffness_recovered_npm'], 0)} N/m vs 500 within 5 %).** "
-    "In free descent the impedance reference is K·z_err ≠ 0, so the PID's integral accumulates; after contact "
-    "the increment kp·W_err + ki·∫W_err balances at W_err = −(ki/kp)·∫W_err, which decays only with "
-    "τ = kp_z/ki_z = 0.25/0.02 = 12.5 s. After the 3 s hold the force is still ~0.4-0.5 N above K·z_err. The "
-    "controller's anti-windup limit (1 mm per tick) is far above the wind-up. Holding longer, limiting the integral "
-    "or resetting it on contact would recover 500 N/m; none of that is tuned here.\n")
+    f"- **Pre-contact force (damping).** Eq. 5 defines the impedance with B·Ẋ, the TCP velocity; the controller's "
+    f"ĕ_v is now the filtered finite difference of the TCP pose, so in free descent F = K·z_err − B·ż exactly "
+    f"({fmt(c05['precontact_force_n'])} N = {fmt(c05['precontact_force_pred_k_only_n'])} − "
+    f"{fmt(c05['precontact_force_pred_n'] - c05['precontact_force_pred_k_only_n'])} N at 0.05 m/s). The damping term has "
+    "the paper's size B·ż_d; its sign is eq. 5's (a damper opposes the motion, the lagging spring pulls along it), "
+    "so the paper's printed '+ B ż_d' is not reproduced — only a velocity feed-forward, not a damper, would add. "
+    f"With damping on the error rate (the previous design) F = K·z_err ({fmt(cvelerr['precontact_force_n'])} N vs "
+    f"{fmt(cvelerr['precontact_force_pred_k_only_n'])} N): no damping term at all.\n")
 L.append(
-    "- **Pre-contact force.** The plateau matches K·z_err to ~1 %, not K·z_err + B·ż_d: the controller's damping "
-    "term acts on the filtered velocity *error*, which is ~0 while the follower tracks a constant-speed ramp.\n")
+    f"- **Collision stiffness ({fmt(c05['stiffness_recovered_npm'], 0)} / {fmt(c2['stiffness_recovered_npm'], 0)} N/m).** "
+    "The loop is incremental, so the PID integral is a steady velocity bias that only W_err can unwind "
+    "(τ = kp_z/ki_z = 12.5 s). In free space W_err is the impedance's virtual force, not a force-regulation error; "
+    "the integral now runs only in contact (|W_i| above 0.5 N / 0.02 N·m, cleared on release). Integrating in free "
+    f"space too (contact_wrench = 0) winds up during the descent: {fmt(cintfree['stiffness_recovered_npm'], 0)} N/m "
+    "after the 3 s hold.\n")
 L.append(
-    f"- **Leader under good (gain {fmt(gg)} dB vs ~2 dB; phase {fmt(pg, 0)}° vs ~−125°).** The simulated "
-    "notch-on curve sits ~1 dB higher at 1.5 Hz than the paper's; the phase corresponds to "
-    f"{fmt(dg, 0)} ms, the paper's text says ~200 ms (its −125° would be 231 ms).\n")
+    f"- **Delays under good (leader phase {fmt(pg, 0)}° vs ~−125°; follower {fmt(dgf, 0)} ms vs ~185 ms).** Each "
+    "direction passes one emulated link with Table I's profile. If both legs of the path leader-client → server → "
+    "follower-client carry it (network.legs = 2, the server relaying on arrival) the same model gives "
+    f"{fmt(lg2['phase_deg_at_1p5hz'], 0)}° and {fmt(fg2['delay_ms_at_1p5hz'], 0)} ms, and a poor follower bandwidth of "
+    f"{fmt(fp2['bandwidth_3db_hz'])} Hz — the paper's numbers — but the bilateral poor run then presses "
+    f"{fmt(bp2['contact_force_mean_n'])} N with a tracking RMSE of {fmt(bp2['force_tracking_rmse_n'])} N, where the "
+    "paper reports ~3 N and close correspondence. The paper does not say which; one link stays the default.\n")
+L.append(
+    f"- **Leader gain under good ({fmt(gg)} dB vs ~2 dB).** The simulated notch-on curve sits ~1 dB above the "
+    "paper's at 1.5 Hz in every condition (the network is outside the loop and cannot change it). The notch "
+    f"lowers the 1.5 Hz gain from {fmt(interp(lb100, 1.5))} dB to {fmt(ln['local']['gain_db_at_1p5hz'])} dB (local); "
+    "servo profiles near the calibration do not bring it to 2 dB (sim/README.md). No modelling defect found.\n")
 L.append("## Commands\n")
 L.append("```\nmake demo                 # this report\nbuild/bin/d6sim list\n"
          "build/bin/d6sim experiment leader-bode --out out/lb --net good\n"

@@ -35,6 +35,9 @@ struct ArmProfile {
   /// measured pose (encoders); true = the last command it accepted (the
   /// interpolator's setpoint, as e.g. libfranka's O_T_EE_c/O_T_EE_d).
   bool report_commanded = false;
+  /// The commanded report also says which command it is (the client's
+  /// sequence number); false: it does not (0, unknown to the client).
+  bool report_seq = true;
 };
 
 /// Throws std::invalid_argument naming the first bad field.
@@ -59,7 +62,9 @@ class ArmServo {
   const Vec6 &reported_pose() const { return prof_.report_commanded ? sampled_cmd_ : pose_; }
   /// The client's sequence number of the command the reported pose is (commanded
   /// report); 0 for a measured report, which is no single command.
-  uint64_t reported_command_seq() const { return prof_.report_commanded ? sampled_seq_ : 0; }
+  uint64_t reported_command_seq() const {
+    return prof_.report_commanded && prof_.report_seq ? sampled_seq_ : 0;
+  }
   /// Euler-rate vector d/dt pose (linear velocity and XYZ Euler rates).
   const Vec6 &rate() const { return vel_; }
   /// The reference the servo currently tracks (after sampling and delay).
