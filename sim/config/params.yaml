@@ -71,11 +71,13 @@ hand:                     # operator hand impedance (bilateral runs)
   k_rot_nm_per_rad: 1.0
   b_rot_nms_per_rad: 0.05
 
-network:                  # Table I; applied to each leg of each direction of the teleop path
+server:                   # the teleop path's topology
   # legs: 1 = one emulated link per direction (default); 2 = leader-client ->
-  # server -> follower-client (Sec. III-C) with the Table I profile on each leg,
+  # server -> follower-client (Sec. III-C) with the network profile on each leg,
   # the server relaying on arrival (sensitivity run, sim/README.md).
   legs: 1
+
+network:                  # Table I; applied to each leg of each direction of the teleop path
   local: {delay_mean_ms: 0,   delay_std_ms: 0,  loss_pct: 0.0}
   good:  {delay_mean_ms: 40,  delay_std_ms: 10, loss_pct: 0.0}
   fair:  {delay_mean_ms: 80,  delay_std_ms: 20, loss_pct: 0.5}

@@ -128,8 +128,8 @@ Session::Session(const Params &p, const SessionConfig &c)
       f2l_(link_params(p, c.net, 2 * c.seed + 2)),
       l2f2_(link_params(p, c.net, 0x9e3779b97f4a7c15ull ^ (2 * c.seed + 1))),
       f2l2_(link_params(p, c.net, 0x9e3779b97f4a7c15ull ^ (2 * c.seed + 2))) {
-  const double legs = p.num("network.legs");
-  if (legs != 1.0 && legs != 2.0) throw ConfigError("bad value for network.legs: expected 1 or 2");
+  const double legs = p.num("server.legs");
+  if (legs != 1.0 && legs != 2.0) throw ConfigError("bad value for server.legs: expected 1 or 2");
   legs_ = static_cast<int>(legs);
   fc_period_ns_ = period_ns(p, "rates.f_c_hz");
   loop_l_ns_ = period_ns(p, "rates.f_admt_hz");

@@ -103,7 +103,7 @@ class Session {
     int64_t stamp_ns = 0;  ///< sender's clock at send time
     Vec6 value = Vec6::Zero();
   };
-  /// Leader → server and follower → server legs; with network.legs = 2 the
+  /// Leader → server and follower → server legs; with server.legs = 2 the
   /// server forwards each message on arrival over a second, independent leg
   /// (l2f2_: server → follower, f2l2_: server → leader) with the same profile.
   d6::netem::DelayLine<TeleMsg> l2f_, f2l_, l2f2_, f2l2_;

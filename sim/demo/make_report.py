@@ -277,7 +277,7 @@ L.append(
 L.append(
     f"- **Delays under good (leader phase {fmt(pg, 0)}° vs ~−125°; follower {fmt(dgf, 0)} ms vs ~185 ms).** Each "
     "direction passes one emulated link with Table I's profile. If both legs of the path leader-client → server → "
-    "follower-client carry it (network.legs = 2, the server relaying on arrival) the same model gives "
+    "follower-client carry it (server.legs = 2, the server relaying on arrival) the same model gives "
     f"{fmt(lg2['phase_deg_at_1p5hz'], 0)}° and {fmt(fg2['delay_ms_at_1p5hz'], 0)} ms, and a poor follower bandwidth of "
     f"{fmt(fp2['bandwidth_3db_hz'])} Hz — the paper's numbers — but the bilateral poor run then presses "
     f"{fmt(bp2['contact_force_mean_n'])} N with a tracking RMSE of {fmt(bp2['force_tracking_rmse_n'])} N, where the "

@@ -29,8 +29,8 @@ msg=$("$d6sim" experiment collision --out "$out/x" --set follower.arm.state_repo
 [ $rc -eq 2 ] && grep -q "follower.arm.state_report" <<<"$msg" || fail "bad enum: rc=$rc msg=$msg"
 msg=$("$d6sim" experiment collision --out "$out/x" --set follower.damping_on=friction 2>&1); rc=$?
 [ $rc -eq 2 ] && grep -q "follower.damping_on" <<<"$msg" || fail "bad damping_on: rc=$rc msg=$msg"
-msg=$("$d6sim" experiment collision --out "$out/x" --set network.legs=3 2>&1); rc=$?
-[ $rc -eq 2 ] && grep -q "network.legs" <<<"$msg" || fail "bad legs: rc=$rc msg=$msg"
+msg=$("$d6sim" experiment collision --out "$out/x" --set server.legs=3 2>&1); rc=$?
+[ $rc -eq 2 ] && grep -q "server.legs" <<<"$msg" || fail "bad legs: rc=$rc msg=$msg"
 
 "$d6sim" experiment collision --out "$out/c" --set collision.velocity=0.2 --set collision.hold_s=1 \
   > "$out/log" || fail "collision run: $(cat "$out/log")"
