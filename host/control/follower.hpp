@@ -144,7 +144,7 @@ struct FollowerCommand {
   Vec6 tcp_pose = Vec6::Zero();          ///< X^F: measured TCP pose in G
   Vec6 tcp_target = Vec6::Zero();        ///< X^F_d actually used (held when stale)
   Vec6 pose_error = Vec6::Zero();        ///< e_p (m, rad; TCP frame)
-  Vec6 velocity_error = Vec6::Zero();    ///< ĕ_v (m/s, rad/s)
+  Vec6 velocity_error = Vec6::Zero();    ///< ĕ_v (m/s, rad/s): filtered TCP velocity or error rate (damping_on)
   Vec6 wrench_reference = Vec6::Zero();  ///< W^F_d
   Vec6 wrench_error = Vec6::Zero();      ///< W_err = W − W_d
   Vec6 increment = Vec6::Zero();         ///< Δ (m, rad; TCP frame) after limits

@@ -124,7 +124,7 @@ claim("Follower, free space", "combined delay at 1.5 Hz, good", "~185 ms", f"{fm
 for c, v in ((c05, "0.05"), (c2, "0.2")):
     pre, pred, predk = c["precontact_force_n"], c["precontact_force_pred_n"], c["precontact_force_pred_k_only_n"]
     Bv = pred - predk
-    claim(f"Collision, {v} m/s", "pre-contact force carries the damping term: |F - K z_err| = B dz_d",
+    claim(f"Collision, {v} m/s", "pre-contact force carries the damping term: K z_err - F = B dz_d",
           f"{fmt(Bv)} N", f"{fmt(predk - pre)} N (F {fmt(pre)} N, K z_err {fmt(predk)} N)",
           abs(abs(pre - predk) - Bv) <= 0.1 * Bv, "damping on the TCP velocity (eq. 5)")
     claim(f"Collision, {v} m/s", "pre-contact force = K z_err + B dz_d (sign)", f"{fmt(pred)} N (from sim z_err)",
