@@ -38,14 +38,17 @@ leader:
     w_max_radps: 3.14
     alpha_max_radps2: 20.0
     state_report: measured  # measured | commanded flange pose in the arm's state
+    report_seq: true        # a commanded report names the command (client seq) it is
 
 follower:
   K: [300, 300, 500, 2.4, 2.4, 1.2]   # K^F (Table II)
   B: [2, 2, 3, 0.2, 0.2, 0.1]         # B^F (Table II)
-  tau_v_s: 0.03                        # velocity-error low-pass (Table II)
+  tau_v_s: 0.03                        # velocity low-pass (Table II)
+  damping_on: velocity                 # velocity (eq. 5: B*dX/dt, default) | velocity_error (B*de/dt)
   kp: [0.1, 0.1, 0.25, 20, 20, 40]     # k_p (Table II)
   ki: [0.01, 0.01, 0.02, 5, 5, 10]     # k_i (Table II)
   kd: [0, 0, 0, 0, 0, 0]               # k_d (not given in Table II)
+  contact_wrench: [0.5, 0.5, 0.5, 0.02, 0.02, 0.02]  # integral only in contact (|W_i| >= this; 0 = always)
   arm:                    # Franka FR3-like position servo (not calibrated: set from specs)
     profile: fr3
     # The follower reports the flange pose it was last commanded (the WOS
@@ -58,6 +61,9 @@ follower:
     w_max_radps: 2.5
     alpha_max_radps2: 25.0
     state_report: commanded
+    # The commanded report carries the client's sequence number of the command
+    # it is, so the controller adds the increments sent since (host/control).
+    report_seq: true
 
 hand:                     # operator hand impedance (bilateral runs)
   k_npm: 300
@@ -65,7 +71,13 @@ hand:                     # operator hand impedance (bilateral runs)
   k_rot_nm_per_rad: 1.0
   b_rot_nms_per_rad: 0.05
 
-network:                  # Table I; applied to each direction of the teleop link
+server:                   # the teleop path's topology
+  # legs: 1 = one emulated link per direction (default); 2 = leader-client ->
+  # server -> follower-client (Sec. III-C) with the network profile on each leg,
+  # the server relaying on arrival (sensitivity run, sim/README.md).
+  legs: 1
+
+network:                  # Table I; applied to each leg of each direction of the teleop path
   local: {delay_mean_ms: 0,   delay_std_ms: 0,  loss_pct: 0.0}
   good:  {delay_mean_ms: 40,  delay_std_ms: 10, loss_pct: 0.0}
   fair:  {delay_mean_ms: 80,  delay_std_ms: 20, loss_pct: 0.5}
