@@ -44,7 +44,7 @@ struct RigConfig {
   double tcp_mass_kg = 0.2;
   double tcp_inertia_kgm2 = 1.8e-4;  ///< about each axis
   double tip_radius_m = 0.01;        ///< contact sphere whose far point is the TCP
-  std::string sensing = "double";
+  std::string sensing = "fixed";  ///< the firmware pipeline (common/d6fix) by default
   double encoder_noise_counts = 0.0;
   uint32_t seed = 1;
   Vec6 flange0 = Vec6::Zero();       ///< initial flange pose in G; the TCP starts relaxed

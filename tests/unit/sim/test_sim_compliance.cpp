@@ -164,6 +164,7 @@ static void test_fixed_pipeline_matches_double(void **state) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);
   const Vec6 n = neutral_pose(p);
+  int compared = 0, wire_compared = 0;
   for (int k = 0; k < 300; ++k) {
     Vec6 rel = n;
     for (int i = 0; i < 3; ++i) rel[i] += 0.01 * u(rng);
@@ -174,6 +175,8 @@ static void test_fixed_pipeline_matches_double(void **state) {
     enc.counts(th, c);
     const WrenchSample a = dbl->process(0, c), b = fix->process(0, c), w = wire->process(0, c);
     assert_true(a.valid && b.valid);
+    ++compared;
+    wire_compared += w.valid;
     for (int i = 0; i < 3; ++i) {
       assert_true(std::fabs(a.pose_rel[i] - b.pose_rel[i]) < 5e-6);
       assert_true(std::fabs(a.pose_rel[3 + i] - b.pose_rel[3 + i]) < 1e-4);
@@ -185,6 +188,9 @@ static void test_fixed_pipeline_matches_double(void **state) {
       }
     }
   }
+  // Most samples are reachable and inside the wire range: the checks above ran.
+  assert_true(compared > 200);
+  assert_true(wire_compared > compared / 2);
   bool threw = false;
   try {
     make_sensing("analog", p);
