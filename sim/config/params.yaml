@@ -13,7 +13,8 @@ rates:
 delta6:
   k_s_nm_per_rad: 0.64    # Table II (SDK: 0.639236)
   variant: original       # original | double-springs-roll-pitch
-  sensing: double         # double (counts -> theta -> common/delta6) | fixed | fixed-wire (common/d6fix)
+  sensing: fixed          # fixed: the firmware's integer pipeline (common/d6fix), as the sensor reports |
+                          # fixed-wire: also rounded through the CAN wire scales | double: counts -> theta -> common/delta6
   encoder_noise_counts: 0.0
   damping_lin_ns_per_m: 2.0       # small viscous damping of the mechanism
   damping_ang_nms_per_rad: 0.002
@@ -76,6 +77,10 @@ server:                   # the teleop path's topology
   # server -> follower-client (Sec. III-C) with the network profile on each leg,
   # the server relaying on arrival (sensitivity run, sim/README.md).
   legs: 1
+  # reordering: true = each message arrives after its own delay (jitter can
+  # reorder them; the receivers keep the newest by sequence number); false =
+  # FIFO links (a message never overtakes an earlier one).
+  reordering: true
 
 network:                  # Table I; applied to each leg of each direction of the teleop path
   local: {delay_mean_ms: 0,   delay_std_ms: 0,  loss_pct: 0.0}

@@ -71,6 +71,44 @@ void write_bode_csv(const std::string &file, const std::vector<BodePoint> &b) {
   t.write(file);
 }
 
+/// The session set-up every experiment shares: network condition, seed and
+/// the interrupt flag of the run.
+SessionConfig session_config(const RunOptions &o, uint64_t seed) {
+  SessionConfig sc;
+  sc.net = o.net;
+  sc.seed = seed;
+  sc.stop = o.stop;
+  return sc;
+}
+
+/// The sorted, positive sweep frequencies of `key`; k15 is the index of the
+/// one nearest 1.5 Hz, which also gives the time-domain trace.
+std::vector<double> sweep_freqs(const Params &p, const std::string &key, size_t &k15) {
+  std::vector<double> freqs = p.list(key);
+  std::sort(freqs.begin(), freqs.end());
+  if (freqs.empty() || freqs.front() <= 0) throw ConfigError(key + ": need positive frequencies");
+  k15 = 0;
+  for (size_t i = 0; i < freqs.size(); ++i)
+    if (std::fabs(freqs[i] - 1.5) < std::fabs(freqs[k15] - 1.5)) k15 = i;
+  return freqs;
+}
+
+/// What both Bode experiments report: the arrays, the 1.5 Hz point, the
+/// −3 dB bandwidth, the network and fault counts; writes bode.csv.
+void bode_sweep_metrics(Metrics &m, const RunOptions &o, const std::vector<BodePoint> &bode, double trace_freq_hz,
+                        uint64_t sent, uint64_t lost, uint64_t faults) {
+  bode_metrics(m, bode);
+  m.num("gain_db_at_1p5hz", interp_gain_db(bode, 1.5));
+  m.num("phase_deg_at_1p5hz", interp_phase_deg(bode, 1.5));
+  m.num("delay_ms_at_1p5hz", -interp_phase_deg(bode, 1.5) / (360.0 * 1.5) * 1e3);
+  m.num("bandwidth_3db_hz", bandwidth_3db_hz(bode));
+  m.num("time_trace_freq_hz", trace_freq_hz);
+  m.num("packets_sent", static_cast<double>(sent));
+  m.num("packets_lost", static_cast<double>(lost));
+  m.num("controller_faults", static_cast<double>(faults));
+  write_bode_csv(path(o, "bode.csv"), bode);
+}
+
 void bode_plot(const RunOptions &o, const std::string &title) {
   if (!o.plots) return;
   Panel g{"gain (dB)", {{path(o, "bode.csv"), 1, 2, "gain", "linespoints"}}, true, ""};
@@ -86,22 +124,16 @@ Metrics run_leader_bode(const Params &p, const RunOptions &o) {
   const std::string e = "leader_bode.";
   const double amp = p.num(e + "amplitude_n");
   const double settle = p.num(e + "settle_s"), cycles = p.num(e + "cycles"), min_s = p.num(e + "min_measure_s");
-  std::vector<double> freqs = p.list(e + "freqs_hz");
-  std::sort(freqs.begin(), freqs.end());
-  if (freqs.empty() || freqs.front() <= 0) throw ConfigError(e + "freqs_hz: need positive frequencies");
-  std::vector<BodePoint> bode;
   // The frequency closest to 1.5 Hz also gives the time-domain trace (Fig. 10 bottom).
   size_t k15 = 0;
-  for (size_t i = 0; i < freqs.size(); ++i)
-    if (std::fabs(freqs[i] - 1.5) < std::fabs(freqs[k15] - 1.5)) k15 = i;
+  const std::vector<double> freqs = sweep_freqs(p, e + "freqs_hz", k15);
+  std::vector<BodePoint> bode;
   uint64_t lost = 0, sent = 0, faults = 0;
   for (size_t i = 0; i < freqs.size(); ++i) {
     const double f = freqs[i];
-    SessionConfig sc;
+    SessionConfig sc = session_config(o, o.seed * 1000 + i);
     sc.leader = true;
     sc.leader_clamped = true;
-    sc.net = o.net;
-    sc.seed = o.seed * 1000 + i;
     Session s(p, sc);
     // The follower side injects W^F_ext = −A·sin so that the leader reference
     // ᵀW^L_d = −W^F_ext (coupling.hpp) is +A·sin along tool z.
@@ -149,20 +181,11 @@ Metrics run_leader_bode(const Params &p, const RunOptions &o) {
     m.num("crossover_hz", kz / p.vec6("leader.B")[2] / (2 * M_PI));
   }
   m.num("notch_enabled", p.flag("leader.notch.enabled") ? 1 : 0);
-  bode_metrics(m, bode);
   double gpk, fpk;
   bode_peak(bode, gpk, fpk);
   m.num("peak_gain_db", gpk);
   m.num("peak_freq_hz", fpk);
-  m.num("gain_db_at_1p5hz", interp_gain_db(bode, 1.5));
-  m.num("phase_deg_at_1p5hz", interp_phase_deg(bode, 1.5));
-  m.num("delay_ms_at_1p5hz", -interp_phase_deg(bode, 1.5) / (360.0 * 1.5) * 1e3);
-  m.num("bandwidth_3db_hz", bandwidth_3db_hz(bode));
-  m.num("time_trace_freq_hz", freqs[k15]);
-  m.num("packets_sent", static_cast<double>(sent));
-  m.num("packets_lost", static_cast<double>(lost));
-  m.num("controller_faults", static_cast<double>(faults));
-  write_bode_csv(path(o, "bode.csv"), bode);
+  bode_sweep_metrics(m, o, bode, freqs[k15], sent, lost, faults);
   if (o.plots) {
     bode_plot(o, "leader admittance z: measured W^L vs injected reference (net " + o.net + ")");
     const std::string c = path(o, "time_1p5hz.csv");
@@ -183,20 +206,15 @@ Metrics run_follower_bode(const Params &p, const RunOptions &o) {
   const std::string e = "follower_bode.";
   const double amp = p.num(e + "amplitude_m");
   const double settle = p.num(e + "settle_s"), cycles = p.num(e + "cycles"), min_s = p.num(e + "min_measure_s");
-  std::vector<double> freqs = p.list(e + "freqs_hz");
-  std::sort(freqs.begin(), freqs.end());
-  if (freqs.empty() || freqs.front() <= 0) throw ConfigError(e + "freqs_hz: need positive frequencies");
+  // The frequency closest to 1.5 Hz also gives the time-domain trace (Fig. 10 bottom).
   size_t k15 = 0;
-  for (size_t i = 0; i < freqs.size(); ++i)
-    if (std::fabs(freqs[i] - 1.5) < std::fabs(freqs[k15] - 1.5)) k15 = i;
+  const std::vector<double> freqs = sweep_freqs(p, e + "freqs_hz", k15);
   std::vector<BodePoint> bode;
   uint64_t lost = 0, sent = 0, faults = 0;
   for (size_t i = 0; i < freqs.size(); ++i) {
     const double f = freqs[i];
-    SessionConfig sc;
+    SessionConfig sc = session_config(o, o.seed * 1000 + i);
     sc.follower = true;
-    sc.net = o.net;
-    sc.seed = o.seed * 1000 + i;
     Session s(p, sc);
     s.leader_motion_source = [=](double t) {
       Vec6 dx = Vec6::Zero();
@@ -229,16 +247,7 @@ Metrics run_follower_bode(const Params &p, const RunOptions &o) {
   unwrap_phase(bode);
   Metrics m;
   common_metrics(m, "follower-bode", p, o);
-  bode_metrics(m, bode);
-  m.num("bandwidth_3db_hz", bandwidth_3db_hz(bode));
-  m.num("gain_db_at_1p5hz", interp_gain_db(bode, 1.5));
-  m.num("phase_deg_at_1p5hz", interp_phase_deg(bode, 1.5));
-  m.num("delay_ms_at_1p5hz", -interp_phase_deg(bode, 1.5) / (360.0 * 1.5) * 1e3);
-  m.num("time_trace_freq_hz", freqs[k15]);
-  m.num("packets_sent", static_cast<double>(sent));
-  m.num("packets_lost", static_cast<double>(lost));
-  m.num("controller_faults", static_cast<double>(faults));
-  write_bode_csv(path(o, "bode.csv"), bode);
+  bode_sweep_metrics(m, o, bode, freqs[k15], sent, lost, faults);
   if (o.plots) {
     bode_plot(o, "follower impedance z: TCP vs leader-side reference (net " + o.net + ")");
     const std::string c = path(o, "time_1p5hz.csv");
@@ -262,11 +271,9 @@ Metrics run_collision(const Params &p, const RunOptions &o) {
   const double hold = p.num(e + "hold_s");
   if (!(v > 0)) throw ConfigError(e + "velocity must be > 0");
   if (!(target > plate) || !(plate > 0)) throw ConfigError(e + "target_depth_m must exceed plate_depth_m > 0");
-  SessionConfig sc;
+  SessionConfig sc = session_config(o, o.seed);
   sc.follower = true;
   sc.follower_plate_depth_m = plate;
-  sc.net = o.net;
-  sc.seed = o.seed;
   Session s(p, sc);
   const Vec6 x0 = s.follower_tcp0();
   const double t0 = 0.5;
@@ -381,12 +388,10 @@ Metrics run_bilateral(const Params &p, const RunOptions &o) {
   hp.k_rot_nm_per_rad = p.num("hand.k_rot_nm_per_rad");
   hp.b_rot_nms_per_rad = p.num("hand.b_rot_nms_per_rad");
   if (!(hp.k_npm > 0)) throw ConfigError("hand.k_npm must be > 0");
-  SessionConfig sc;
+  SessionConfig sc = session_config(o, o.seed);
   sc.leader = true;
   sc.follower = true;
   sc.follower_plate_depth_m = plate;
-  sc.net = o.net;
-  sc.seed = o.seed;
   Session s(p, sc);
   // The operator's hand target: down to where, with the hand's own stiffness
   // in series with the follower's K_z, the static contact force is press_force;

@@ -3,6 +3,7 @@
 /// The paper's experiments (Sec. V) as functions of the parameter set. Each
 /// writes metrics.json, CSV traces and PNG plots into the output directory
 /// and returns its metrics.
+#include <csignal>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,8 @@ struct RunOptions {
   std::string net = "local";
   uint64_t seed = 1;
   bool plots = true;
+  /// Raised (non-zero) by a signal handler: the running session throws Interrupted.
+  const volatile std::sig_atomic_t *stop = nullptr;
 };
 
 struct ExperimentInfo {

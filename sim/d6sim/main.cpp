@@ -1,6 +1,7 @@
 // d6sim: runs the paper's experiments in the ODE world with the real
 // controllers and writes metrics.json, CSV traces and PNG plots.
 #include <cerrno>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "d6sim/experiments.hpp"
+#include "d6sim/session.hpp"
 
 using namespace d6sim;
 
@@ -34,10 +36,15 @@ static const char *kUsage =
     "  --no-plots     skip gnuplot\n"
     "\n"
     "Exit status: 0 ok, 2 usage or parameter error (the message names the key),\n"
-    "1 run-time failure.\n";
+    "1 run-time failure, 130/143 stopped by SIGINT/SIGTERM (the running session\n"
+    "ends at its next physics step; metrics.json is not written).\n";
+
+// The only process-wide state: the signal that asked the run to stop.
+static volatile std::sig_atomic_t g_stop_signal = 0;
+static void on_signal(int sig) { g_stop_signal = sig; }
 
 static int usage_error(const std::string &msg) {
-  std::cerr << "d6sim: " << msg << "\n(d6sim --help for usage)\n";
+  std::cerr << "d6sim: " << msg << " (d6sim --help for usage)\n";
   return 2;
 }
 
@@ -74,6 +81,12 @@ int main(int argc, char **argv) {
   const ExperimentInfo *ex = find_experiment(a[1]);
   if (!ex) return usage_error("unknown experiment '" + a[1] + "' (d6sim list)");
   RunOptions o;
+  o.stop = &g_stop_signal;
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
   std::string params_file = D6SIM_DEFAULT_PARAMS;
   std::vector<std::string> sets;
   for (size_t i = 2; i < a.size(); ++i) {
@@ -124,6 +137,11 @@ int main(int argc, char **argv) {
     summary(ex->name, m);
   } catch (const ConfigError &e) {
     return usage_error(e.what());
+  } catch (const Interrupted &) {
+    const int sig = g_stop_signal;
+    std::cerr << "d6sim: " << ex->name << " stopped by " << (sig == SIGTERM ? "SIGTERM" : "SIGINT")
+              << " (partial output in " << o.out_dir << ")\n";
+    return 128 + sig;
   } catch (const std::exception &e) {
     std::cerr << "d6sim: " << ex->name << " failed: " << e.what() << "\n";
     return 1;

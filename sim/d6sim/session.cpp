@@ -53,6 +53,8 @@ RigConfig rig_config(const Params &p, const std::string &side, uint32_t seed) {
   c.tcp_inertia_kgm2 = p.num("delta6.tcp_inertia_kgm2");
   c.tip_radius_m = p.num("delta6.tip_radius_m");
   c.sensing = p.str("delta6.sensing");
+  if (c.sensing != "fixed" && c.sensing != "fixed-wire" && c.sensing != "double")
+    throw ConfigError("bad value '" + c.sensing + "' for delta6.sensing: expected fixed, fixed-wire or double");
   c.encoder_noise_counts = p.num("delta6.encoder_noise_counts");
   c.seed = seed;
   return c;
@@ -100,7 +102,7 @@ d6::netem::LinkParams link_params(const Params &p, const std::string &net, uint6
   l.delay_mean_s = 1e-3 * p.num(k + ".delay_mean_ms");
   l.delay_std_s = 1e-3 * p.num(k + ".delay_std_ms");
   l.loss_probability = 1e-2 * p.num(k + ".loss_pct");
-  l.allow_reordering = true;
+  l.allow_reordering = p.flag("server.reordering");
   l.seed = seed;
   const std::string bad = l.invalid_field();
   if (!bad.empty()) throw ConfigError(k + ": invalid " + bad);
@@ -128,6 +130,7 @@ Session::Session(const Params &p, const SessionConfig &c)
       f2l_(link_params(p, c.net, 2 * c.seed + 2)),
       l2f2_(link_params(p, c.net, 0x9e3779b97f4a7c15ull ^ (2 * c.seed + 1))),
       f2l2_(link_params(p, c.net, 0x9e3779b97f4a7c15ull ^ (2 * c.seed + 2))) {
+  stop_ = c.stop;
   const double legs = p.num("server.legs");
   if (legs != 1.0 && legs != 2.0) throw ConfigError("bad value for server.legs: expected 1 or 2");
   legs_ = static_cast<int>(legs);
@@ -253,6 +256,7 @@ void Session::deliver() {
 }
 
 void Session::step() {
+  if (stop_ && *stop_) throw Interrupted();
   if (before_step) before_step(*this);
   world_.step();
   const int64_t now = world_.t_ns();

@@ -11,9 +11,11 @@
 /// Experiments replace one end of a stream with a signal generator (the
 /// follower-side wrench injection of Fig. 9–10, the leader-side motion of
 /// Fig. 12) or drive the follower target locally (collision, Fig. 13–14).
+#include <csignal>
 #include <functional>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "control/coupling.hpp"
@@ -41,6 +43,13 @@ struct SessionConfig {
   std::optional<double> follower_plate_depth_m;  ///< plate this far below X^F_0 along tool z
   std::string net = "local";
   uint64_t seed = 1;
+  /// When set and non-zero (a signal handler's flag), step() throws Interrupted.
+  const volatile std::sig_atomic_t *stop = nullptr;
+};
+
+/// Thrown by Session::step() when SessionConfig::stop is raised.
+struct Interrupted : std::runtime_error {
+  Interrupted() : std::runtime_error("interrupted") {}
 };
 
 class Session {
@@ -115,6 +124,7 @@ class Session {
   double dt_l_, dt_f_;
   uint64_t seq_l2f_ = 0, seq_f2l_ = 0;
   uint64_t lfaults_ = 0, ffaults_ = 0;
+  const volatile std::sig_atomic_t *stop_ = nullptr;
 };
 
 }  // namespace d6sim

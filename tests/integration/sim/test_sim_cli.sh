@@ -31,6 +31,21 @@ msg=$("$d6sim" experiment collision --out "$out/x" --set follower.damping_on=fri
 [ $rc -eq 2 ] && grep -q "follower.damping_on" <<<"$msg" || fail "bad damping_on: rc=$rc msg=$msg"
 msg=$("$d6sim" experiment collision --out "$out/x" --set server.legs=3 2>&1); rc=$?
 [ $rc -eq 2 ] && grep -q "server.legs" <<<"$msg" || fail "bad legs: rc=$rc msg=$msg"
+msg=$("$d6sim" experiment collision --out "$out/x" --set delta6.sensing=analog 2>&1); rc=$?
+[ $rc -eq 2 ] && grep -q "delta6.sensing" <<<"$msg" || fail "bad sensing: rc=$rc msg=$msg"
+[ "$(wc -l <<<"$msg")" -eq 1 ] || fail "error reason is not one line: $msg"
+
+# SIGINT / SIGTERM: the run stops at its next step, says so, exits 128+signal.
+for sig in INT TERM; do
+  "$d6sim" experiment leader-bode --out "$out/s$sig" --no-plots --set leader_bode.settle_s=1000 >"$out/s$sig.log" 2>&1 &
+  pid=$!
+  sleep 0.5
+  kill -s "$sig" "$pid"
+  wait "$pid"; rc=$?
+  want=$((128 + $(kill -l "$sig")))
+  [ $rc -eq $want ] && grep -q "stopped by SIG$sig" "$out/s$sig.log" || fail "SIG$sig: rc=$rc $(cat "$out/s$sig.log")"
+  [ ! -e "$out/s$sig/metrics.json" ] || fail "SIG$sig: metrics.json written by an interrupted run"
+done
 
 "$d6sim" experiment collision --out "$out/c" --set collision.velocity=0.2 --set collision.hold_s=1 \
   > "$out/log" || fail "collision run: $(cat "$out/log")"
