@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <functional>
+#include <utility>
 #include <sstream>
 
 #include "d6sim/analysis.hpp"
@@ -81,39 +83,98 @@ SessionConfig session_config(const RunOptions &o, uint64_t seed) {
   return sc;
 }
 
-/// The sorted, positive sweep frequencies of `key`; k15 is the index of the
-/// one nearest 1.5 Hz, which also gives the time-domain trace.
-std::vector<double> sweep_freqs(const Params &p, const std::string &key, size_t &k15) {
-  std::vector<double> freqs = p.list(key);
+/// What one sweep frequency's session exposes to the sweep.
+struct SweepProbe {
+  std::function<double(double t_s)> reference;              ///< the injected sinusoid
+  std::function<double()> output;                           ///< the measured response
+  std::function<std::vector<double>(double t_s)> trace_row;  ///< a row of time_1p5hz.csv
+};
+/// Installs the excitation at f_hz in a fresh session and names what to measure.
+using SweepSetup = std::function<SweepProbe(Session &, double f_hz)>;
+
+struct SweepResult {
+  std::vector<BodePoint> bode;  ///< phase unwrapped
+  double trace_freq_hz = 0;     ///< the frequency of time_1p5hz.csv
+  uint64_t sent = 0, lost = 0, faults = 0;
+};
+
+/// A sinusoidal sweep read from `prefix` (freqs_hz, settle_s, cycles,
+/// min_measure_s): for each frequency a fresh session (base, seed
+/// o.seed·1000 + i) runs through the settle time and a whole number of periods
+/// (window_s); the first harmonic of output over reference after settling is
+/// one Bode point. The frequency nearest 1.5 Hz also writes time_1p5hz.csv
+/// (a row every 5 ms; Fig. 10/12 bottom).
+SweepResult run_sweep(const Params &p, const RunOptions &o, const std::string &prefix, SessionConfig base,
+                      const std::vector<std::string> &trace_columns, const SweepSetup &setup,
+                      uint64_t (Session::*faults)() const) {
+  const double settle = p.num(prefix + "settle_s"), cycles = p.num(prefix + "cycles");
+  const double min_s = p.num(prefix + "min_measure_s");
+  std::vector<double> freqs = p.list(prefix + "freqs_hz");
   std::sort(freqs.begin(), freqs.end());
-  if (freqs.empty() || freqs.front() <= 0) throw ConfigError(key + ": need positive frequencies");
-  k15 = 0;
+  if (freqs.empty() || freqs.front() <= 0) throw ConfigError(prefix + "freqs_hz: need positive frequencies");
+  size_t k15 = 0;
   for (size_t i = 0; i < freqs.size(); ++i)
     if (std::fabs(freqs[i] - 1.5) < std::fabs(freqs[k15] - 1.5)) k15 = i;
-  return freqs;
+  SweepResult r;
+  r.trace_freq_hz = freqs[k15];
+  for (size_t i = 0; i < freqs.size(); ++i) {
+    const double f = freqs[i];
+    SessionConfig sc = base;
+    sc.seed = o.seed * 1000 + i;
+    Session s(p, sc);
+    const SweepProbe pr = setup(s, f);
+    const double t1 = settle + window_s(f, cycles, min_s);
+    std::vector<double> tt, ref, meas;
+    Trace tr(trace_columns);
+    while (s.t_s() < t1 - 1e-9) {
+      s.step();
+      const double t = s.t_s();
+      if (t > settle + 1e-9) {
+        tt.push_back(t);
+        ref.push_back(pr.reference(t));
+        meas.push_back(pr.output());
+      }
+      if (i == k15 && (s.world().t_ns() % 5000000) == 0) tr.row(pr.trace_row(t));
+    }
+    const auto H = first_harmonic(tt, meas, f) / first_harmonic(tt, ref, f);
+    r.bode.push_back({f, 20 * std::log10(std::abs(H)), std::arg(H) * 180 / M_PI});
+    if (i == k15) tr.write(path(o, "time_1p5hz.csv"));
+    r.lost += s.packets_lost();
+    r.sent += s.packets_sent();
+    r.faults += (s.*faults)();
+  }
+  unwrap_phase(r.bode);
+  return r;
 }
 
 /// What both Bode experiments report: the arrays, the 1.5 Hz point, the
 /// −3 dB bandwidth, the network and fault counts; writes bode.csv.
-void bode_sweep_metrics(Metrics &m, const RunOptions &o, const std::vector<BodePoint> &bode, double trace_freq_hz,
-                        uint64_t sent, uint64_t lost, uint64_t faults) {
+void bode_sweep_metrics(Metrics &m, const RunOptions &o, const SweepResult &r) {
+  const std::vector<BodePoint> &bode = r.bode;
   bode_metrics(m, bode);
   m.num("gain_db_at_1p5hz", interp_gain_db(bode, 1.5));
   m.num("phase_deg_at_1p5hz", interp_phase_deg(bode, 1.5));
   m.num("delay_ms_at_1p5hz", -interp_phase_deg(bode, 1.5) / (360.0 * 1.5) * 1e3);
   m.num("bandwidth_3db_hz", bandwidth_3db_hz(bode));
-  m.num("time_trace_freq_hz", trace_freq_hz);
-  m.num("packets_sent", static_cast<double>(sent));
-  m.num("packets_lost", static_cast<double>(lost));
-  m.num("controller_faults", static_cast<double>(faults));
+  m.num("time_trace_freq_hz", r.trace_freq_hz);
+  m.num("packets_sent", static_cast<double>(r.sent));
+  m.num("packets_lost", static_cast<double>(r.lost));
+  m.num("controller_faults", static_cast<double>(r.faults));
   write_bode_csv(path(o, "bode.csv"), bode);
 }
 
-void bode_plot(const RunOptions &o, const std::string &title) {
+/// bode.png (gain and phase) and time_1p5hz.png (the named columns of
+/// time_1p5hz.csv against t).
+void sweep_plots(const RunOptions &o, const std::string &bode_title, const std::string &trace_title,
+                 const std::string &ylabel, const std::vector<std::pair<int, std::string>> &columns) {
   if (!o.plots) return;
   Panel g{"gain (dB)", {{path(o, "bode.csv"), 1, 2, "gain", "linespoints"}}, true, ""};
   Panel ph{"phase (deg)", {{path(o, "bode.csv"), 1, 3, "phase", "linespoints"}}, true, ""};
-  plot_png(path(o, "bode.png"), title, "frequency (Hz)", {g, ph});
+  plot_png(path(o, "bode.png"), bode_title, "frequency (Hz)", {g, ph});
+  const std::string c = path(o, "time_1p5hz.csv");
+  Panel tp{ylabel, {}, false, ""};
+  for (const auto &col : columns) tp.curves.push_back({c, 1, col.first, col.second, "lines"});
+  plot_png(path(o, "time_1p5hz.png"), trace_title, "t (s)", {tp});
 }
 
 }  // namespace
@@ -121,51 +182,31 @@ void bode_plot(const RunOptions &o, const std::string &title) {
 // ------------------------------------------------------------ leader-bode
 
 Metrics run_leader_bode(const Params &p, const RunOptions &o) {
-  const std::string e = "leader_bode.";
-  const double amp = p.num(e + "amplitude_n");
-  const double settle = p.num(e + "settle_s"), cycles = p.num(e + "cycles"), min_s = p.num(e + "min_measure_s");
-  // The frequency closest to 1.5 Hz also gives the time-domain trace (Fig. 10 bottom).
-  size_t k15 = 0;
-  const std::vector<double> freqs = sweep_freqs(p, e + "freqs_hz", k15);
-  std::vector<BodePoint> bode;
-  uint64_t lost = 0, sent = 0, faults = 0;
-  for (size_t i = 0; i < freqs.size(); ++i) {
-    const double f = freqs[i];
-    SessionConfig sc = session_config(o, o.seed * 1000 + i);
-    sc.leader = true;
-    sc.leader_clamped = true;
-    Session s(p, sc);
-    // The follower side injects W^F_ext = −A·sin so that the leader reference
-    // ᵀW^L_d = −W^F_ext (coupling.hpp) is +A·sin along tool z.
-    s.follower_wrench_source = [=](double t) {
-      Vec6 w = Vec6::Zero();
-      w[2] = -amp * std::sin(2 * M_PI * f * t);
-      return w;
-    };
-    const double t1 = settle + window_s(f, cycles, min_s);
-    std::vector<double> tt, ref, meas;
-    Trace tr({"t_s", "reference_n", "received_n", "filtered_n", "measured_n", "flange_z_mm"});
-    while (s.t_s() < t1 - 1e-9) {
-      s.step();
-      const double t = s.t_s();
-      if (t > settle + 1e-9) {
-        tt.push_back(t);
-        ref.push_back(amp * std::sin(2 * M_PI * f * t));
-        meas.push_back(s.leader()->sample().wrench_tcp[2]);
-      }
-      if (i == k15 && (s.world().t_ns() % 5000000) == 0)
-        tr.row({t, amp * std::sin(2 * M_PI * f * t), -s.leader_reference_held()[2],
-                s.leader_ctl().last().reference_filtered[2], s.leader()->sample().wrench_tcp[2],
-                1e3 * (s.leader()->flange_pose()[2])});
-    }
-    const auto H = first_harmonic(tt, meas, f) / first_harmonic(tt, ref, f);
-    bode.push_back({f, 20 * std::log10(std::abs(H)), std::arg(H) * 180 / M_PI});
-    if (i == k15) tr.write(path(o, "time_1p5hz.csv"));
-    lost += s.packets_lost();
-    sent += s.packets_sent();
-    faults += s.leader_faults();
-  }
-  unwrap_phase(bode);
+  const double amp = p.num("leader_bode.amplitude_n");
+  SessionConfig sc = session_config(o, o.seed);
+  sc.leader = true;
+  sc.leader_clamped = true;
+  const SweepResult r = run_sweep(
+      p, o, "leader_bode.", sc, {"t_s", "reference_n", "received_n", "filtered_n", "measured_n", "flange_z_mm"},
+      [amp](Session &s, double f) {
+        // The follower side injects W^F_ext = −A·sin so that the leader reference
+        // ᵀW^L_d = −W^F_ext (coupling.hpp) is +A·sin along tool z.
+        s.follower_wrench_source = [=](double t) {
+          Vec6 w = Vec6::Zero();
+          w[2] = -amp * std::sin(2 * M_PI * f * t);
+          return w;
+        };
+        SweepProbe pr;
+        pr.reference = [=](double t) { return amp * std::sin(2 * M_PI * f * t); };
+        pr.output = [&s] { return s.leader()->sample().wrench_tcp[2]; };
+        pr.trace_row = [&s, pr](double t) {
+          return std::vector<double>{t, pr.reference(t), -s.leader_reference_held()[2],
+                                     s.leader_ctl().last().reference_filtered[2], s.leader()->sample().wrench_tcp[2],
+                                     1e3 * s.leader()->flange_pose()[2]};
+        };
+        return pr;
+      },
+      &Session::leader_faults);
   Metrics m;
   common_metrics(m, "leader-bode", p, o);
   m.num("B_z", p.vec6("leader.B")[2]);
@@ -182,83 +223,47 @@ Metrics run_leader_bode(const Params &p, const RunOptions &o) {
   }
   m.num("notch_enabled", p.flag("leader.notch.enabled") ? 1 : 0);
   double gpk, fpk;
-  bode_peak(bode, gpk, fpk);
+  bode_peak(r.bode, gpk, fpk);
   m.num("peak_gain_db", gpk);
   m.num("peak_freq_hz", fpk);
-  bode_sweep_metrics(m, o, bode, freqs[k15], sent, lost, faults);
-  if (o.plots) {
-    bode_plot(o, "leader admittance z: measured W^L vs injected reference (net " + o.net + ")");
-    const std::string c = path(o, "time_1p5hz.csv");
-    plot_png(path(o, "time_1p5hz.png"), "leader, 1.5 Hz excitation (net " + o.net + ")", "t (s)",
-             {{"F_z (N)",
-               {{c, 1, 2, "injected reference", "lines"},
-                {c, 1, 3, "received (after network)", "lines"},
-                {c, 1, 5, "measured leader W_z", "lines"}},
-               false,
-               ""}});
-  }
+  bode_sweep_metrics(m, o, r);
+  sweep_plots(o, "leader admittance z: measured W^L vs injected reference (net " + o.net + ")",
+              "leader, 1.5 Hz excitation (net " + o.net + ")", "F_z (N)",
+              {{2, "injected reference"}, {3, "received (after network)"}, {5, "measured leader W_z"}});
   return m;
 }
 
 // ------------------------------------------------------------ follower-bode
 
 Metrics run_follower_bode(const Params &p, const RunOptions &o) {
-  const std::string e = "follower_bode.";
-  const double amp = p.num(e + "amplitude_m");
-  const double settle = p.num(e + "settle_s"), cycles = p.num(e + "cycles"), min_s = p.num(e + "min_measure_s");
-  // The frequency closest to 1.5 Hz also gives the time-domain trace (Fig. 10 bottom).
-  size_t k15 = 0;
-  const std::vector<double> freqs = sweep_freqs(p, e + "freqs_hz", k15);
-  std::vector<BodePoint> bode;
-  uint64_t lost = 0, sent = 0, faults = 0;
-  for (size_t i = 0; i < freqs.size(); ++i) {
-    const double f = freqs[i];
-    SessionConfig sc = session_config(o, o.seed * 1000 + i);
-    sc.follower = true;
-    Session s(p, sc);
-    s.leader_motion_source = [=](double t) {
-      Vec6 dx = Vec6::Zero();
-      dx[2] = amp * std::sin(2 * M_PI * f * t);
-      return dx;
-    };
-    const double z0 = s.follower()->tcp_pose()[2];
-    const double t1 = settle + window_s(f, cycles, min_s);
-    std::vector<double> tt, ref, meas;
-    Trace tr({"t_s", "reference_mm", "received_mm", "tcp_z_mm"});
-    while (s.t_s() < t1 - 1e-9) {
-      s.step();
-      const double t = s.t_s();
-      const double z = s.follower()->tcp_pose()[2] - z0;
-      if (t > settle + 1e-9) {
-        tt.push_back(t);
-        ref.push_back(amp * std::sin(2 * M_PI * f * t));
-        meas.push_back(z);
-      }
-      if (i == k15 && (s.world().t_ns() % 5000000) == 0)
-        tr.row({t, 1e3 * amp * std::sin(2 * M_PI * f * t), 1e3 * s.follower_increment_held()[2], 1e3 * z});
-    }
-    const auto H = first_harmonic(tt, meas, f) / first_harmonic(tt, ref, f);
-    bode.push_back({f, 20 * std::log10(std::abs(H)), std::arg(H) * 180 / M_PI});
-    if (i == k15) tr.write(path(o, "time_1p5hz.csv"));
-    lost += s.packets_lost();
-    sent += s.packets_sent();
-    faults += s.follower_faults();
-  }
-  unwrap_phase(bode);
+  const double amp = p.num("follower_bode.amplitude_m");
+  SessionConfig sc = session_config(o, o.seed);
+  sc.follower = true;
+  const SweepResult r = run_sweep(
+      p, o, "follower_bode.", sc, {"t_s", "reference_mm", "received_mm", "tcp_z_mm"},
+      [amp](Session &s, double f) {
+        s.leader_motion_source = [=](double t) {
+          Vec6 dx = Vec6::Zero();
+          dx[2] = amp * std::sin(2 * M_PI * f * t);
+          return dx;
+        };
+        const double z0 = s.follower()->tcp_pose()[2];
+        SweepProbe pr;
+        pr.reference = [=](double t) { return amp * std::sin(2 * M_PI * f * t); };
+        pr.output = [&s, z0] { return s.follower()->tcp_pose()[2] - z0; };
+        pr.trace_row = [&s, pr](double t) {
+          return std::vector<double>{t, 1e3 * pr.reference(t), 1e3 * s.follower_increment_held()[2],
+                                     1e3 * pr.output()};
+        };
+        return pr;
+      },
+      &Session::follower_faults);
   Metrics m;
   common_metrics(m, "follower-bode", p, o);
-  bode_sweep_metrics(m, o, bode, freqs[k15], sent, lost, faults);
-  if (o.plots) {
-    bode_plot(o, "follower impedance z: TCP vs leader-side reference (net " + o.net + ")");
-    const std::string c = path(o, "time_1p5hz.csv");
-    plot_png(path(o, "time_1p5hz.png"), "follower, 1.5 Hz reference (net " + o.net + ")", "t (s)",
-             {{"z (mm)",
-               {{c, 1, 2, "leader-side reference", "lines"},
-                {c, 1, 3, "received (after network)", "lines"},
-                {c, 1, 4, "follower TCP", "lines"}},
-               false,
-               ""}});
-  }
+  bode_sweep_metrics(m, o, r);
+  sweep_plots(o, "follower impedance z: TCP vs leader-side reference (net " + o.net + ")",
+              "follower, 1.5 Hz reference (net " + o.net + ")", "z (mm)",
+              {{2, "leader-side reference"}, {3, "received (after network)"}, {4, "follower TCP"}});
   return m;
 }
 

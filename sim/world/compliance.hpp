@@ -4,9 +4,9 @@
 /// the relative pose by d6_ik, spring wrench by d6_wrench (the external wrench
 /// on the TCP that holds the springs at that deflection; the springs push on
 /// the TCP with its negative), plus a small viscous damping. Also the 14-bit
-/// encoders and the sensing pipeline interface (counts → wrench), so that the
-/// double model used now and the fixed-point pipeline (common/d6fix) can be
-/// swapped behind the same call.
+/// encoders and the sensing pipeline interface (counts → wrench): the
+/// firmware's fixed-point pipeline (common/d6fix, the default in the sim) and
+/// the double model (common/delta6, its reference) behind the same call.
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -67,8 +67,8 @@ struct WrenchSample {
   Vec6 pose_rel = Vec6::Zero();    ///< measured TCP pose in the flange frame
 };
 
-/// counts → wrench and pose. Implementations: the double model (below); the
-/// fixed-point firmware pipeline (common/d6fix) plugs in behind the same call.
+/// counts → wrench and pose. Implementations: the double model and the
+/// fixed-point firmware pipeline (common/d6fix), below.
 class SensingPipeline {
  public:
   virtual ~SensingPipeline() = default;
