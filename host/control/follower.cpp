@@ -35,9 +35,9 @@ ParamError FollowerParams::validate() const {
 }
 
 ParamError FollowerController::configure(const FollowerParams &p) {
-  if (state_ == Lifecycle::Active)
-    return ParamError::bad("lifecycle", "configure() while active; deactivate() first");
-  ParamError e = p.validate();
+  ParamError e = detail::check_configurable(state_);
+  if (!e.ok()) return e;
+  e = p.validate();
   if (!e.ok()) return e;
   PidParams pp;
   pp.kp = p.kp * kFollowerGainToSi;
@@ -83,8 +83,7 @@ bool FollowerController::activate(const FrameState &flange_measured,
 
 void FollowerController::hold_with(Fault f) {
   if (last_.fault == Fault::None) last_.fault = f;
-  last_.flange.twist.setZero();
-  last_.flange.accel.setZero();
+  last_.flange.stop();
   last_.increment.setZero();
 }
 
@@ -194,8 +193,7 @@ const FollowerCommand &FollowerController::step(const FollowerInput &in, double 
 
 const FollowerCommand &FollowerController::deactivate() {
   if (state_ == Lifecycle::Active) state_ = Lifecycle::Inactive;
-  last_.flange.twist.setZero();
-  last_.flange.accel.setZero();
+  last_.flange.stop();
   return last_;
 }
 

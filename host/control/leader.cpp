@@ -25,9 +25,9 @@ ParamError LeaderParams::validate() const {
 }
 
 ParamError LeaderController::configure(const LeaderParams &p) {
-  if (state_ == Lifecycle::Active)
-    return ParamError::bad("lifecycle", "configure() while active; deactivate() first");
-  ParamError e = p.validate();
+  ParamError e = detail::check_configurable(state_);
+  if (!e.ok()) return e;
+  e = p.validate();
   if (!e.ok()) return e;
   Notch6 notch;
   Admittance adm;
@@ -58,18 +58,15 @@ bool LeaderController::activate(const FrameState &flange_measured,
   last_.delta6_target = rt.delta6_pose;
   last_.delta6_theta_rad = rt.theta_rad;
   last_.flange = difference(last_.tcp_desired, FrameState::at(rt.delta6_pose));
-  last_.flange.twist.setZero();
-  last_.flange.accel.setZero();
+  last_.flange.stop();
   state_ = Lifecycle::Active;
   return true;
 }
 
 void LeaderController::hold_with(Fault f) {
   if (last_.fault == Fault::None) last_.fault = f;
-  last_.flange.twist.setZero();
-  last_.flange.accel.setZero();
-  last_.tcp_desired.twist.setZero();
-  last_.tcp_desired.accel.setZero();
+  last_.flange.stop();
+  last_.tcp_desired.stop();
 }
 
 const LeaderCommand &LeaderController::step(const LeaderInput &in, double dt_s) {
@@ -125,8 +122,7 @@ const LeaderCommand &LeaderController::step(const LeaderInput &in, double dt_s) 
 
 const LeaderCommand &LeaderController::deactivate() {
   if (state_ == Lifecycle::Active) state_ = Lifecycle::Inactive;
-  last_.flange.twist.setZero();
-  last_.flange.accel.setZero();
+  last_.flange.stop();
   return last_;
 }
 

@@ -12,6 +12,11 @@ FrameState FrameState::at(const Vec6 &pose) {
   return s;
 }
 
+void FrameState::stop() {
+  twist.setZero();
+  accel.setZero();
+}
+
 bool FrameState::finite() const {
   return all_finite(pose) && all_finite(twist) && all_finite(accel);
 }
@@ -107,6 +112,11 @@ std::string ParamError::message() const {
 }
 
 namespace detail {
+
+ParamError check_configurable(Lifecycle s) {
+  if (s == Lifecycle::Active) return ParamError::bad("lifecycle", "configure() while active; deactivate() first");
+  return ParamError::none();
+}
 
 static std::string idx(const std::string &name, int i) {
   return name + "[" + std::to_string(i) + "]";

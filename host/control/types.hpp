@@ -45,6 +45,8 @@ struct FrameState {
 
   /// A state at `pose` with zero twist and acceleration.
   static FrameState at(const Vec6 &pose);
+  /// Keeps the pose, zeroes twist and acceleration (a safe, at-rest command).
+  void stop();
   /// True if every component is finite.
   bool finite() const;
 };
@@ -105,6 +107,8 @@ enum class Lifecycle : std::uint8_t {
 const char *lifecycle_name(Lifecycle s);
 
 namespace detail {
+/// configure() is refused while Active (deactivate() first); ok otherwise.
+ParamError check_configurable(Lifecycle s);
 /// Parameter checks used by every configure(); each returns a ParamError naming
 /// `name[i]` on failure.
 ParamError check_positive(const std::string &name, const Vec6 &v);
