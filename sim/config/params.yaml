@@ -82,6 +82,9 @@ server:                   # the teleop path's topology
   # FIFO links (a message never overtakes an earlier one).
   reordering: true
 
+teleop:
+  watchdog_timeout_s: 0.25  # latest-sample hold: older than this -> follower holds its target, leader zeroes W^L_d
+
 network:                  # Table I; applied to each leg of each direction of the teleop path
   local: {delay_mean_ms: 0,   delay_std_ms: 0,  loss_pct: 0.0}
   good:  {delay_mean_ms: 40,  delay_std_ms: 10, loss_pct: 0.0}

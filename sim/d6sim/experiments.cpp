@@ -95,7 +95,7 @@ using SweepSetup = std::function<SweepProbe(Session &, double f_hz)>;
 struct SweepResult {
   std::vector<BodePoint> bode;  ///< phase unwrapped
   double trace_freq_hz = 0;     ///< the frequency of time_1p5hz.csv
-  uint64_t sent = 0, lost = 0, faults = 0;
+  uint64_t sent = 0, lost = 0, faults = 0, timeouts = 0;
 };
 
 /// A sinusoidal sweep read from `prefix` (freqs_hz, settle_s, cycles,
@@ -142,6 +142,7 @@ SweepResult run_sweep(const Params &p, const RunOptions &o, const std::string &p
     r.lost += s.packets_lost();
     r.sent += s.packets_sent();
     r.faults += (s.*faults)();
+    r.timeouts += s.leader_watchdog_timeouts() + s.follower_watchdog_timeouts();
   }
   unwrap_phase(r.bode);
   return r;
@@ -160,6 +161,7 @@ void bode_sweep_metrics(Metrics &m, const RunOptions &o, const SweepResult &r) {
   m.num("packets_sent", static_cast<double>(r.sent));
   m.num("packets_lost", static_cast<double>(r.lost));
   m.num("controller_faults", static_cast<double>(r.faults));
+  m.num("watchdog_timeouts", static_cast<double>(r.timeouts));
   write_bode_csv(path(o, "bode.csv"), bode);
 }
 
@@ -505,6 +507,8 @@ Metrics run_bilateral(const Params &p, const RunOptions &o) {
   m.num("packets_lost", static_cast<double>(s.packets_lost()));
   m.num("leader_faults", static_cast<double>(s.leader_faults()));
   m.num("follower_faults", static_cast<double>(s.follower_faults()));
+  m.num("leader_watchdog_timeouts", static_cast<double>(s.leader_watchdog_timeouts()));
+  m.num("follower_watchdog_timeouts", static_cast<double>(s.follower_watchdog_timeouts()));
   m.num("ik_failures", static_cast<double>(s.leader()->ik_failures() + s.follower()->ik_failures()));
   tr.write(path(o, "bilateral.csv"));
   if (o.plots) {

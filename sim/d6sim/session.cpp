@@ -134,6 +134,11 @@ Session::Session(const Params &p, const SessionConfig &c)
   const double legs = p.num("server.legs");
   if (legs != 1.0 && legs != 2.0) throw ConfigError("bad value for server.legs: expected 1 or 2");
   legs_ = static_cast<int>(legs);
+  ctl::WatchdogParams wp;
+  wp.timeout_s = p.num("teleop.watchdog_timeout_s");
+  if (!wp.valid()) throw ConfigError("bad value for teleop.watchdog_timeout_s: expected > 0 s");
+  lref_.set_params(wp);
+  fdx_.set_params(wp);
   fc_period_ns_ = period_ns(p, "rates.f_c_hz");
   loop_l_ns_ = period_ns(p, "rates.f_admt_hz");
   loop_f_ns_ = period_ns(p, "rates.f_impd_hz");

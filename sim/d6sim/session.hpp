@@ -86,6 +86,10 @@ class Session {
   /// The initial TCP poses captured at activation (X^L_0, X^F_0).
   const Vec6 &leader_tcp0() const { return lctl_.tcp_pose_0(); }
   const Vec6 &follower_tcp0() const { return fctl_.tcp_pose_0(); }
+  /// Fresh → stale transitions of the held teleop streams (the watchdog fired):
+  /// the leader's haptic reference W^L_d and the follower's target ΔX^L.
+  uint64_t leader_watchdog_timeouts() const { return lref_.timeouts(); }
+  uint64_t follower_watchdog_timeouts() const { return fdx_.timeouts(); }
   uint64_t leader_faults() const { return lfaults_; }
   uint64_t follower_faults() const { return ffaults_; }
   uint64_t packets_lost() const;

@@ -9,8 +9,9 @@
 
 using d6sim::Metrics;
 
-static Metrics run(const char *net) {
+static Metrics run(const char *net, const char *extra = nullptr) {
   d6sim::Params p = d6test::params();
+  if (extra) p.set(extra);
   p.set("bilateral.repeats=2");
   p.set("bilateral.approach_s=1.5");
   p.set("bilateral.press_s=1.0");
@@ -30,6 +31,8 @@ static void check(const Metrics &m, double rmse_max) {
   assert_true(m.get("force_tracking_rmse_n") < rmse_max);
   assert_true(m.get("leader_faults") == 0 && m.get("follower_faults") == 0);
   assert_true(m.get("ik_failures") == 0);
+  // Poor's 120 ± 40 ms and 1 % loss stay inside the 0.25 s hold.
+  assert_true(m.get("leader_watchdog_timeouts") == 0 && m.get("follower_watchdog_timeouts") == 0);
 }
 
 static void test_local(void **state) {
@@ -44,10 +47,20 @@ static void test_poor(void **state) {
   assert_true(m.get("osc_growth_ratio") < 1.5);  // mild oscillations that do not grow
 }
 
+// A hold timeout shorter than the 20 ms message period: both receivers go
+// stale between messages, both report it, and holding is not a fault.
+static void test_watchdog_reports(void **state) {
+  (void)state;
+  const Metrics m = run("local", "teleop.watchdog_timeout_s=0.005");
+  assert_true(m.get("leader_watchdog_timeouts") > 50 && m.get("follower_watchdog_timeouts") > 50);
+  assert_true(m.get("leader_faults") == 0 && m.get("follower_faults") == 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_local),
       cmocka_unit_test(test_poor),
+      cmocka_unit_test(test_watchdog_reports),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -31,6 +31,8 @@ msg=$("$d6sim" experiment collision --out "$out/x" --set follower.damping_on=fri
 [ $rc -eq 2 ] && grep -q "follower.damping_on" <<<"$msg" || fail "bad damping_on: rc=$rc msg=$msg"
 msg=$("$d6sim" experiment collision --out "$out/x" --set server.legs=3 2>&1); rc=$?
 [ $rc -eq 2 ] && grep -q "server.legs" <<<"$msg" || fail "bad legs: rc=$rc msg=$msg"
+msg=$("$d6sim" experiment collision --out "$out/x" --set teleop.watchdog_timeout_s=0 2>&1); rc=$?
+[ $rc -eq 2 ] && grep -q "teleop.watchdog_timeout_s" <<<"$msg" || fail "bad watchdog timeout: rc=$rc msg=$msg"
 msg=$("$d6sim" experiment collision --out "$out/x" --set delta6.sensing=analog 2>&1); rc=$?
 [ $rc -eq 2 ] && grep -q "delta6.sensing" <<<"$msg" || fail "bad sensing: rc=$rc msg=$msg"
 [ "$(wc -l <<<"$msg")" -eq 1 ] || fail "error reason is not one line: $msg"
