@@ -389,12 +389,7 @@ Metrics run_bilateral(const Params &p, const RunOptions &o) {
                tl = p.num(e + "lift_s"), trest = p.num(e + "rest_s");
   const int reps = static_cast<int>(p.num(e + "repeats"));
   if (reps < 1 || reps > 20) throw ConfigError(e + "repeats must be in 1..20");
-  HandParams hp;
-  hp.k_npm = p.num("hand.k_npm");
-  hp.b_nspm = p.num("hand.b_nspm");
-  hp.k_rot_nm_per_rad = p.num("hand.k_rot_nm_per_rad");
-  hp.b_rot_nms_per_rad = p.num("hand.b_rot_nms_per_rad");
-  if (!(hp.k_npm > 0)) throw ConfigError("hand.k_npm must be > 0");
+  const HandParams hp = hand_params(p);
   SessionConfig sc = session_config(o, o.seed);
   sc.leader = true;
   sc.follower = true;

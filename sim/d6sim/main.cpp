@@ -122,6 +122,7 @@ int main(int argc, char **argv) {
   try {
     p = Params::load_file(params_file);
     for (const auto &s : sets) p.set(s);
+    validate_params(p);
     if (!p.has("network." + o.net + ".delay_mean_ms"))
       throw ConfigError("--net: unknown network condition '" + o.net + "' (known: local good fair poor)");
   } catch (const ConfigError &e) {

@@ -1,5 +1,6 @@
 #include "d6sim/session.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace d6sim {
@@ -37,7 +38,13 @@ static ArmProfile arm_profile(const Params &p, const std::string &side) {
   try {
     validate(ap);
   } catch (const std::invalid_argument &e) {
-    throw ConfigError(side + ".arm: " + e.what());
+    // "arm NAME: FIELD must be …" → "bad value for SIDE.arm.FIELD: must be …"
+    const std::string w = e.what();
+    const size_t c = w.find(": "), sp = c == std::string::npos ? c : w.find(' ', c + 2);
+    if (sp == std::string::npos) throw ConfigError(side + ".arm: " + w);
+    const std::string field = w.substr(c + 2, sp - c - 2);
+    const std::string key = field == "f_c_hz" ? "rates.f_c_hz" : a + field;
+    throw ConfigError("bad value for " + key + ": " + w.substr(sp + 1));
   }
   return ap;
 }
@@ -56,9 +63,44 @@ RigConfig rig_config(const Params &p, const std::string &side, uint32_t seed) {
   if (c.sensing != "fixed" && c.sensing != "fixed-wire" && c.sensing != "double")
     throw ConfigError("bad value '" + c.sensing + "' for delta6.sensing: expected fixed, fixed-wire or double");
   c.encoder_noise_counts = p.num("delta6.encoder_noise_counts");
+  if (!(c.encoder_noise_counts >= 0) || !std::isfinite(c.encoder_noise_counts))
+    throw ConfigError("bad value for delta6.encoder_noise_counts: must be >= 0");
+  for (const char *k : {"delta6.damping_lin_ns_per_m", "delta6.damping_ang_nms_per_rad"})
+    if (!(p.num(k) >= 0) || !std::isfinite(p.num(k))) throw ConfigError(std::string("bad value for ") + k + ": must be >= 0");
+  for (const char *k : {"delta6.tcp_mass_kg", "delta6.tcp_inertia_kgm2", "delta6.tip_radius_m"})
+    if (!(p.num(k) > 0) || !std::isfinite(p.num(k))) throw ConfigError(std::string("bad value for ") + k + ": must be > 0");
   c.seed = seed;
   return c;
 }
+
+namespace {
+
+/// A controller's ParamError ("admittance.damping[2]: must be …") as the
+/// params.yaml key it came from ("leader.B.z"), through `keys` (controller
+/// field → YAML key); a 6-vector's index becomes its component name unless the
+/// YAML key is one scalar for all axes.
+ConfigError yaml_error(const std::string &side, const ctl::ParamError &e,
+                       const std::vector<std::pair<std::string, std::string>> &keys,
+                       const std::vector<std::string> &scalar_keys = {}) {
+  static const char *const kAxis[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  std::string field = e.parameter, index;
+  const size_t b = field.find('[');
+  if (b != std::string::npos) {
+    index = field.substr(b + 1, field.find(']') - b - 1);
+    field = field.substr(0, b);
+  }
+  for (const auto &k : keys) {
+    if (k.first != field) continue;
+    std::string key = k.second;
+    const bool scalar = std::find(scalar_keys.begin(), scalar_keys.end(), key) != scalar_keys.end();
+    if (!index.empty() && !scalar && index.size() == 1 && index[0] >= '0' && index[0] <= '5')
+      key += std::string(".") + kAxis[index[0] - '0'];
+    return ConfigError("bad value for " + key + ": " + e.reason + " (" + side + " controller's " + e.parameter + ")");
+  }
+  return ConfigError(side + ": " + e.message());
+}
+
+}  // namespace
 
 ctl::LeaderParams leader_params(const Params &p) {
   ctl::LeaderParams lp;
@@ -69,7 +111,14 @@ ctl::LeaderParams leader_params(const Params &p) {
   lp.notch.lambda = Vec6::Constant(p.flag("leader.notch.enabled") ? p.num("leader.notch.lambda") : 0.0);
   lp.render.delta6 = delta6_params(p);
   const ctl::ParamError e = lp.validate();
-  if (!e.ok()) throw ConfigError("leader: " + e.message());
+  if (!e.ok())
+    throw yaml_error("leader", e,
+                     {{"admittance.damping", "leader.B"},
+                      {"notch.sample_rate_hz", "rates.f_admt_hz"},
+                      {"notch.f0_hz", "leader.notch.f0_hz"},
+                      {"notch.kappa", "leader.notch.kappa"},
+                      {"notch.lambda", "leader.notch.lambda"}},
+                     {"leader.notch.f0_hz", "leader.notch.kappa", "leader.notch.lambda"});
   return lp;
 }
 
@@ -90,7 +139,15 @@ ctl::FollowerParams follower_params(const Params &p) {
     throw ConfigError("bad value '" + damp + "' for follower.damping_on: expected velocity or velocity_error");
   fp.contact_wrench = p.vec6("follower.contact_wrench");
   const ctl::ParamError e = fp.validate();
-  if (!e.ok()) throw ConfigError("follower: " + e.message());
+  if (!e.ok())
+    throw yaml_error("follower", e,
+                     {{"stiffness", "follower.K"},
+                      {"damping", "follower.B"},
+                      {"tau_v_s", "follower.tau_v_s"},
+                      {"kp", "follower.kp"},
+                      {"ki", "follower.ki"},
+                      {"kd", "follower.kd"},
+                      {"contact_wrench", "follower.contact_wrench"}});
   return fp;
 }
 
@@ -105,7 +162,10 @@ d6::netem::LinkParams link_params(const Params &p, const std::string &net, uint6
   l.allow_reordering = p.flag("server.reordering");
   l.seed = seed;
   const std::string bad = l.invalid_field();
-  if (!bad.empty()) throw ConfigError(k + ": invalid " + bad);
+  if (!bad.empty()) {
+    const std::string key = bad == "delay_mean_s" ? "delay_mean_ms" : bad == "delay_std_s" ? "delay_std_ms" : "loss_pct";
+    throw ConfigError("bad value for " + k + "." + key + (key == "loss_pct" ? ": must be in [0, 100]" : ": must be >= 0"));
+  }
   return l;
 }
 
@@ -115,13 +175,47 @@ PlateConfig plate_config(const Params &p, double z_m) {
   c.mu = p.num("plate.mu");
   c.stiffness_npm = p.num("plate.stiffness_npm");
   c.damping_nspm = p.num("plate.damping_nspm");
+  if (!(c.mu >= 0) || !std::isfinite(c.mu)) throw ConfigError("bad value for plate.mu: must be >= 0");
+  if (!(c.stiffness_npm > 0) || !std::isfinite(c.stiffness_npm))
+    throw ConfigError("bad value for plate.stiffness_npm: must be > 0");
+  if (!(c.damping_nspm >= 0) || !std::isfinite(c.damping_nspm))
+    throw ConfigError("bad value for plate.damping_nspm: must be >= 0");
   return c;
+}
+
+HandParams hand_params(const Params &p) {
+  HandParams hp;
+  hp.k_npm = p.num("hand.k_npm");
+  hp.b_nspm = p.num("hand.b_nspm");
+  hp.k_rot_nm_per_rad = p.num("hand.k_rot_nm_per_rad");
+  hp.b_rot_nms_per_rad = p.num("hand.b_rot_nms_per_rad");
+  if (!(hp.k_npm > 0) || !std::isfinite(hp.k_npm)) throw ConfigError("bad value for hand.k_npm: must be > 0");
+  for (const char *k : {"hand.b_nspm", "hand.k_rot_nm_per_rad", "hand.b_rot_nms_per_rad"})
+    if (!(p.num(k) >= 0) || !std::isfinite(p.num(k))) throw ConfigError(std::string("bad value for ") + k + ": must be >= 0");
+  return hp;
 }
 
 static int64_t period_ns(const Params &p, const std::string &key) {
   const double f = p.num(key);
   if (!(f > 0) || f > 1e4) throw ConfigError("bad value for " + key + ": must be in (0, 10000] Hz");
   return static_cast<int64_t>(std::llround(1e9 / f));
+}
+
+void validate_params(const Params &p) {
+  for (const char *k : {"rates.f_physics_hz", "rates.f_c_hz", "rates.f_admt_hz", "rates.f_impd_hz", "rates.f_tele_hz"})
+    period_ns(p, k);
+  for (const char *side : {"leader", "follower"}) rig_config(p, side, 1);
+  leader_params(p);
+  follower_params(p);
+  for (const std::string &net : p.children("network")) link_params(p, net, 1);
+  plate_config(p, 0.0);
+  hand_params(p);
+  ctl::WatchdogParams wp;
+  wp.timeout_s = p.num("teleop.watchdog_timeout_s");
+  if (!wp.valid()) throw ConfigError("bad value for teleop.watchdog_timeout_s: expected > 0 s");
+  const double legs = p.num("server.legs");
+  if (legs != 1.0 && legs != 2.0) throw ConfigError("bad value for server.legs: expected 1 or 2");
+  p.flag("server.reordering");
 }
 
 Session::Session(const Params &p, const SessionConfig &c)

@@ -24,6 +24,7 @@
 #include "control/watchdog.hpp"
 #include "d6sim/config.hpp"
 #include "netem/netem.hpp"
+#include "world/hand.hpp"
 #include "world/world.hpp"
 
 namespace d6sim {
@@ -35,6 +36,11 @@ d6::control::LeaderParams leader_params(const Params &p);
 d6::control::FollowerParams follower_params(const Params &p);
 d6::netem::LinkParams link_params(const Params &p, const std::string &net, uint64_t seed);
 PlateConfig plate_config(const Params &p, double z_m);
+HandParams hand_params(const Params &p);
+/// Builds and checks every parameter group the experiments share (rates, both
+/// rigs and controllers, every network condition, plate, hand, teleop, server),
+/// whether or not the experiment uses it; throws ConfigError naming the key.
+void validate_params(const Params &p);
 
 struct SessionConfig {
   bool leader = false;

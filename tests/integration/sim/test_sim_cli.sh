@@ -31,6 +31,13 @@ msg=$("$d6sim" experiment collision --out "$out/x" --set follower.damping_on=fri
 [ $rc -eq 2 ] && grep -q "follower.damping_on" <<<"$msg" || fail "bad damping_on: rc=$rc msg=$msg"
 msg=$("$d6sim" experiment collision --out "$out/x" --set server.legs=3 2>&1); rc=$?
 [ $rc -eq 2 ] && grep -q "server.legs" <<<"$msg" || fail "bad legs: rc=$rc msg=$msg"
+# Every shared parameter is checked whatever the experiment uses (collision has
+# no leader, --net local does not read network.poor), named by its YAML key.
+for kv in leader.B.z=-5 follower.K.x=-1 follower.kp.yaw=-1 leader.notch.lambda=2 plate.mu=-1 hand.k_npm=0 \
+          network.poor.loss_pct=150 leader.arm.delay_s=-1 delta6.encoder_noise_counts=-1; do
+  msg=$("$d6sim" experiment collision --out "$out/x" --set "$kv" 2>&1); rc=$?
+  [ $rc -eq 2 ] && grep -qF "${kv%%=*}" <<<"$msg" || fail "$kv: rc=$rc msg=$msg"
+done
 msg=$("$d6sim" experiment collision --out "$out/x" --set teleop.watchdog_timeout_s=0 2>&1); rc=$?
 [ $rc -eq 2 ] && grep -q "teleop.watchdog_timeout_s" <<<"$msg" || fail "bad watchdog timeout: rc=$rc msg=$msg"
 msg=$("$d6sim" experiment collision --out "$out/x" --set delta6.sensing=analog 2>&1); rc=$?
