@@ -362,6 +362,7 @@ Metrics run_collision(const Params &p, const RunOptions &o) {
   m.num("force_settle_5pct_s", t_settle);
   m.num("controller_faults", static_cast<double>(s.follower_faults()));
   m.num("ik_failures", static_cast<double>(s.follower()->ik_failures()));
+  m.num("invalid_samples", static_cast<double>(s.follower()->invalid_samples()));
   tr.write(path(o, "collision.csv"));
   if (o.plots) {
     const std::string c = path(o, "collision.csv");
@@ -505,6 +506,7 @@ Metrics run_bilateral(const Params &p, const RunOptions &o) {
   m.num("leader_watchdog_timeouts", static_cast<double>(s.leader_watchdog_timeouts()));
   m.num("follower_watchdog_timeouts", static_cast<double>(s.follower_watchdog_timeouts()));
   m.num("ik_failures", static_cast<double>(s.leader()->ik_failures() + s.follower()->ik_failures()));
+  m.num("invalid_samples", static_cast<double>(s.leader()->invalid_samples() + s.follower()->invalid_samples()));
   tr.write(path(o, "bilateral.csv"));
   if (o.plots) {
     const std::string c = path(o, "bilateral.csv");

@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace d6sim {
 
 namespace ctl = d6::control;
+
+/// What an invalid sensor sample is handed to the controllers as.
+static const Vec6 kInvalid = Vec6::Constant(std::numeric_limits<double>::quiet_NaN());
 
 d6_params_t delta6_params(const Params &p) {
   d6_params_t d;
@@ -296,7 +300,9 @@ void Session::publish_arm_states() {
 
 void Session::leader_tick() {
   ctl::LeaderInput in;
-  in.wrench_hand = leader_->sample().valid ? leader_->sample().wrench_tcp : Vec6::Zero();
+  // An invalid sensor sample reaches the controller as non-finite: it holds its
+  // last safe command and reports the fault (no silent zero wrench).
+  in.wrench_hand = leader_->sample().valid ? leader_->sample().wrench_tcp : kInvalid;
   const ctl::WatchdogStatus ws = lref_.poll(world_.t_ns());
   in.wrench_reference = ctl::haptic_reference(leader_reference_held());
   in.reference_fresh = ws.fresh;
@@ -310,7 +316,7 @@ void Session::follower_tick() {
   in.flange = fflange_meas_;
   in.flange_command_seq = fflange_seq_;
   in.delta6 = delta6_state(*follower_);
-  in.wrench = follower_->sample().valid ? follower_->sample().wrench_tcp : Vec6::Zero();
+  in.wrench = follower_->sample().valid ? follower_->sample().wrench_tcp : kInvalid;
   if (follower_local_target) {
     in.tcp_target = follower_local_target(t_s());
     in.target_fresh = true;

@@ -154,6 +154,7 @@ void Rig::after_step(int64_t t_ns) {
     sample_.valid = false;
     sample_.status = D6_ERR_UNREACHABLE;
   }
+  if (!sample_.valid) ++invalid_samples_;
 }
 
 // ---------------------------------------------------------------- World

@@ -85,6 +85,9 @@ class Rig {
   bool has_plate() const { return plate_ != nullptr; }
   /// Number of steps in which d6_ik failed (TCP outside the mechanism's reach).
   uint64_t ik_failures() const { return ik_failures_; }
+  /// Number of sensor samples the sensing pipeline reported invalid (range
+  /// check, saturation, unreachable pose).
+  uint64_t invalid_samples() const { return invalid_samples_; }
 
  private:
   friend class World;
@@ -109,6 +112,7 @@ class Rig {
   Vec6 contact_ = Vec6::Zero();
   Vec6 ext_ = Vec6::Zero();
   uint64_t ik_failures_ = 0;
+  uint64_t invalid_samples_ = 0;
 };
 
 class World {

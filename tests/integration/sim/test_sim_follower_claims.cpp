@@ -63,6 +63,7 @@ static void check_collision(double v) {
   assert_true(m.get("force_overshoot_n") < 0.1);
   assert_true(m.get("controller_faults") == 0);
   assert_true(m.get("ik_failures") == 0);
+  assert_true(m.get("invalid_samples") == 0);
 }
 
 static void test_collision_slow(void **state) {
@@ -74,11 +75,29 @@ static void test_collision_fast(void **state) {
   check_collision(0.2);
 }
 
+// A target 108 mm beyond the plate asks for ~54 N, beyond the Delta6's range:
+// the firmware pipeline flags the samples invalid, and the follower, handed a
+// non-finite wrench, holds its last safe command with a fault instead of
+// pressing on against a silent zero.
+static void test_sensor_out_of_range_faults(void **state) {
+  (void)state;
+  d6sim::Params p = d6test::params();
+  p.set("collision.target_depth_m=0.30");
+  p.set("collision.hold_s=1");
+  const Metrics m = d6sim::run_collision(p, d6test::options("collrange"));
+  d6test::show("collision beyond range", m, "invalid_samples");
+  d6test::show("", m, "controller_faults");
+  assert_true(m.get("invalid_samples") > 0);
+  assert_true(m.get("controller_faults") > 0);
+  assert_true(m.get("ik_failures") == 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_follower_bode),
       cmocka_unit_test(test_collision_slow),
       cmocka_unit_test(test_collision_fast),
+      cmocka_unit_test(test_sensor_out_of_range_faults),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
