@@ -1,9 +1,12 @@
 // Config loader: the shipped params.yaml has Table II's values; --set
 // overrides by dotted name and 6-vector component; unknown names and bad
 // values are errors that name the key; malformed YAML is an error.
+#include <cmath>
 #include <string>
 
 #include "d6sim/config.hpp"
+#include "d6sim/session.hpp"
+#include "netem/netem.hpp"
 // CMocka last: its fail() macro clashes with the standard library headers.
 #include "cmocka_cxx.hpp"
 
@@ -33,6 +36,42 @@ static void test_defaults_are_table_ii(void **state) {
   assert_true(p.num("network.fair.loss_pct") == 0.5);
   const auto nets = p.children("network");
   assert_int_equal(nets.size(), 4);
+  // The YAML's Table I is the one host/netem names (they cannot drift apart).
+  for (const auto &pr : d6::netem::profiles()) {
+    const std::string k = std::string("network.") + pr.name + ".";
+    assert_true(p.num(k + "delay_mean_ms") == 1e3 * pr.delay_mean_s);
+    assert_true(p.num(k + "delay_std_ms") == 1e3 * pr.delay_std_s);
+    assert_true(std::fabs(p.num(k + "loss_pct") - 1e2 * pr.loss_probability) < 1e-12);
+  }
+  // The simulated sensor runs the firmware's pipeline by default.
+  assert_string_equal(p.str("delta6.sensing").c_str(), "fixed");
+  d6sim::validate_params(p);  // the shipped set is valid as a whole
+}
+
+// validate_params checks every shared group, whatever an experiment uses,
+// and names the YAML key.
+static void test_validate_names_the_key(void **state) {
+  (void)state;
+  const Params base = Params::load_file(D6SIM_DEFAULT_PARAMS);
+  const char *cases[][2] = {{"leader.B.z=-5", "leader.B.z"},
+                            {"follower.ki.roll=-1", "follower.ki.roll"},
+                            {"leader.notch.kappa=0", "leader.notch.kappa"},
+                            {"network.good.delay_mean_ms=-1", "network.good.delay_mean_ms"},
+                            {"follower.arm.a_max_mps2=0", "follower.arm.a_max_mps2"},
+                            {"rates.f_tele_hz=0", "rates.f_tele_hz"},
+                            {"teleop.watchdog_timeout_s=-1", "teleop.watchdog_timeout_s"}};
+  for (const auto &c : cases) {
+    Params p = base;
+    p.set(c[0]);
+    std::string msg;
+    try {
+      d6sim::validate_params(p);
+    } catch (const ConfigError &e) {
+      msg = e.what();
+    }
+    print_message("%s -> %s\n", c[0], msg.c_str());
+    assert_true(msg.find(c[1]) != std::string::npos);
+  }
 }
 
 static void test_set_overrides(void **state) {
@@ -108,6 +147,7 @@ static void test_malformed_yaml(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_defaults_are_table_ii),
+      cmocka_unit_test(test_validate_names_the_key),
       cmocka_unit_test(test_set_overrides),
       cmocka_unit_test(test_errors_name_the_key),
       cmocka_unit_test(test_malformed_yaml),
