@@ -33,18 +33,6 @@ Vec3 omega_from_rates(const Vec3 &rpy, const Vec3 &rates) {
   return w;
 }
 
-Vec6 pose_between(const Vec6 &a, const Vec6 &b) {
-  Vec6 out;
-  se3_pose_between(a.data(), b.data(), out.data());
-  return out;
-}
-
-Vec6 pose_compose(const Vec6 &a, const Vec6 &b) {
-  Vec6 out;
-  se3_pose_compose(a.data(), b.data(), out.data());
-  return out;
-}
-
 // ---------------------------------------------------------------- Rig
 
 Rig::Rig(World &w, const RigConfig &cfg)

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "control/types.hpp"
 #include "world/arm_model.hpp"
 #include "world/compliance.hpp"
 
@@ -32,10 +33,10 @@ Mat3 rot_from_rpy(const Vec3 &rpy);
 Vec3 rpy_from_rot(const Mat3 &R);
 /// ω = J_XYZ(rpy)·rates.
 Vec3 omega_from_rates(const Vec3 &rpy, const Vec3 &rates);
-/// TCP pose in the flange frame: vec(T(flange)⁻¹·T(tcp)).
-Vec6 pose_between(const Vec6 &flange, const Vec6 &tcp);
-/// vec(T(a)·T(b)).
-Vec6 pose_compose(const Vec6 &a, const Vec6 &b);
+/// vec(T(a)⁻¹·T(b)) (e.g. the TCP pose in the flange frame) and vec(T(a)·T(b)):
+/// the controllers' own pose helpers (host/control/types.hpp, on se3.h).
+using d6::control::pose_between;
+using d6::control::pose_compose;
 
 struct RigConfig {
   std::string name = "rig";
