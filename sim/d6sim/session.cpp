@@ -11,6 +11,18 @@ namespace ctl = d6::control;
 /// What an invalid sensor sample is handed to the controllers as.
 static const Vec6 kInvalid = Vec6::Constant(std::numeric_limits<double>::quiet_NaN());
 
+/// p.num(key), finite and > 0 / ≥ 0, or a ConfigError naming the key.
+static double positive(const Params &p, const std::string &key) {
+  const double v = p.num(key);
+  if (!(v > 0) || !std::isfinite(v)) throw ConfigError("bad value for " + key + ": must be > 0");
+  return v;
+}
+static double nonnegative(const Params &p, const std::string &key) {
+  const double v = p.num(key);
+  if (!(v >= 0) || !std::isfinite(v)) throw ConfigError("bad value for " + key + ": must be >= 0");
+  return v;
+}
+
 d6_params_t delta6_params(const Params &p) {
   d6_params_t d;
   d6_params_default(&d);
@@ -58,21 +70,15 @@ RigConfig rig_config(const Params &p, const std::string &side, uint32_t seed) {
   c.name = side;
   c.arm = arm_profile(p, side);
   c.compliance.d6 = delta6_params(p);
-  c.compliance.damping_lin_ns_per_m = p.num("delta6.damping_lin_ns_per_m");
-  c.compliance.damping_ang_nms_per_rad = p.num("delta6.damping_ang_nms_per_rad");
-  c.tcp_mass_kg = p.num("delta6.tcp_mass_kg");
-  c.tcp_inertia_kgm2 = p.num("delta6.tcp_inertia_kgm2");
-  c.tip_radius_m = p.num("delta6.tip_radius_m");
+  c.compliance.damping_lin_ns_per_m = nonnegative(p, "delta6.damping_lin_ns_per_m");
+  c.compliance.damping_ang_nms_per_rad = nonnegative(p, "delta6.damping_ang_nms_per_rad");
+  c.tcp_mass_kg = positive(p, "delta6.tcp_mass_kg");
+  c.tcp_inertia_kgm2 = positive(p, "delta6.tcp_inertia_kgm2");
+  c.tip_radius_m = positive(p, "delta6.tip_radius_m");
   c.sensing = p.str("delta6.sensing");
   if (c.sensing != "fixed" && c.sensing != "fixed-wire" && c.sensing != "double")
     throw ConfigError("bad value '" + c.sensing + "' for delta6.sensing: expected fixed, fixed-wire or double");
-  c.encoder_noise_counts = p.num("delta6.encoder_noise_counts");
-  if (!(c.encoder_noise_counts >= 0) || !std::isfinite(c.encoder_noise_counts))
-    throw ConfigError("bad value for delta6.encoder_noise_counts: must be >= 0");
-  for (const char *k : {"delta6.damping_lin_ns_per_m", "delta6.damping_ang_nms_per_rad"})
-    if (!(p.num(k) >= 0) || !std::isfinite(p.num(k))) throw ConfigError(std::string("bad value for ") + k + ": must be >= 0");
-  for (const char *k : {"delta6.tcp_mass_kg", "delta6.tcp_inertia_kgm2", "delta6.tip_radius_m"})
-    if (!(p.num(k) > 0) || !std::isfinite(p.num(k))) throw ConfigError(std::string("bad value for ") + k + ": must be > 0");
+  c.encoder_noise_counts = nonnegative(p, "delta6.encoder_noise_counts");
   c.seed = seed;
   return c;
 }
@@ -176,26 +182,18 @@ d6::netem::LinkParams link_params(const Params &p, const std::string &net, uint6
 PlateConfig plate_config(const Params &p, double z_m) {
   PlateConfig c;
   c.z_m = z_m;
-  c.mu = p.num("plate.mu");
-  c.stiffness_npm = p.num("plate.stiffness_npm");
-  c.damping_nspm = p.num("plate.damping_nspm");
-  if (!(c.mu >= 0) || !std::isfinite(c.mu)) throw ConfigError("bad value for plate.mu: must be >= 0");
-  if (!(c.stiffness_npm > 0) || !std::isfinite(c.stiffness_npm))
-    throw ConfigError("bad value for plate.stiffness_npm: must be > 0");
-  if (!(c.damping_nspm >= 0) || !std::isfinite(c.damping_nspm))
-    throw ConfigError("bad value for plate.damping_nspm: must be >= 0");
+  c.mu = nonnegative(p, "plate.mu");
+  c.stiffness_npm = positive(p, "plate.stiffness_npm");
+  c.damping_nspm = nonnegative(p, "plate.damping_nspm");
   return c;
 }
 
 HandParams hand_params(const Params &p) {
   HandParams hp;
-  hp.k_npm = p.num("hand.k_npm");
-  hp.b_nspm = p.num("hand.b_nspm");
-  hp.k_rot_nm_per_rad = p.num("hand.k_rot_nm_per_rad");
-  hp.b_rot_nms_per_rad = p.num("hand.b_rot_nms_per_rad");
-  if (!(hp.k_npm > 0) || !std::isfinite(hp.k_npm)) throw ConfigError("bad value for hand.k_npm: must be > 0");
-  for (const char *k : {"hand.b_nspm", "hand.k_rot_nm_per_rad", "hand.b_rot_nms_per_rad"})
-    if (!(p.num(k) >= 0) || !std::isfinite(p.num(k))) throw ConfigError(std::string("bad value for ") + k + ": must be >= 0");
+  hp.k_npm = positive(p, "hand.k_npm");
+  hp.b_nspm = nonnegative(p, "hand.b_nspm");
+  hp.k_rot_nm_per_rad = nonnegative(p, "hand.k_rot_nm_per_rad");
+  hp.b_rot_nms_per_rad = nonnegative(p, "hand.b_rot_nms_per_rad");
   return hp;
 }
 
