@@ -75,6 +75,7 @@ bl, bp = m("bilateral_local"), m("bilateral_poor")
 cal = m("calibrate")
 fmeas, cmeas = m("follower_measured_local"), m("collision_v005_measured")
 fnoseq, cvelerr, cintfree = m("follower_local_noseq"), m("collision_v005_velerr"), m("collision_v005_intfree")
+lbdbl, cdbl, cwire = m("leader_b60_off_double"), m("collision_v005_double"), m("collision_v005_wire")
 lg2, fg2, fp2, bp2 = m("leader_notch_good_2legs"), m("follower_good_2legs"), m("follower_poor_2legs"), m("bilateral_poor_2legs")
 
 # ---- leader
@@ -252,6 +253,15 @@ L.append(
     "lag below 1.5 Hz. The notch (1 Hz, κ 1.2, λ 0.27) acts on the reference outside this loop, so it removes "
     "~2 dB of the peak without adding loop phase, and the network delay (also outside the loop) only adds phase.\n")
 L.append("## What the controller design changes, and where the simulation still disagrees\n")
+L.append(
+    f"- **Sensing pipeline.** The runs above use `{lb60['params']['delta6.sensing']}`: the 14-bit counts go through the "
+    "firmware's integer pipeline (common/d6fix), as on the sensor. With the double model instead (common/delta6) the "
+    f"calibration case peaks at {fmt(lbdbl['peak_gain_db'], 3)} dB / {fmt(lbdbl['peak_freq_hz'], 3)} Hz "
+    f"(fixed: {fmt(lb60['peak_gain_db'], 3)} dB / {fmt(lb60['peak_freq_hz'], 3)} Hz) and the 0.05 m/s collision settles "
+    f"at {fmt(cdbl['steady_force_n'], 4)} N, {fmt(cdbl['stiffness_recovered_npm'], 1)} N/m (fixed: "
+    f"{fmt(c05['steady_force_n'], 4)} N, {fmt(c05['stiffness_recovered_npm'], 1)} N/m; through the CAN wire scales: "
+    f"{fmt(cwire['steady_force_n'], 4)} N, {fmt(cwire['stiffness_recovered_npm'], 1)} N/m): no claim depends on "
+    "which pipeline senses.\n")
 L.append(
     f"- **Follower bandwidth (local {fmt(bwl)} Hz, poor {fmt(bwp)} Hz; paper > 3 Hz and ~2.2 Hz).** The 150 Hz loop "
     "composes its increment on the flange state the arm publishes at f_c = 250 Hz (its commanded pose), which on "
