@@ -1,10 +1,27 @@
 #include "d6sim/session.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace d6sim {
 
 namespace ctl = d6::control;
+
+/// What an invalid sensor sample is handed to the controllers as.
+static const Vec6 kInvalid = Vec6::Constant(std::numeric_limits<double>::quiet_NaN());
+
+/// p.num(key), finite and > 0 / ≥ 0, or a ConfigError naming the key.
+static double positive(const Params &p, const std::string &key) {
+  const double v = p.num(key);
+  if (!(v > 0) || !std::isfinite(v)) throw ConfigError("bad value for " + key + ": must be > 0");
+  return v;
+}
+static double nonnegative(const Params &p, const std::string &key) {
+  const double v = p.num(key);
+  if (!(v >= 0) || !std::isfinite(v)) throw ConfigError("bad value for " + key + ": must be >= 0");
+  return v;
+}
 
 d6_params_t delta6_params(const Params &p) {
   d6_params_t d;
@@ -37,7 +54,13 @@ static ArmProfile arm_profile(const Params &p, const std::string &side) {
   try {
     validate(ap);
   } catch (const std::invalid_argument &e) {
-    throw ConfigError(side + ".arm: " + e.what());
+    // "arm NAME: FIELD must be …" → "bad value for SIDE.arm.FIELD: must be …"
+    const std::string w = e.what();
+    const size_t c = w.find(": "), sp = c == std::string::npos ? c : w.find(' ', c + 2);
+    if (sp == std::string::npos) throw ConfigError(side + ".arm: " + w);
+    const std::string field = w.substr(c + 2, sp - c - 2);
+    const std::string key = field == "f_c_hz" ? "rates.f_c_hz" : a + field;
+    throw ConfigError("bad value for " + key + ": " + w.substr(sp + 1));
   }
   return ap;
 }
@@ -47,16 +70,47 @@ RigConfig rig_config(const Params &p, const std::string &side, uint32_t seed) {
   c.name = side;
   c.arm = arm_profile(p, side);
   c.compliance.d6 = delta6_params(p);
-  c.compliance.damping_lin_ns_per_m = p.num("delta6.damping_lin_ns_per_m");
-  c.compliance.damping_ang_nms_per_rad = p.num("delta6.damping_ang_nms_per_rad");
-  c.tcp_mass_kg = p.num("delta6.tcp_mass_kg");
-  c.tcp_inertia_kgm2 = p.num("delta6.tcp_inertia_kgm2");
-  c.tip_radius_m = p.num("delta6.tip_radius_m");
+  c.compliance.damping_lin_ns_per_m = nonnegative(p, "delta6.damping_lin_ns_per_m");
+  c.compliance.damping_ang_nms_per_rad = nonnegative(p, "delta6.damping_ang_nms_per_rad");
+  c.tcp_mass_kg = positive(p, "delta6.tcp_mass_kg");
+  c.tcp_inertia_kgm2 = positive(p, "delta6.tcp_inertia_kgm2");
+  c.tip_radius_m = positive(p, "delta6.tip_radius_m");
   c.sensing = p.str("delta6.sensing");
-  c.encoder_noise_counts = p.num("delta6.encoder_noise_counts");
+  if (c.sensing != "fixed" && c.sensing != "fixed-wire" && c.sensing != "double")
+    throw ConfigError("bad value '" + c.sensing + "' for delta6.sensing: expected fixed, fixed-wire or double");
+  c.encoder_noise_counts = nonnegative(p, "delta6.encoder_noise_counts");
   c.seed = seed;
   return c;
 }
+
+namespace {
+
+/// A controller's ParamError ("admittance.damping[2]: must be …") as the
+/// params.yaml key it came from ("leader.B.z"), through `keys` (controller
+/// field → YAML key); a 6-vector's index becomes its component name unless the
+/// YAML key is one scalar for all axes.
+ConfigError yaml_error(const std::string &side, const ctl::ParamError &e,
+                       const std::vector<std::pair<std::string, std::string>> &keys,
+                       const std::vector<std::string> &scalar_keys = {}) {
+  static const char *const kAxis[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  std::string field = e.parameter, index;
+  const size_t b = field.find('[');
+  if (b != std::string::npos) {
+    index = field.substr(b + 1, field.find(']') - b - 1);
+    field = field.substr(0, b);
+  }
+  for (const auto &k : keys) {
+    if (k.first != field) continue;
+    std::string key = k.second;
+    const bool scalar = std::find(scalar_keys.begin(), scalar_keys.end(), key) != scalar_keys.end();
+    if (!index.empty() && !scalar && index.size() == 1 && index[0] >= '0' && index[0] <= '5')
+      key += std::string(".") + kAxis[index[0] - '0'];
+    return ConfigError("bad value for " + key + ": " + e.reason + " (" + side + " controller's " + e.parameter + ")");
+  }
+  return ConfigError(side + ": " + e.message());
+}
+
+}  // namespace
 
 ctl::LeaderParams leader_params(const Params &p) {
   ctl::LeaderParams lp;
@@ -67,7 +121,14 @@ ctl::LeaderParams leader_params(const Params &p) {
   lp.notch.lambda = Vec6::Constant(p.flag("leader.notch.enabled") ? p.num("leader.notch.lambda") : 0.0);
   lp.render.delta6 = delta6_params(p);
   const ctl::ParamError e = lp.validate();
-  if (!e.ok()) throw ConfigError("leader: " + e.message());
+  if (!e.ok())
+    throw yaml_error("leader", e,
+                     {{"admittance.damping", "leader.B"},
+                      {"notch.sample_rate_hz", "rates.f_admt_hz"},
+                      {"notch.f0_hz", "leader.notch.f0_hz"},
+                      {"notch.kappa", "leader.notch.kappa"},
+                      {"notch.lambda", "leader.notch.lambda"}},
+                     {"leader.notch.f0_hz", "leader.notch.kappa", "leader.notch.lambda"});
   return lp;
 }
 
@@ -88,7 +149,15 @@ ctl::FollowerParams follower_params(const Params &p) {
     throw ConfigError("bad value '" + damp + "' for follower.damping_on: expected velocity or velocity_error");
   fp.contact_wrench = p.vec6("follower.contact_wrench");
   const ctl::ParamError e = fp.validate();
-  if (!e.ok()) throw ConfigError("follower: " + e.message());
+  if (!e.ok())
+    throw yaml_error("follower", e,
+                     {{"stiffness", "follower.K"},
+                      {"damping", "follower.B"},
+                      {"tau_v_s", "follower.tau_v_s"},
+                      {"kp", "follower.kp"},
+                      {"ki", "follower.ki"},
+                      {"kd", "follower.kd"},
+                      {"contact_wrench", "follower.contact_wrench"}});
   return fp;
 }
 
@@ -100,20 +169,32 @@ d6::netem::LinkParams link_params(const Params &p, const std::string &net, uint6
   l.delay_mean_s = 1e-3 * p.num(k + ".delay_mean_ms");
   l.delay_std_s = 1e-3 * p.num(k + ".delay_std_ms");
   l.loss_probability = 1e-2 * p.num(k + ".loss_pct");
-  l.allow_reordering = true;
+  l.allow_reordering = p.flag("server.reordering");
   l.seed = seed;
   const std::string bad = l.invalid_field();
-  if (!bad.empty()) throw ConfigError(k + ": invalid " + bad);
+  if (!bad.empty()) {
+    const std::string key = bad == "delay_mean_s" ? "delay_mean_ms" : bad == "delay_std_s" ? "delay_std_ms" : "loss_pct";
+    throw ConfigError("bad value for " + k + "." + key + (key == "loss_pct" ? ": must be in [0, 100]" : ": must be >= 0"));
+  }
   return l;
 }
 
 PlateConfig plate_config(const Params &p, double z_m) {
   PlateConfig c;
   c.z_m = z_m;
-  c.mu = p.num("plate.mu");
-  c.stiffness_npm = p.num("plate.stiffness_npm");
-  c.damping_nspm = p.num("plate.damping_nspm");
+  c.mu = nonnegative(p, "plate.mu");
+  c.stiffness_npm = positive(p, "plate.stiffness_npm");
+  c.damping_nspm = nonnegative(p, "plate.damping_nspm");
   return c;
+}
+
+HandParams hand_params(const Params &p) {
+  HandParams hp;
+  hp.k_npm = positive(p, "hand.k_npm");
+  hp.b_nspm = nonnegative(p, "hand.b_nspm");
+  hp.k_rot_nm_per_rad = nonnegative(p, "hand.k_rot_nm_per_rad");
+  hp.b_rot_nms_per_rad = nonnegative(p, "hand.b_rot_nms_per_rad");
+  return hp;
 }
 
 static int64_t period_ns(const Params &p, const std::string &key) {
@@ -122,15 +203,38 @@ static int64_t period_ns(const Params &p, const std::string &key) {
   return static_cast<int64_t>(std::llround(1e9 / f));
 }
 
+void validate_params(const Params &p) {
+  for (const char *k : {"rates.f_physics_hz", "rates.f_c_hz", "rates.f_admt_hz", "rates.f_impd_hz", "rates.f_tele_hz"})
+    period_ns(p, k);
+  for (const char *side : {"leader", "follower"}) rig_config(p, side, 1);
+  leader_params(p);
+  follower_params(p);
+  for (const std::string &net : p.children("network")) link_params(p, net, 1);
+  plate_config(p, 0.0);
+  hand_params(p);
+  ctl::WatchdogParams wp;
+  wp.timeout_s = p.num("teleop.watchdog_timeout_s");
+  if (!wp.valid()) throw ConfigError("bad value for teleop.watchdog_timeout_s: expected > 0 s");
+  const double legs = p.num("server.legs");
+  if (legs != 1.0 && legs != 2.0) throw ConfigError("bad value for server.legs: expected 1 or 2");
+  p.flag("server.reordering");
+}
+
 Session::Session(const Params &p, const SessionConfig &c)
     : world_(1.0 / p.num("rates.f_physics_hz")),
       l2f_(link_params(p, c.net, 2 * c.seed + 1)),
       f2l_(link_params(p, c.net, 2 * c.seed + 2)),
       l2f2_(link_params(p, c.net, 0x9e3779b97f4a7c15ull ^ (2 * c.seed + 1))),
       f2l2_(link_params(p, c.net, 0x9e3779b97f4a7c15ull ^ (2 * c.seed + 2))) {
+  stop_ = c.stop;
   const double legs = p.num("server.legs");
   if (legs != 1.0 && legs != 2.0) throw ConfigError("bad value for server.legs: expected 1 or 2");
   legs_ = static_cast<int>(legs);
+  ctl::WatchdogParams wp;
+  wp.timeout_s = p.num("teleop.watchdog_timeout_s");
+  if (!wp.valid()) throw ConfigError("bad value for teleop.watchdog_timeout_s: expected > 0 s");
+  lref_.set_params(wp);
+  fdx_.set_params(wp);
   fc_period_ns_ = period_ns(p, "rates.f_c_hz");
   loop_l_ns_ = period_ns(p, "rates.f_admt_hz");
   loop_f_ns_ = period_ns(p, "rates.f_impd_hz");
@@ -194,7 +298,9 @@ void Session::publish_arm_states() {
 
 void Session::leader_tick() {
   ctl::LeaderInput in;
-  in.wrench_hand = leader_->sample().valid ? leader_->sample().wrench_tcp : Vec6::Zero();
+  // An invalid sensor sample reaches the controller as non-finite: it holds its
+  // last safe command and reports the fault (no silent zero wrench).
+  in.wrench_hand = leader_->sample().valid ? leader_->sample().wrench_tcp : kInvalid;
   const ctl::WatchdogStatus ws = lref_.poll(world_.t_ns());
   in.wrench_reference = ctl::haptic_reference(leader_reference_held());
   in.reference_fresh = ws.fresh;
@@ -208,7 +314,7 @@ void Session::follower_tick() {
   in.flange = fflange_meas_;
   in.flange_command_seq = fflange_seq_;
   in.delta6 = delta6_state(*follower_);
-  in.wrench = follower_->sample().valid ? follower_->sample().wrench_tcp : Vec6::Zero();
+  in.wrench = follower_->sample().valid ? follower_->sample().wrench_tcp : kInvalid;
   if (follower_local_target) {
     in.tcp_target = follower_local_target(t_s());
     in.target_fresh = true;
@@ -253,6 +359,7 @@ void Session::deliver() {
 }
 
 void Session::step() {
+  if (stop_ && *stop_) throw Interrupted();
   if (before_step) before_step(*this);
   world_.step();
   const int64_t now = world_.t_ns();

@@ -11,9 +11,11 @@
 /// Experiments replace one end of a stream with a signal generator (the
 /// follower-side wrench injection of Fig. 9–10, the leader-side motion of
 /// Fig. 12) or drive the follower target locally (collision, Fig. 13–14).
+#include <csignal>
 #include <functional>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "control/coupling.hpp"
@@ -22,6 +24,7 @@
 #include "control/watchdog.hpp"
 #include "d6sim/config.hpp"
 #include "netem/netem.hpp"
+#include "world/hand.hpp"
 #include "world/world.hpp"
 
 namespace d6sim {
@@ -33,6 +36,11 @@ d6::control::LeaderParams leader_params(const Params &p);
 d6::control::FollowerParams follower_params(const Params &p);
 d6::netem::LinkParams link_params(const Params &p, const std::string &net, uint64_t seed);
 PlateConfig plate_config(const Params &p, double z_m);
+HandParams hand_params(const Params &p);
+/// Builds and checks every parameter group the experiments share (rates, both
+/// rigs and controllers, every network condition, plate, hand, teleop, server),
+/// whether or not the experiment uses it; throws ConfigError naming the key.
+void validate_params(const Params &p);
 
 struct SessionConfig {
   bool leader = false;
@@ -41,6 +49,13 @@ struct SessionConfig {
   std::optional<double> follower_plate_depth_m;  ///< plate this far below X^F_0 along tool z
   std::string net = "local";
   uint64_t seed = 1;
+  /// When set and non-zero (a signal handler's flag), step() throws Interrupted.
+  const volatile std::sig_atomic_t *stop = nullptr;
+};
+
+/// Thrown by Session::step() when SessionConfig::stop is raised.
+struct Interrupted : std::runtime_error {
+  Interrupted() : std::runtime_error("interrupted") {}
 };
 
 class Session {
@@ -77,6 +92,10 @@ class Session {
   /// The initial TCP poses captured at activation (X^L_0, X^F_0).
   const Vec6 &leader_tcp0() const { return lctl_.tcp_pose_0(); }
   const Vec6 &follower_tcp0() const { return fctl_.tcp_pose_0(); }
+  /// Fresh → stale transitions of the held teleop streams (the watchdog fired):
+  /// the leader's haptic reference W^L_d and the follower's target ΔX^L.
+  uint64_t leader_watchdog_timeouts() const { return lref_.timeouts(); }
+  uint64_t follower_watchdog_timeouts() const { return fdx_.timeouts(); }
   uint64_t leader_faults() const { return lfaults_; }
   uint64_t follower_faults() const { return ffaults_; }
   uint64_t packets_lost() const;
@@ -115,6 +134,7 @@ class Session {
   double dt_l_, dt_f_;
   uint64_t seq_l2f_ = 0, seq_f2l_ = 0;
   uint64_t lfaults_ = 0, ffaults_ = 0;
+  const volatile std::sig_atomic_t *stop_ = nullptr;
 };
 
 }  // namespace d6sim

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "control/types.hpp"
 #include "world/arm_model.hpp"
 #include "world/compliance.hpp"
 
@@ -32,10 +33,10 @@ Mat3 rot_from_rpy(const Vec3 &rpy);
 Vec3 rpy_from_rot(const Mat3 &R);
 /// ω = J_XYZ(rpy)·rates.
 Vec3 omega_from_rates(const Vec3 &rpy, const Vec3 &rates);
-/// TCP pose in the flange frame: vec(T(flange)⁻¹·T(tcp)).
-Vec6 pose_between(const Vec6 &flange, const Vec6 &tcp);
-/// vec(T(a)·T(b)).
-Vec6 pose_compose(const Vec6 &a, const Vec6 &b);
+/// vec(T(a)⁻¹·T(b)) (e.g. the TCP pose in the flange frame) and vec(T(a)·T(b)):
+/// the controllers' own pose helpers (host/control/types.hpp, on se3.h).
+using d6::control::pose_between;
+using d6::control::pose_compose;
 
 struct RigConfig {
   std::string name = "rig";
@@ -44,7 +45,7 @@ struct RigConfig {
   double tcp_mass_kg = 0.2;
   double tcp_inertia_kgm2 = 1.8e-4;  ///< about each axis
   double tip_radius_m = 0.01;        ///< contact sphere whose far point is the TCP
-  std::string sensing = "double";
+  std::string sensing = "fixed";  ///< the firmware pipeline (common/d6fix) by default
   double encoder_noise_counts = 0.0;
   uint32_t seed = 1;
   Vec6 flange0 = Vec6::Zero();       ///< initial flange pose in G; the TCP starts relaxed
@@ -85,6 +86,9 @@ class Rig {
   bool has_plate() const { return plate_ != nullptr; }
   /// Number of steps in which d6_ik failed (TCP outside the mechanism's reach).
   uint64_t ik_failures() const { return ik_failures_; }
+  /// Number of sensor samples the sensing pipeline reported invalid (range
+  /// check, saturation, unreachable pose).
+  uint64_t invalid_samples() const { return invalid_samples_; }
 
  private:
   friend class World;
@@ -109,6 +113,7 @@ class Rig {
   Vec6 contact_ = Vec6::Zero();
   Vec6 ext_ = Vec6::Zero();
   uint64_t ik_failures_ = 0;
+  uint64_t invalid_samples_ = 0;
 };
 
 class World {
