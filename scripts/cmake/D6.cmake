@@ -13,15 +13,37 @@ if(D6_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Subdirectories with their own CMakeLists.txt, added in name order, so each
-# component owns its build file and nobody edits a shared list.
+# d6_add_subdirectories([FOLDER])
+# Subdirectories (of FOLDER, default the current folder) with their own
+# CMakeLists.txt, added in name order, so each component owns its build file
+# and nobody edits a shared list. CONFIGURE_DEPENDS makes an existing build
+# tree notice a newly added folder.
 function(d6_add_subdirectories)
-  file(GLOB _children CONFIGURE_DEPENDS RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt")
+  set(_base "${CMAKE_CURRENT_SOURCE_DIR}")
+  set(_prefix "")
+  if(ARGC GREATER 0)
+    set(_base "${CMAKE_CURRENT_SOURCE_DIR}/${ARGV0}")
+    set(_prefix "${ARGV0}/")
+  endif()
+  file(GLOB _children CONFIGURE_DEPENDS RELATIVE "${_base}" "${_base}/*/CMakeLists.txt")
   list(SORT _children)
   foreach(_c IN LISTS _children)
     get_filename_component(_d "${_c}" DIRECTORY)
-    add_subdirectory("${_d}")
+    add_subdirectory("${_prefix}${_d}")
   endforeach()
+endfunction()
+
+# Properties every test gets: exit 77 = skipped, a timeout (default 300 s),
+# the environment the tests read, and optional labels.
+function(_d6_test_properties name timeout labels env)
+  if(NOT timeout)
+    set(timeout 300)
+  endif()
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${timeout}
+    ENVIRONMENT "D6_SOURCE_DIR=${CMAKE_SOURCE_DIR};D6_BIN_DIR=${D6_BIN_DIR};${env}")
+  if(labels)
+    set_tests_properties(${name} PROPERTIES LABELS "${labels}")
+  endif()
 endfunction()
 
 # d6_add_test(NAME n SOURCES s... [LIBS l...] [ARGS a...] [LABELS x...] [TIMEOUT s])
@@ -34,14 +56,7 @@ function(d6_add_test)
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} cmocka)
   set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
   add_test(NAME ${T_NAME} COMMAND ${T_NAME} ${T_ARGS})
-  if(NOT T_TIMEOUT)
-    set(T_TIMEOUT 300)
-  endif()
-  set_tests_properties(${T_NAME} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${T_TIMEOUT}
-    ENVIRONMENT "D6_SOURCE_DIR=${CMAKE_SOURCE_DIR};D6_BIN_DIR=${D6_BIN_DIR};CMOCKA_MESSAGE_OUTPUT=STDOUT")
-  if(T_LABELS)
-    set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}")
-  endif()
+  _d6_test_properties(${T_NAME} "${T_TIMEOUT}" "${T_LABELS}" "CMOCKA_MESSAGE_OUTPUT=STDOUT")
 endfunction()
 
 # d6_add_script_test(NAME n COMMAND cmd... [LABELS x...] [TIMEOUT s])
@@ -49,14 +64,7 @@ endfunction()
 function(d6_add_script_test)
   cmake_parse_arguments(T "" "NAME;TIMEOUT" "COMMAND;LABELS" ${ARGN})
   add_test(NAME ${T_NAME} COMMAND ${T_COMMAND})
-  if(NOT T_TIMEOUT)
-    set(T_TIMEOUT 300)
-  endif()
-  set_tests_properties(${T_NAME} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${T_TIMEOUT}
-    ENVIRONMENT "D6_SOURCE_DIR=${CMAKE_SOURCE_DIR};D6_BIN_DIR=${D6_BIN_DIR};D6_PYTHON=${D6_PYTHON}")
-  if(T_LABELS)
-    set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}")
-  endif()
+  _d6_test_properties(${T_NAME} "${T_TIMEOUT}" "${T_LABELS}" "D6_PYTHON=${D6_PYTHON}")
 endfunction()
 
 # d6_add_bench(NAME bench-xyz SOURCES s... [LIBS l...])
