@@ -498,9 +498,13 @@ static void test_harness_state_matches_fd(void **state) {
   }
 }
 
-static void test_compose_matches_fd(void **state) {
-  (void)state;
-  rng_t r = {32};
+/// Applies a binary state operator (⊕ or ⊖) to two random analytic
+/// trajectories at a random time and compares it with the finite-difference
+/// state of `fd_tf`, the same operator applied to the poses alone.
+typedef void (*state_op_t)(const se3_state_t *, const se3_state_t *, se3_state_t *);
+
+static void check_op_matches_fd(const char *name, state_op_t op, tf_of_t fd_tf, uint64_t seed) {
+  rng_t r = {seed};
   double worst_v = 0, worst_a = 0;
   for (int n = 0; n < 200; ++n) {
     traj_t ta, tb;
@@ -511,39 +515,25 @@ static void test_compose_matches_fd(void **state) {
     se3_state_t a, b, c, f;
     traj_state(&ta, t, &a);
     traj_state(&tb, t, &b);
-    se3_compose(&a, &b, &c);
-    fd_state(composed_tf, &p, t, 1e-3, &f);
+    op(&a, &b, &c);
+    fd_state(fd_tf, &p, t, 1e-3, &f);
     assert_true(pose_dist(c.pose, f.pose) < 1e-14);
     worst_v = fmax(worst_v, vec_dist(c.twist, f.twist, 6));
     worst_a = fmax(worst_a, vec_dist(c.accel, f.accel, 6));
   }
-  printf("compose vs FD: max |Δtwist| %.3g, max |Δaccel| %.3g\n", worst_v, worst_a);
+  printf("%s vs FD: max |Δtwist| %.3g, max |Δaccel| %.3g\n", name, worst_v, worst_a);
   assert_true(worst_v < 1e-7);
   assert_true(worst_a < 1e-5);
 }
 
+static void test_compose_matches_fd(void **state) {
+  (void)state;
+  check_op_matches_fd("compose", se3_compose, composed_tf, 32);
+}
+
 static void test_difference_matches_fd(void **state) {
   (void)state;
-  rng_t r = {33};
-  double worst_v = 0, worst_a = 0;
-  for (int n = 0; n < 200; ++n) {
-    traj_t ta, tb;
-    traj_rand(&r, &ta);
-    traj_rand(&r, &tb);
-    pair_t p = {&ta, &tb};
-    double t = rng_uniform(&r, 0.0, 5.0);
-    se3_state_t a, b, c, f;
-    traj_state(&ta, t, &a);
-    traj_state(&tb, t, &b);
-    se3_difference(&a, &b, &c);
-    fd_state(differenced_tf, &p, t, 1e-3, &f);
-    assert_true(pose_dist(c.pose, f.pose) < 1e-14);
-    worst_v = fmax(worst_v, vec_dist(c.twist, f.twist, 6));
-    worst_a = fmax(worst_a, vec_dist(c.accel, f.accel, 6));
-  }
-  printf("difference vs FD: max |Δtwist| %.3g, max |Δaccel| %.3g\n", worst_v, worst_a);
-  assert_true(worst_v < 1e-7);
-  assert_true(worst_a < 1e-5);
+  check_op_matches_fd("difference", se3_difference, differenced_tf, 33);
 }
 
 static void test_transport_terms_individually(void **state) {
