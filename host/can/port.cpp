@@ -1,6 +1,10 @@
 #include "can/port.hpp"
 
+#include <poll.h>
 #include <time.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include "can/socketcan.hpp"
 #include "can/udp_bus.hpp"
@@ -35,6 +39,27 @@ bool filters_accept(const std::vector<Filter> &filters, uint32_t id) {
     if ((id & f.mask) == (f.id & f.mask)) return true;
   }
   return false;
+}
+
+std::string errno_text(const std::string &what, int err) {
+  return what + ": " + std::strerror(err);
+}
+
+IoResult wait_readable(int fd, int wake_fd, int64_t deadline_ns, const char *who,
+                       std::string *error) {
+  int wait_ms = -1;
+  if (deadline_ns >= 0) {
+    const int64_t left = deadline_ns - monotonic_ns();
+    if (left <= 0) return IoResult::Timeout;
+    wait_ms = static_cast<int>((left + 999999) / 1000000);
+  }
+  pollfd p[2] = {{fd, POLLIN, 0}, {wake_fd, POLLIN, 0}};
+  if (::poll(p, 2, wait_ms) < 0) {
+    if (errno == EINTR) return IoResult::Timeout;  // let the caller look at its signal flags
+    *error = errno_text(std::string(who) + ": poll", errno);
+    return IoResult::Error;
+  }
+  return IoResult::Ok;
 }
 
 std::unique_ptr<Port> open_port(const std::string &uri) {

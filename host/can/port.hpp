@@ -95,4 +95,16 @@ std::unique_ptr<Port> open_port(const std::string &uri);
 /// True if a frame passes a filter list (empty list: true).
 bool filters_accept(const std::vector<Filter> &filters, uint32_t id);
 
+// Helpers shared by the backends.
+
+/// "what: strerror(err)".
+std::string errno_text(const std::string &what, int err);
+
+/// Waits until fd or wake_fd is readable, or deadline_ns (monotonic, < 0: no
+/// deadline) has passed. Ok: read again; Timeout: the deadline passed or a
+/// signal interrupted the wait; Error: poll failed (*error says why, prefixed
+/// with `who`).
+IoResult wait_readable(int fd, int wake_fd, int64_t deadline_ns, const char *who,
+                       std::string *error);
+
 }  // namespace d6::can

@@ -18,10 +18,6 @@ namespace {
 
 constexpr int kSendTimeoutMs = 10;
 
-std::string errno_text(const std::string &what, int err) {
-  return what + ": " + std::strerror(err);
-}
-
 int64_t realtime_ns() {
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);
@@ -191,18 +187,8 @@ IoResult SocketCanPort::receive(TimedFrame &out, int timeout_ms) {
       last_error_ = errno_text("socketcan: recvmsg", errno);
       return IoResult::Error;
     }
-    int wait_ms = -1;
-    if (deadline >= 0) {
-      const int64_t left = deadline - monotonic_ns();
-      if (left <= 0) return IoResult::Timeout;
-      wait_ms = static_cast<int>((left + 999999) / 1000000);
-    }
-    pollfd p[2] = {{fd_, POLLIN, 0}, {wake_fd_, POLLIN, 0}};
-    if (::poll(p, 2, wait_ms) < 0) {
-      if (errno == EINTR) return IoResult::Timeout;
-      last_error_ = errno_text("socketcan: poll", errno);
-      return IoResult::Error;
-    }
+    const IoResult w = wait_readable(fd_, wake_fd_, deadline, "socketcan", &last_error_);
+    if (w != IoResult::Ok) return w;
   }
 }
 

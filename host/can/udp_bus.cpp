@@ -37,10 +37,6 @@ bool len_valid(uint8_t len, bool fd) {
   return len == 12 || len == 16 || len == 20 || len == 24 || len == 32 || len == 48 || len == 64;
 }
 
-std::string errno_text(const char *what, int err) {
-  return std::string(what) + ": " + std::strerror(err);
-}
-
 uint32_t random_sender_id() {
   uint32_t v = 0;
   if (getrandom(&v, sizeof v, 0) != static_cast<ssize_t>(sizeof v)) {
@@ -263,19 +259,8 @@ IoResult UdpBusPort::receive(TimedFrame &out, int timeout_ms) {
       last_error_ = errno_text("udp bus: recv", errno);
       return IoResult::Error;
     }
-    int wait_ms = -1;
-    if (deadline >= 0) {
-      const int64_t left = deadline - monotonic_ns();
-      if (left <= 0) return IoResult::Timeout;
-      wait_ms = static_cast<int>((left + 999999) / 1000000);
-    }
-    pollfd p[2] = {{fd_, POLLIN, 0}, {wake_fd_, POLLIN, 0}};
-    const int r = ::poll(p, 2, wait_ms);
-    if (r < 0) {
-      if (errno == EINTR) return IoResult::Timeout;  // let the caller look at its signal flags
-      last_error_ = errno_text("udp bus: poll", errno);
-      return IoResult::Error;
-    }
+    const IoResult w = wait_readable(fd_, wake_fd_, deadline, "udp bus", &last_error_);
+    if (w != IoResult::Ok) return w;
   }
 }
 
