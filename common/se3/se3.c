@@ -119,17 +119,17 @@ void se3_rpy_from_rot(const double R[3][3], double rpy[3]) {
 
 void se3_tf_from_pose(const double pose[6], se3_tf_t *out) {
   se3_rot_from_rpy(&pose[3], out->R);
-  out->p[0] = pose[0];
-  out->p[1] = pose[1];
-  out->p[2] = pose[2];
+  out->p_m[0] = pose[0];
+  out->p_m[1] = pose[1];
+  out->p_m[2] = pose[2];
 }
 
 void se3_pose_from_tf(const se3_tf_t *T, double pose[6]) {
   double rpy[3];
   se3_rpy_from_rot(T->R, rpy);
-  pose[0] = T->p[0];
-  pose[1] = T->p[1];
-  pose[2] = T->p[2];
+  pose[0] = T->p_m[0];
+  pose[1] = T->p_m[1];
+  pose[2] = T->p_m[2];
   pose[3] = rpy[0];
   pose[4] = rpy[1];
   pose[5] = rpy[2];
@@ -138,8 +138,8 @@ void se3_pose_from_tf(const se3_tf_t *T, double pose[6]) {
 void se3_tf_mul(const se3_tf_t *a, const se3_tf_t *b, se3_tf_t *out) {
   se3_tf_t t;
   mat_mul(a->R, b->R, t.R);
-  rot_apply(a, b->p, t.p);
-  for (int i = 0; i < 3; ++i) t.p[i] += a->p[i];
+  rot_apply(a, b->p_m, t.p_m);
+  for (int i = 0; i < 3; ++i) t.p_m[i] += a->p_m[i];
   *out = t;
 }
 
@@ -148,17 +148,17 @@ void se3_tf_inv(const se3_tf_t *a, se3_tf_t *out) {
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) t.R[i][j] = a->R[j][i];
   }
-  rot_apply_t(a, a->p, t.p);
-  for (int i = 0; i < 3; ++i) t.p[i] = -t.p[i];
+  rot_apply_t(a, a->p_m, t.p_m);
+  for (int i = 0; i < 3; ++i) t.p_m[i] = -t.p_m[i];
   *out = t;
 }
 
 void se3_tf_apply(const se3_tf_t *T, const double x[3], double y[3]) {
   double t[3];
   rot_apply(T, x, t);
-  y[0] = t[0] + T->p[0];
-  y[1] = t[1] + T->p[1];
-  y[2] = t[2] + T->p[2];
+  y[0] = t[0] + T->p_m[0];
+  y[1] = t[1] + T->p_m[1];
+  y[2] = t[2] + T->p_m[2];
 }
 
 /* ---- Euler-rate Jacobian ---- */

@@ -49,10 +49,10 @@ typedef enum {
 /// Default threshold on |cos ϑ| below which the Euler-rate inverse is refused.
 #define SE3_GIMBAL_MIN_COS 1e-6
 
-/// Homogeneous transform: rotation R (row-major, R[row][col]) and translation p (m).
+/// Homogeneous transform: rotation R (row-major, R[row][col]) and translation p_m.
 typedef struct {
   double R[3][3];
-  double p[3];
+  double p_m[3];  ///< translation, m
 } se3_tf_t;
 
 /// Frame state χ = (pose, twist, acceleration); see the file comment.

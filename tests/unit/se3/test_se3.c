@@ -63,7 +63,7 @@ static double tf_dist(const se3_tf_t *a, const se3_tf_t *b) {
   double m = 0.0;
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) m = fmax(m, fabs(a->R[i][j] - b->R[i][j]));
-    m = fmax(m, fabs(a->p[i] - b->p[i]));
+    m = fmax(m, fabs(a->p_m[i] - b->p_m[i]));
   }
   return m;
 }
@@ -173,8 +173,8 @@ static void fd_state(tf_of_t fn, const void *ctx, double t, double h, se3_state_
   for (int i = 0; i < 3; ++i) {
     double pd = 0, pdd = 0;
     for (int k = 0; k < 5; ++k) {
-      pd += c1[k] * T[k].p[i];
-      pdd += c2[k] * T[k].p[i];
+      pd += c1[k] * T[k].p_m[i];
+      pdd += c2[k] * T[k].p_m[i];
     }
     s->twist[i] = pd / h;
     s->accel[i] = pdd / (h * h);
@@ -391,10 +391,10 @@ static void test_group_properties_transforms(void **state) {
     assert_true(tf_dist(&L, &R) < 1e-14);
     // apply agrees with mul on the translation part
     double q[3], q2[3];
-    se3_tf_apply(&A, B.p, q);
+    se3_tf_apply(&A, B.p_m, q);
     se3_tf_mul(&A, &B, &P);
-    assert_true(vec_dist(q, P.p, 3) < 1e-15);
-    memcpy(q2, B.p, sizeof q2);
+    assert_true(vec_dist(q, P.p_m, 3) < 1e-15);
+    memcpy(q2, B.p_m, sizeof q2);
     se3_tf_apply(&A, q2, q2);
     assert_true(vec_dist(q, q2, 3) == 0.0);
   }
