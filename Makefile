@@ -56,7 +56,7 @@ bench: setup
 	@bash scripts/bench $(BUILD)/bench
 
 firmware:
-	cmake -S firmware -B $(BUILD)/firmware $(GEN) -DCMAKE_TOOLCHAIN_FILE=$(CURDIR)/firmware/cmake/arm-none-eabi.cmake -DCMAKE_BUILD_TYPE=Release -DD6_WERROR=$(WERROR)
+	cmake -S firmware -B $(BUILD)/firmware $(GEN) -DCMAKE_EXPORT_COMPILE_COMMANDS=ON -DCMAKE_TOOLCHAIN_FILE=$(CURDIR)/firmware/cmake/arm-none-eabi.cmake -DCMAKE_BUILD_TYPE=Release -DD6_WERROR=$(WERROR)
 	cmake --build $(BUILD)/firmware -j $(JOBS)
 
 flash: firmware
