@@ -108,7 +108,7 @@ static void test_samples_match_double_model(void **state) {
     d6_can_frame_t out[D6_CAN_MAX_FRAMES_PER_SAMPLE];
     const size_t nf = d6_app_update(&app, fr, NULL, out, D6_CAN_MAX_FRAMES_PER_SAMPLE);
     double w[6], x[6];
-    uint8_t st, seq;
+    uint8_t st = 0, seq = 0;
     decode_classic(out, nf, w, x, &st, &seq);
     assert_int_equal(seq, (uint8_t)n);
     if (st & D6_CAN_ST_SATURATED) continue;
