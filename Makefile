@@ -50,9 +50,14 @@ test-asan:
 demo: setup build
 	@bash scripts/demo
 
+# The build's output goes to build/bench/build.log (shown if it fails), so
+# what `make bench` prints is the figures, one `name: value unit` per line.
 bench: setup
-	cmake -S . -B $(BUILD)/bench $(GEN) -DCMAKE_BUILD_TYPE=Release -DD6_BIN_DIR=$(CURDIR)/$(BUILD)/bench/bin
-	cmake --build $(BUILD)/bench -j $(JOBS)
+	@mkdir -p $(BUILD)/bench
+	@echo "== bench: optimised build in $(BUILD)/bench (log: $(BUILD)/bench/build.log) =="
+	@{ cmake -S . -B $(BUILD)/bench $(GEN) -DCMAKE_BUILD_TYPE=Release -DD6_BIN_DIR=$(CURDIR)/$(BUILD)/bench/bin \
+	   && cmake --build $(BUILD)/bench -j $(JOBS); } > $(BUILD)/bench/build.log 2>&1 \
+	  || { cat $(BUILD)/bench/build.log; exit 1; }
 	@bash scripts/bench $(BUILD)/bench
 
 firmware:
