@@ -404,6 +404,15 @@ static void test_moment_and_torque_form(void **state) {
   }
 }
 
+/// out = a·b (3×3).
+static void mat3_mul(const double a[3][3], const double b[3][3], double out[3][3]) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      out[i][j] = 0;
+      for (int k = 0; k < 3; ++k) out[i][j] += a[i][k] * b[k][j];
+    }
+}
+
 /// The FK orientation is the rotation Rz(θ6)·Rx(θ4)·Ry(θ5), in the XYZ
 /// convention of se3.h (se3_rot_from_rpy / se3_rpy_from_rot agree with it).
 static void test_orientation_matches_se3(void **state) {
@@ -421,16 +430,8 @@ static void test_orientation_matches_se3(void **state) {
     se3_rot_from_rpy(rz, Rz);
     se3_rot_from_rpy(rx, Rx);
     se3_rot_from_rpy(ry, Ry);
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        T[i][j] = 0;
-        for (int k = 0; k < 3; ++k) T[i][j] += Rz[i][k] * Rx[k][j];
-      }
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        Rf[i][j] = 0;
-        for (int k = 0; k < 3; ++k) Rf[i][j] += T[i][k] * Ry[k][j];
-      }
+    mat3_mul(Rz, Rx, T);
+    mat3_mul(T, Ry, Rf);
     se3_rot_from_rpy(pose + 3, R);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) worst = fmax(worst, fabs(R[i][j] - Rf[i][j]));
