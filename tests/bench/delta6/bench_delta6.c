@@ -10,6 +10,7 @@
 #include <stdio.h>
 
 #include "d6_bench.h"
+#include "d6_splitmix.h"
 #include "delta6/delta6.h"
 
 #define NS 512
@@ -23,13 +24,7 @@ typedef struct {
   int failures;
 } ctx_t;
 
-static double rnd(uint64_t *s) {
-  uint64_t z = (*s += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  z ^= z >> 31;
-  return (double)(z >> 11) * (1.0 / 9007199254740992.0);
-}
+static double rnd(uint64_t *s) { return d6_splitmix_unit(s); }
 
 static void fwd(void *vc) {
   ctx_t *c = vc;

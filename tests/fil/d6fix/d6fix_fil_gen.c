@@ -13,14 +13,10 @@
 
 #include "d6fix/d6fix_params.h"
 #include "fil_format.h"
+#include "d6_splitmix.h"
 
 static uint64_t rng_state;
-static uint32_t rng32(void) { /* splitmix64 */
-  uint64_t z = (rng_state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return (uint32_t)((z ^ (z >> 31)) >> 32);
-}
+static uint32_t rng32(void) { return (uint32_t)(d6_splitmix64(&rng_state) >> 32); }
 static int32_t rng_range(int32_t lo, int32_t hi) { return lo + (int32_t)(rng32() % (uint32_t)(hi - lo + 1)); }
 
 static void put16(uint8_t *b, uint32_t v) {

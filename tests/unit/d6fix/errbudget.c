@@ -1,6 +1,7 @@
 /// @file errbudget.c
 /// See errbudget.h.
 #include "errbudget.h"
+#include "d6_splitmix.h"
 
 #include <math.h>
 #include <string.h>
@@ -9,12 +10,7 @@
 
 #define EB_PI 3.14159265358979323846
 
-static uint64_t eb_next(uint64_t *s) { /* splitmix64 */
-  uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
+static uint64_t eb_next(uint64_t *s) { return d6_splitmix64(s); }
 
 static double wrap_pi(double a) {
   while (a > EB_PI)

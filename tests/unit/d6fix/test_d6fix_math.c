@@ -17,16 +17,12 @@
 
 /* the private tables, checked entry by entry (a stale generated file fails) */
 #include "../../../common/d6fix/d6fix_tables.h"
+#include "d6_splitmix.h"
 
 #define PI 3.14159265358979323846
 
 static uint64_t rng = 12345;
-static uint64_t next64(void) {
-  uint64_t z = (rng += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
+static uint64_t next64(void) { return d6_splitmix64(&rng); }
 
 static void test_tables(void **state) {
   (void)state;

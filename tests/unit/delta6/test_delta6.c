@@ -12,6 +12,7 @@
 
 #include "delta6/delta6.h"
 #include "se3/se3.h"
+#include "d6_splitmix.h"
 
 #define NVAR 2
 #define PI 3.14159265358979323846
@@ -19,13 +20,7 @@ static const d6_variant_t variants[NVAR] = {D6_VARIANT_ORIGINAL,
                                             D6_VARIANT_DOUBLE_SPRINGS_ROLL_PITCH};
 
 /* splitmix64: fixed seeds, reproducible samples */
-static double rnd(uint64_t *s) {
-  uint64_t z = (*s += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  z ^= z >> 31;
-  return (double)(z >> 11) * (1.0 / 9007199254740992.0);
-}
+static double rnd(uint64_t *s) { return d6_splitmix_unit(s); }
 static double uni(uint64_t *s, double lo, double hi) { return lo + (hi - lo) * rnd(s); }
 
 static void params_for(int v, d6_params_t *p) {

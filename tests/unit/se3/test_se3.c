@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "se3/se3.h"
+#include "d6_splitmix.h"
 
 static const double PI = 3.14159265358979323846;
 
@@ -23,12 +24,7 @@ typedef struct {
   uint64_t s;
 } rng_t;
 
-static uint64_t rng_next(rng_t *r) {
-  uint64_t z = (r->s += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
+static uint64_t rng_next(rng_t *r) { return d6_splitmix64(&r->s); }
 
 /// Uniform in [lo, hi).
 static double rng_uniform(rng_t *r, double lo, double hi) {
