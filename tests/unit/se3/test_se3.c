@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "se3/se3.h"
+#include "d6_splitmix.h"
 
 static const double PI = 3.14159265358979323846;
 
@@ -23,12 +24,7 @@ typedef struct {
   uint64_t s;
 } rng_t;
 
-static uint64_t rng_next(rng_t *r) {
-  uint64_t z = (r->s += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
+static uint64_t rng_next(rng_t *r) { return d6_splitmix64(&r->s); }
 
 /// Uniform in [lo, hi).
 static double rng_uniform(rng_t *r, double lo, double hi) {
@@ -63,7 +59,7 @@ static double tf_dist(const se3_tf_t *a, const se3_tf_t *b) {
   double m = 0.0;
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) m = fmax(m, fabs(a->R[i][j] - b->R[i][j]));
-    m = fmax(m, fabs(a->p[i] - b->p[i]));
+    m = fmax(m, fabs(a->p_m[i] - b->p_m[i]));
   }
   return m;
 }
@@ -173,8 +169,8 @@ static void fd_state(tf_of_t fn, const void *ctx, double t, double h, se3_state_
   for (int i = 0; i < 3; ++i) {
     double pd = 0, pdd = 0;
     for (int k = 0; k < 5; ++k) {
-      pd += c1[k] * T[k].p[i];
-      pdd += c2[k] * T[k].p[i];
+      pd += c1[k] * T[k].p_m[i];
+      pdd += c2[k] * T[k].p_m[i];
     }
     s->twist[i] = pd / h;
     s->accel[i] = pdd / (h * h);
@@ -391,10 +387,10 @@ static void test_group_properties_transforms(void **state) {
     assert_true(tf_dist(&L, &R) < 1e-14);
     // apply agrees with mul on the translation part
     double q[3], q2[3];
-    se3_tf_apply(&A, B.p, q);
+    se3_tf_apply(&A, B.p_m, q);
     se3_tf_mul(&A, &B, &P);
-    assert_true(vec_dist(q, P.p, 3) < 1e-15);
-    memcpy(q2, B.p, sizeof q2);
+    assert_true(vec_dist(q, P.p_m, 3) < 1e-15);
+    memcpy(q2, B.p_m, sizeof q2);
     se3_tf_apply(&A, q2, q2);
     assert_true(vec_dist(q, q2, 3) == 0.0);
   }
@@ -498,9 +494,13 @@ static void test_harness_state_matches_fd(void **state) {
   }
 }
 
-static void test_compose_matches_fd(void **state) {
-  (void)state;
-  rng_t r = {32};
+/// Applies a binary state operator (⊕ or ⊖) to two random analytic
+/// trajectories at a random time and compares it with the finite-difference
+/// state of `fd_tf`, the same operator applied to the poses alone.
+typedef void (*state_op_t)(const se3_state_t *, const se3_state_t *, se3_state_t *);
+
+static void check_op_matches_fd(const char *name, state_op_t op, tf_of_t fd_tf, uint64_t seed) {
+  rng_t r = {seed};
   double worst_v = 0, worst_a = 0;
   for (int n = 0; n < 200; ++n) {
     traj_t ta, tb;
@@ -511,39 +511,25 @@ static void test_compose_matches_fd(void **state) {
     se3_state_t a, b, c, f;
     traj_state(&ta, t, &a);
     traj_state(&tb, t, &b);
-    se3_compose(&a, &b, &c);
-    fd_state(composed_tf, &p, t, 1e-3, &f);
+    op(&a, &b, &c);
+    fd_state(fd_tf, &p, t, 1e-3, &f);
     assert_true(pose_dist(c.pose, f.pose) < 1e-14);
     worst_v = fmax(worst_v, vec_dist(c.twist, f.twist, 6));
     worst_a = fmax(worst_a, vec_dist(c.accel, f.accel, 6));
   }
-  printf("compose vs FD: max |Δtwist| %.3g, max |Δaccel| %.3g\n", worst_v, worst_a);
+  printf("%s vs FD: max |Δtwist| %.3g, max |Δaccel| %.3g\n", name, worst_v, worst_a);
   assert_true(worst_v < 1e-7);
   assert_true(worst_a < 1e-5);
 }
 
+static void test_compose_matches_fd(void **state) {
+  (void)state;
+  check_op_matches_fd("compose", se3_compose, composed_tf, 32);
+}
+
 static void test_difference_matches_fd(void **state) {
   (void)state;
-  rng_t r = {33};
-  double worst_v = 0, worst_a = 0;
-  for (int n = 0; n < 200; ++n) {
-    traj_t ta, tb;
-    traj_rand(&r, &ta);
-    traj_rand(&r, &tb);
-    pair_t p = {&ta, &tb};
-    double t = rng_uniform(&r, 0.0, 5.0);
-    se3_state_t a, b, c, f;
-    traj_state(&ta, t, &a);
-    traj_state(&tb, t, &b);
-    se3_difference(&a, &b, &c);
-    fd_state(differenced_tf, &p, t, 1e-3, &f);
-    assert_true(pose_dist(c.pose, f.pose) < 1e-14);
-    worst_v = fmax(worst_v, vec_dist(c.twist, f.twist, 6));
-    worst_a = fmax(worst_a, vec_dist(c.accel, f.accel, 6));
-  }
-  printf("difference vs FD: max |Δtwist| %.3g, max |Δaccel| %.3g\n", worst_v, worst_a);
-  assert_true(worst_v < 1e-7);
-  assert_true(worst_a < 1e-5);
+  check_op_matches_fd("difference", se3_difference, differenced_tf, 33);
 }
 
 static void test_transport_terms_individually(void **state) {
