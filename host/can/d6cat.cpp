@@ -50,7 +50,9 @@ const char kUsage[] =
     "  --quiet           no per-sample lines, only the summary\n"
     "  --help            this text\n"
     "\n"
-    "Exit status 0 on success or SIGINT, 1 with a one-line reason on error, 2 on bad usage.\n";
+    "Exit status 0 on success or SIGINT, 1 with a one-line reason on error, 2 on bad usage.\n"
+    "A sensor whose INFO names another CAN protocol version is an error (its values\n"
+    "would be decoded on the wrong scales); --frames only warns.\n";
 
 [[noreturn]] void die(const std::string &why, int code = 1) {
   std::fprintf(stderr, "d6cat: %s\n", why.c_str());
@@ -195,8 +197,8 @@ void print_frame(const d6_can_msg_t &m, const d6_can_frame_t &f, int64_t t_ns, i
                   m.u.status.uptime_s);
       break;
     case D6_CAN_MSG_INFO:
-      std::printf(" fw=%u.%u.%u crc=0x%08" PRIx32, m.u.info.fw_major, m.u.info.fw_minor,
-                  m.u.info.fw_patch, m.u.info.config_crc);
+      std::printf(" fw=%u.%u.%u protocol=%u crc=0x%08" PRIx32, m.u.info.fw_major,
+                  m.u.info.fw_minor, m.u.info.fw_patch, m.u.info.protocol, m.u.info.config_crc);
       break;
     case D6_CAN_MSG_ACK:
       std::printf(" opcode=%u token=%u result=%u (%s)", m.u.ack.opcode, m.u.ack.token,
@@ -359,6 +361,7 @@ int main(int argc, char **argv) {
         r = client.query(static_cast<int>(timeout_ms));
         report(c.name, r);
         print_status(client.heartbeat(), static_cast<uint8_t>(node));
+        if (client.protocol_mismatch()) die(client.protocol_error());
         return;
       default:
         return;
@@ -392,6 +395,7 @@ int main(int argc, char **argv) {
   if (!listen) return 0;
   printing = true;
 
+  bool warned_protocol = false;
   const int64_t end_ns = duration_s > 0 ? t0 + static_cast<int64_t>(duration_s * 1e9) : -1;
   while (!g_stop && (count < 0 || printed < count)) {
     int slice = 100;
@@ -402,6 +406,13 @@ int main(int argc, char **argv) {
     }
     if (client.poll(slice) < 0) {
       die("port " + uri + ": " + (port->is_open() ? port->last_error() : std::string("closed")));
+    }
+    // Samples of a sensor on other wire scales are withheld by the client:
+    // say so instead of printing nothing (--frames still shows its frames).
+    if (client.protocol_mismatch()) {
+      if (!frames) die(client.protocol_error());
+      if (!warned_protocol) std::fprintf(stderr, "d6cat: %s\n", client.protocol_error().c_str());
+      warned_protocol = true;
     }
   }
   const auto &st = client.stats();

@@ -96,6 +96,13 @@ uint32_t SensorClient::frames_per_sample(uint8_t content, d6_can_layout_t layout
   return static_cast<uint32_t>(popcount8(frames_for_content(content, layout)));
 }
 
+std::string SensorClient::protocol_error() const {
+  if (!protocol_mismatch()) return {};
+  return "sensor node " + std::to_string(node_) + " speaks CAN protocol version " +
+         std::to_string(hb_.info.protocol) + ", this host version " +
+         std::to_string(D6_CAN_PROTOCOL_VERSION) + " (wire scales differ): samples withheld";
+}
+
 int64_t SensorClient::heartbeat_age_ns(int64_t now_ns) const {
   return hb_.status_t_ns == 0 ? -1 : now_ns - hb_.status_t_ns;
 }
@@ -213,6 +220,10 @@ void SensorClient::deliver() {
   last_seq_ = cur_.seq;
   last_t_ns_ = cur_.t_ns;
   last_layout_ = cur_.layout;
+  if (protocol_mismatch()) {
+    ++stats_.protocol_mismatch_samples;  // scales differ: values would be wrong
+    return;
+  }
   latest_ = cur_;
   if (on_sample_) on_sample_(cur_);
 }

@@ -58,6 +58,7 @@ struct ClientStats {
   uint64_t heartbeats = 0;          ///< STATUS frames
   uint64_t reboots = 0;             ///< uptime went backwards
   uint64_t acks = 0;                ///< ACK frames (matched or not)
+  uint64_t protocol_mismatch_samples = 0;  ///< withheld: INFO names another protocol version
 };
 
 /// Why a command failed.
@@ -130,6 +131,17 @@ class SensorClient {
   const std::optional<Sample> &latest() const { return latest_; }
   /// Content the assembler expects: from STATUS/SET_STREAM, else learned from the frames.
   uint8_t expected_content() const;
+  /// True once an INFO frame reported a protocol version other than
+  /// D6_CAN_PROTOCOL_VERSION (e.g. a sensor still on the v1 wire scales, whose
+  /// values this host would decode wrongly). From then on samples are not
+  /// delivered (counted in ClientStats::protocol_mismatch_samples) until an
+  /// INFO with the right version arrives; frames, STATUS and ACKs still are.
+  /// Before the first INFO (≤ 100 ms into a stream) the version is unknown.
+  bool protocol_mismatch() const {
+    return hb_.info_t_ns != 0 && hb_.info.protocol != D6_CAN_PROTOCOL_VERSION;
+  }
+  /// One line for a user when protocol_mismatch(), else empty.
+  std::string protocol_error() const;
 
  private:
   void handle_stream(const d6_can_msg_t &m, int64_t t_ns);

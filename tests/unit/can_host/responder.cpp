@@ -53,7 +53,7 @@ void Responder::send_heartbeat() {
   s.layout = cfg_.layout;
   s.rate_hz = cfg_.rate_hz;
   s.uptime_s = static_cast<uint32_t>((d6::can::monotonic_ns() - boot_ns_) / 1000000000LL);
-  d6_can_info_t info{0, 1, 0, D6_CAN_PROTOCOL_VERSION, 0xC0FFEE11U};
+  d6_can_info_t info{0, 1, 0, cfg_.protocol, 0xC0FFEE11U};
   d6_can_frame_t f;
   if (d6_can_pack_status(cfg_.node, &s, &f) == D6_CAN_OK) port_->send(f);
   if (d6_can_pack_info(cfg_.node, &info, &f) == D6_CAN_OK) port_->send(f);

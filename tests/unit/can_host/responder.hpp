@@ -29,6 +29,8 @@ struct ResponderConfig {
   std::function<bool(uint32_t seq)> drop_sample;
   /// Frames (index within the sample) for which this returns true are not sent.
   std::function<bool(uint32_t seq, size_t frame_index)> drop_frame;
+  /// Protocol version in INFO (another one plays a sensor on other wire scales).
+  uint8_t protocol = D6_CAN_PROTOCOL_VERSION;
   /// Opcodes that get no ACK at all (to test timeouts).
   uint32_t mute_opcodes_mask = 0;
 };

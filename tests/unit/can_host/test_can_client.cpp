@@ -327,6 +327,12 @@ struct Feeder {
     tf.t_ns = t;
     c->handle(tf);
   }
+  void info(uint8_t protocol) {
+    const d6_can_info_t in{0, 1, 0, protocol, 0x12345678U};
+    d6_can_frame_t f;
+    assert_int_equal(d6_can_pack_info(6, &in, &f), D6_CAN_OK);
+    feed(f);
+  }
   void status(uint32_t uptime_s) {
     d6_can_status_t st{};
     st.streaming = true;
@@ -415,11 +421,48 @@ static void test_assembly_by_hand(void **) {
   assert_true(st.malformed > 0 && st.not_delta6 > 0 && st.other_nodes > 0);
 }
 
+// A sensor whose INFO names another protocol version (e.g. v1, other wire
+// scales): the client flags it and withholds its samples until an INFO with
+// our version arrives; before any INFO samples are delivered.
+static void test_protocol_version_mismatch(void **) {
+  Feeder f(7);
+  f.status(10);
+  f.sample(0);
+  f.sample(1);
+  assert_int_equal(f.got.size(), 2);
+  assert_false(f.c->protocol_mismatch());
+  assert_true(f.c->protocol_error().empty());
+  f.info(D6_CAN_PROTOCOL_VERSION);
+  f.sample(2);
+  assert_int_equal(f.got.size(), 3);
+  assert_false(f.c->protocol_mismatch());
+
+  f.info(static_cast<uint8_t>(D6_CAN_PROTOCOL_VERSION - 1U));
+  assert_true(f.c->protocol_mismatch());
+  const std::string why = f.c->protocol_error();
+  assert_non_null(std::strstr(why.c_str(), "protocol version 1"));
+  for (uint32_t k = 3; k < 10; ++k) f.sample(k);
+  assert_int_equal(f.got.size(), 3);  // none delivered
+  assert_int_equal(f.c->stats().protocol_mismatch_samples, 7);
+  assert_true(f.c->latest().has_value());
+  assert_int_equal(f.c->latest()->seq, 2);  // latest() is not updated either
+  assert_int_equal(f.c->stats().lost_samples, 0);  // still tracked by sequence
+
+  f.info(D6_CAN_PROTOCOL_VERSION + 1U);
+  assert_true(f.c->protocol_mismatch());
+  f.info(D6_CAN_PROTOCOL_VERSION);
+  assert_false(f.c->protocol_mismatch());
+  f.sample(10);
+  assert_int_equal(f.got.size(), 4);
+  assert_int_equal(f.got.back().seq, 10);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_stream_values_classic), cmocka_unit_test(test_loss_counting_wraparound),
       cmocka_unit_test(test_commands_ack_nack),     cmocka_unit_test(test_timeout_no_sensor),
       cmocka_unit_test(test_two_sensors_one_bus),   cmocka_unit_test(test_assembly_by_hand),
+      cmocka_unit_test(test_protocol_version_mismatch),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

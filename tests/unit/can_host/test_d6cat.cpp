@@ -142,8 +142,33 @@ static void test_errors(void **) {
   assert_true(r.out.find("usage: d6cat") != std::string::npos);
 }
 
+// A sensor on protocol version 1 (other wire scales): d6cat refuses its
+// samples with one line naming both versions, exit 1; --query too; --frames
+// still prints the frames and warns once.
+static void test_protocol_mismatch(void **) {
+  const std::string uri = d6test::private_bus(2);
+  d6test::ResponderConfig cfg;
+  cfg.node = 5;
+  cfg.protocol = static_cast<uint8_t>(D6_CAN_PROTOCOL_VERSION - 1U);
+  d6test::Responder resp(d6::can::open_port(uri), cfg);
+  Run r = run({"--can", uri, "--node", "5", "--duration", "3", "--quiet"});
+  assert_int_equal(r.status, 1);
+  assert_int_equal(count_lines(r.err, "\n"), 1);
+  assert_true(r.err.find("speaks CAN protocol version 1, this host version 2") !=
+              std::string::npos);
+  r = run({"--can", uri, "--node", "5", "--query"});
+  assert_int_equal(r.status, 1);
+  assert_true(r.out.find("protocol=1") != std::string::npos);
+  assert_true(r.err.find("protocol version 1") != std::string::npos);
+  r = run({"--can", uri, "--node", "5", "--frames", "--duration", "0.4"});
+  assert_int_equal(r.status, 0);
+  assert_true(r.out.find("INFO node=5 fw=0.1.0 protocol=1") != std::string::npos);
+  assert_int_equal(count_lines(r.err, "speaks CAN protocol version 1"), 1);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {cmocka_unit_test(test_commands_and_samples),
-                                     cmocka_unit_test(test_errors)};
+                                     cmocka_unit_test(test_errors),
+                                     cmocka_unit_test(test_protocol_mismatch)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
