@@ -247,7 +247,8 @@ typedef struct {
 } d6_can_status_t;
 
 /// INFO (classic, 8 bytes): bytes 0-2 firmware version major, minor, patch;
-/// byte 3 protocol version; bytes 4-7 CRC-32 of the active configuration.
+/// byte 3 protocol version; bytes 4-7 CRC-32 of the active configuration
+/// (the CRC field of its flash record, d6cfg_record_crc).
 typedef struct {
   uint8_t fw_major, fw_minor, fw_patch;
   uint8_t protocol;  ///< D6_CAN_PROTOCOL_VERSION

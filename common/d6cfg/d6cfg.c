@@ -104,6 +104,12 @@ d6cfg_status_t d6cfg_encode(const d6cfg_t *cfg, uint8_t *image, size_t image_byt
   return D6CFG_OK;
 }
 
+uint32_t d6cfg_record_crc(const d6cfg_t *cfg) {
+  uint8_t image[D6CFG_IMAGE_BYTES];
+  if (d6cfg_encode(cfg, image, sizeof image) != D6CFG_OK) return 0;
+  return get32(image + OFF_CRC);
+}
+
 static d6cfg_status_t parse(const uint8_t *image, size_t image_bytes, d6cfg_t *cfg) {
   if (image_bytes < D6CFG_IMAGE_BYTES) return D6CFG_ERR_ARG;
   size_t ff = 0;

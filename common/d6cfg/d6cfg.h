@@ -67,6 +67,12 @@ void d6cfg_default(d6cfg_t *cfg);
 d6cfg_status_t d6cfg_validate(const d6cfg_t *cfg);
 /// Writes the byte image (D6CFG_IMAGE_BYTES) of a valid record.
 d6cfg_status_t d6cfg_encode(const d6cfg_t *cfg, uint8_t *image, size_t image_bytes);
+/// The record's identity as the sensor reports it (INFO frame, QUERY ACK
+/// detail, `delta6-cfg --print`): the CRC-32 field of its image, i.e. the CRC
+/// of the image's first 36 bytes. 0 if cfg is invalid. (Not the CRC of the
+/// whole 40-byte image: that is the CRC-32 residue 0x2144DF1C for every
+/// valid record.)
+uint32_t d6cfg_record_crc(const d6cfg_t *cfg);
 /// Parses a byte image. On any error *cfg is set to the defaults and the
 /// error is returned; the caller raises its config fault flag.
 d6cfg_status_t d6cfg_decode(const uint8_t *image, size_t image_bytes, d6cfg_t *cfg);

@@ -6,12 +6,7 @@ static void apply_cfg(d6_app_t *app) {
   d6fix_params_default(&app->fix, (d6fix_variant_t)app->cfg.variant);
   for (int i = 0; i < D6FIX_JOINTS; ++i) app->fix.joint_sign[i] = app->cfg.joint_sign[i];
   (void)d6fix_params_init(&app->fix); /* signs are ±1 (d6cfg_validate): cannot fail */
-  uint8_t img[D6CFG_IMAGE_BYTES];
-  if (d6cfg_encode(&app->cfg, img, sizeof img) == D6CFG_OK) {
-    app->cfg_crc = d6cfg_crc32(0, img, sizeof img);
-  } else {
-    app->cfg_crc = 0;
-  }
+  app->cfg_crc = d6cfg_record_crc(&app->cfg);
 }
 
 static void reset_stream_from_cfg(d6_app_t *app) {

@@ -56,7 +56,7 @@ typedef struct {
   /* configuration */
   d6cfg_t cfg;                       ///< active persistent configuration
   d6cfg_status_t cfg_status;         ///< result of loading it at boot (defaults unless OK)
-  uint32_t cfg_crc;                  ///< CRC-32 of the active record's image (INFO frame)
+  uint32_t cfg_crc;                  ///< d6cfg_record_crc of the active record (INFO, QUERY ACK)
   uint8_t image[D6CFG_IMAGE_BYTES];  ///< image to store (D6_APP_FX_STORE)
   d6cfg_t cfg_before_store;          ///< restored when the store fails
   uint8_t stored_node_id;     ///< node id of the stored record (SET_NODE_ID: used after reboot)

@@ -75,8 +75,8 @@ static long parse_long(const char *s, long lo, long hi, int *ok) {
 
 static void print_cfg(const d6cfg_t *c, uint32_t crc) {
   static const char *const variants[2] = {"original", "double-springs-roll-pitch"};
-  printf("version: %u\ncrc32: 0x%08lx\nzeroed: %s\nzero_counts:", (unsigned)D6CFG_VERSION,
-         (unsigned long)crc, c->zeroed ? "yes" : "no");
+  printf("version: %u\nconfig_crc: 0x%08lx (INFO, QUERY detail)\nzeroed: %s\nzero_counts:",
+         (unsigned)D6CFG_VERSION, (unsigned long)crc, c->zeroed ? "yes" : "no");
   for (int i = 0; i < D6CFG_JOINTS; ++i) printf(" %u", (unsigned)c->zero_counts[i]);
   printf("\njoint_sign:");
   for (int i = 0; i < D6CFG_JOINTS; ++i) printf(" %+d", c->joint_sign[i]);
@@ -123,7 +123,7 @@ int main(int argc, char **argv) {
               d6cfg_status_str(st));
       return 1;
     }
-    print_cfg(&c, d6cfg_crc32(0, img, sizeof img));
+    print_cfg(&c, d6cfg_record_crc(&c));
     return 0;
   }
   if (out == NULL) return fail("--out FILE or --print FILE is required (see --help)", NULL);
@@ -202,6 +202,6 @@ int main(int argc, char **argv) {
     fprintf(stderr, "delta6-cfg: %s: %s\n", out, strerror(errno));
     return 1;
   }
-  print_cfg(&c, d6cfg_crc32(0, img, sizeof img));
+  print_cfg(&c, d6cfg_record_crc(&c));
   return 0;
 }

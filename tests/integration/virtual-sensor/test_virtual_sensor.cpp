@@ -310,7 +310,8 @@ int main() {
       CHECK(d6cfg_decode(img, sizeof img, &cfg) == D6CFG_OK);
       for (int i = 0; i < 6; ++i) CHECK(cfg.zero_counts[i] == zero[i]);
       CHECK(cfg.zeroed == 1);
-      CHECK(q.detail == d6cfg_crc32(0, img, sizeof img));
+      CHECK(q.detail == d6cfg_record_crc(&cfg));
+      CHECK(q.detail == (img[36] | img[37] << 8 | img[38] << 16 | static_cast<uint32_t>(img[39]) << 24));
     }
     // 5b. CAN FD layout (FD_SAMPLE + FD_RAW with bit-rate switching), same checks.
     const uint64_t before_stream = delivered;

@@ -138,6 +138,33 @@ static void test_version_mismatch(void **state) {
   assert_default(&d);
 }
 
+// The reported identity is the record's CRC field: it tells records apart
+// (the CRC over the whole image, CRC field included, is the same residue
+// for every valid record and would not), and invalid records give 0.
+static void test_record_crc_identifies_the_record(void **state) {
+  (void)state;
+  uint32_t seen[200];
+  for (int k = 0; k < 200; ++k) {
+    d6cfg_t c;
+    random_cfg(&c);
+    c.zero_counts[0] = (uint16_t)k;  // 200 distinct records
+    uint8_t img[D6CFG_IMAGE_BYTES];
+    assert_int_equal(d6cfg_encode(&c, img, sizeof img), D6CFG_OK);
+    const uint32_t field = (uint32_t)img[36] | (uint32_t)img[37] << 8 | (uint32_t)img[38] << 16 |
+                           (uint32_t)img[39] << 24;
+    seen[k] = d6cfg_record_crc(&c);
+    assert_int_equal(seen[k], field);
+    assert_int_equal(seen[k], d6cfg_crc32(0, img, 36));
+    assert_int_equal(d6cfg_crc32(0, img, sizeof img), 0x2144DF1Cu);  // the residue
+    for (int j = 0; j < k; ++j) assert_int_not_equal(seen[j], seen[k]);
+  }
+  d6cfg_t bad;
+  d6cfg_default(&bad);
+  bad.node_id = 16;
+  assert_int_equal(d6cfg_record_crc(&bad), 0);
+  assert_int_equal(d6cfg_record_crc(NULL), 0);
+}
+
 static void test_erased_and_garbage(void **state) {
   (void)state;
   uint8_t img[D6CFG_IMAGE_BYTES];
@@ -197,6 +224,7 @@ int main(void) {
       cmocka_unit_test(test_round_trip_random),
       cmocka_unit_test(test_every_bit_flip_gives_defaults),
       cmocka_unit_test(test_version_mismatch),
+      cmocka_unit_test(test_record_crc_identifies_the_record),
       cmocka_unit_test(test_erased_and_garbage),
       cmocka_unit_test(test_out_of_range_values),
   };

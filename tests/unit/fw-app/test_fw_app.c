@@ -304,6 +304,10 @@ static void test_zero_at_neutral_stores_config(void **state) {
   assert_int_equal(again.cfg_status, D6CFG_OK);
   assert_false(d6_app_faults(&again) & (D6_CAN_FAULT_NOT_ZEROED | D6_CAN_FAULT_CONFIG_DEFAULT));
   assert_int_equal(again.cfg_crc, app.cfg_crc);
+  assert_int_equal(app.cfg_crc, d6cfg_record_crc(&app.cfg));
+  d6_app_t fresh; /* defaults: another record, another identity */
+  d6_app_init(&fresh, NULL, 0, false, 0);
+  assert_int_not_equal(fresh.cfg_crc, app.cfg_crc);
   /* ZERO with a faulty encoder is refused. */
   fr[0][0] ^= 0x80;
   (void)d6_app_update(&app, fr, NULL, out, 6);
@@ -318,6 +322,7 @@ static void test_store_failure_restores(void **state) {
   d6_app_t app;
   boot_zeroed(&app, zero);
   const uint32_t crc = app.cfg_crc;
+  assert_int_not_equal(crc, 0);
   uint16_t raw[6] = {100, 200, 300, 400, 500, 600};
   frames_t fr;
   make_frames(raw, fr);
