@@ -1,6 +1,12 @@
 #include "can/port.hpp"
 
+#include <errno.h>
+#include <poll.h>
 #include <time.h>
+
+#include <cstring>
+
+#include "can/port_io.hpp"
 
 #include "can/socketcan.hpp"
 #include "can/udp_bus.hpp"
@@ -50,3 +56,45 @@ std::unique_ptr<Port> open_port(const std::string &uri) {
 }
 
 }  // namespace d6::can
+
+namespace d6::can::detail {
+
+std::string errno_text(const std::string &what, int err) {
+  return what + ": " + std::strerror(err);
+}
+
+bool send_would_block(int err) {
+  return err == EAGAIN || err == EWOULDBLOCK || err == ENOBUFS;
+}
+
+bool wait_writable(int fd, int64_t deadline_ns) {
+  const int64_t left_ms = (deadline_ns - monotonic_ns()) / 1000000LL;
+  if (left_ms <= 0) return false;
+  pollfd p{fd, POLLOUT, 0};
+  ::poll(&p, 1, static_cast<int>(left_ms));  // errors and EINTR: the caller retries the send
+  return true;
+}
+
+IoResult wait_readable(int err, const char *call, int fd, int wake_fd, int64_t deadline_ns,
+                       std::string &error) {
+  if (err == EINTR) return IoResult::Ok;
+  if (err != EAGAIN && err != EWOULDBLOCK) {
+    error = errno_text(call, err);
+    return IoResult::Error;
+  }
+  int wait_ms = -1;
+  if (deadline_ns >= 0) {
+    const int64_t left = deadline_ns - monotonic_ns();
+    if (left <= 0) return IoResult::Timeout;
+    wait_ms = static_cast<int>((left + 999999) / 1000000);
+  }
+  pollfd p[2] = {{fd, POLLIN, 0}, {wake_fd, POLLIN, 0}};
+  if (::poll(p, 2, wait_ms) < 0) {
+    if (errno == EINTR) return IoResult::Timeout;
+    error = errno_text(std::string(call) + " (poll)", errno);
+    return IoResult::Error;
+  }
+  return IoResult::Ok;
+}
+
+}  // namespace d6::can::detail

@@ -4,7 +4,6 @@
 #include <linux/can.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
-#include <poll.h>
 #include <sys/eventfd.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
@@ -13,14 +12,14 @@
 
 #include <cstring>
 
+#include "can/port_io.hpp"
+
 namespace d6::can {
 namespace {
 
-constexpr int kSendTimeoutMs = 10;
+using detail::errno_text;
 
-std::string errno_text(const std::string &what, int err) {
-  return what + ": " + std::strerror(err);
-}
+constexpr int kSendTimeoutMs = 10;
 
 int64_t realtime_ns() {
   timespec ts{};
@@ -123,15 +122,10 @@ IoResult SocketCanPort::send(const d6_can_frame_t &f) {
     const ssize_t r = ::write(fd_, &cf, n);
     if (r == static_cast<ssize_t>(n)) break;
     if (r < 0 && errno == EINTR) continue;
-    if (r < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == ENOBUFS)) {
-      const int64_t left_ms = (deadline - monotonic_ns()) / 1000000LL;
-      if (left_ms <= 0) {
-        ++stats_.tx_dropped;
-        return IoResult::WouldBlock;
-      }
-      pollfd p{fd_, POLLOUT, 0};
-      ::poll(&p, 1, static_cast<int>(left_ms));
-      continue;
+    if (r < 0 && detail::send_would_block(errno)) {
+      if (detail::wait_writable(fd_, deadline)) continue;
+      ++stats_.tx_dropped;
+      return IoResult::WouldBlock;
     }
     last_error_ = r < 0 ? errno_text("socketcan: write", errno) : "socketcan: short write";
     ++stats_.tx_dropped;
@@ -186,23 +180,9 @@ IoResult SocketCanPort::receive(TimedFrame &out, int timeout_ms) {
       ++stats_.rx_frames;
       return IoResult::Ok;
     }
-    if (errno == EINTR) continue;
-    if (errno != EAGAIN && errno != EWOULDBLOCK) {
-      last_error_ = errno_text("socketcan: recvmsg", errno);
-      return IoResult::Error;
-    }
-    int wait_ms = -1;
-    if (deadline >= 0) {
-      const int64_t left = deadline - monotonic_ns();
-      if (left <= 0) return IoResult::Timeout;
-      wait_ms = static_cast<int>((left + 999999) / 1000000);
-    }
-    pollfd p[2] = {{fd_, POLLIN, 0}, {wake_fd_, POLLIN, 0}};
-    if (::poll(p, 2, wait_ms) < 0) {
-      if (errno == EINTR) return IoResult::Timeout;
-      last_error_ = errno_text("socketcan: poll", errno);
-      return IoResult::Error;
-    }
+    const IoResult w =
+        detail::wait_readable(errno, "socketcan: recvmsg", fd_, wake_fd_, deadline, last_error_);
+    if (w != IoResult::Ok) return w;
   }
 }
 

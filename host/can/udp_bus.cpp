@@ -4,7 +4,6 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <netinet/in.h>
-#include <poll.h>
 #include <sys/eventfd.h>
 #include <sys/random.h>
 #include <sys/socket.h>
@@ -12,8 +11,12 @@
 
 #include <cstring>
 
+#include "can/port_io.hpp"
+
 namespace d6::can {
 namespace {
+
+using detail::errno_text;
 
 constexpr uint8_t kVersion = 1;
 constexpr uint8_t kFlagFd = 0x01;
@@ -35,10 +38,6 @@ bool len_valid(uint8_t len, bool fd) {
   if (len <= 8) return true;
   if (!fd) return false;
   return len == 12 || len == 16 || len == 20 || len == 24 || len == 32 || len == 48 || len == 64;
-}
-
-std::string errno_text(const char *what, int err) {
-  return std::string(what) + ": " + std::strerror(err);
 }
 
 uint32_t random_sender_id() {
@@ -202,15 +201,10 @@ IoResult UdpBusPort::send(const d6_can_frame_t &frame) {
                                static_cast<socklen_t>(dest_.size()));
     if (r == static_cast<ssize_t>(n)) break;
     if (r < 0 && errno == EINTR) continue;
-    if (r < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == ENOBUFS)) {
-      const int64_t left_ms = (deadline - monotonic_ns()) / 1000000LL;
-      if (left_ms <= 0) {
-        ++stats_.tx_dropped;
-        return IoResult::WouldBlock;
-      }
-      pollfd p{fd_, POLLOUT, 0};
-      ::poll(&p, 1, static_cast<int>(left_ms));
-      continue;
+    if (r < 0 && detail::send_would_block(errno)) {
+      if (detail::wait_writable(fd_, deadline)) continue;
+      ++stats_.tx_dropped;
+      return IoResult::WouldBlock;
     }
     last_error_ = r < 0 ? errno_text("udp bus: sendto", errno) : "udp bus: short send";
     if (r < 0 && errno == ENETUNREACH) last_error_ += " (needs: ip route add 239.0.0.0/8 dev lo)";
@@ -258,24 +252,9 @@ IoResult UdpBusPort::receive(TimedFrame &out, int timeout_ms) {
       ++stats_.rx_frames;
       return IoResult::Ok;
     }
-    if (errno == EINTR) continue;
-    if (errno != EAGAIN && errno != EWOULDBLOCK) {
-      last_error_ = errno_text("udp bus: recv", errno);
-      return IoResult::Error;
-    }
-    int wait_ms = -1;
-    if (deadline >= 0) {
-      const int64_t left = deadline - monotonic_ns();
-      if (left <= 0) return IoResult::Timeout;
-      wait_ms = static_cast<int>((left + 999999) / 1000000);
-    }
-    pollfd p[2] = {{fd_, POLLIN, 0}, {wake_fd_, POLLIN, 0}};
-    const int r = ::poll(p, 2, wait_ms);
-    if (r < 0) {
-      if (errno == EINTR) return IoResult::Timeout;  // let the caller look at its signal flags
-      last_error_ = errno_text("udp bus: poll", errno);
-      return IoResult::Error;
-    }
+    const IoResult w =
+        detail::wait_readable(errno, "udp bus: recv", fd_, wake_fd_, deadline, last_error_);
+    if (w != IoResult::Ok) return w;
   }
 }
 

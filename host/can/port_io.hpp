@@ -1,0 +1,34 @@
+#pragma once
+/// @file port_io.hpp
+/// Internal to the port backends (socketcan.cpp, udp_bus.cpp): the waits of
+/// a non-blocking socket, written once. Not part of the port API.
+#include <cstdint>
+#include <string>
+
+#include "can/port.hpp"
+
+namespace d6::can::detail {
+
+/// "what: strerror(err)".
+std::string errno_text(const std::string &what, int err);
+
+/// True if a send that failed with errno `err` may succeed later (the socket
+/// or the device queue is full: EAGAIN, EWOULDBLOCK, ENOBUFS).
+bool send_would_block(int err);
+
+/// After such a send: waits for `fd` to become writable, at most until
+/// deadline_ns (monotonic). False when the deadline has passed (the caller
+/// drops the frame and returns WouldBlock).
+bool wait_writable(int fd, int64_t deadline_ns);
+
+/// After a non-blocking receive call `call` (e.g. "udp bus: recv") failed
+/// with errno `err`: EINTR → Ok at once; EAGAIN/EWOULDBLOCK (nothing there)
+/// → waits until `fd` or `wake_fd` (the eventfd close() writes) is readable
+/// or deadline_ns passes (< 0: no deadline); any other errno → Error.
+/// Ok: try the receive again; Timeout: the deadline passed, or a signal
+/// interrupted the wait (callers look at their signal flags); Error: `error`
+/// says why.
+IoResult wait_readable(int err, const char *call, int fd, int wake_fd, int64_t deadline_ns,
+                       std::string &error);
+
+}  // namespace d6::can::detail
