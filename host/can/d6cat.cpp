@@ -147,11 +147,16 @@ void print_status(const d6::can::Heartbeat &hb, uint8_t node) {
 void print_sample(const d6::can::Sample &s, int64_t t0) {
   std::printf("%.6f node=%u seq=%" PRIu64 " st=0x%02x", static_cast<double>(s.t_ns - t0) * 1e-9,
               s.node, s.seq, s.status);
-  if (s.parts & D6_CAN_CONTENT_WRENCH) {
+  // An invalid sample has no wrench and no pose (the frames hold the last
+  // valid values): print why instead of numbers.
+  if (!s.valid && (s.parts & (D6_CAN_CONTENT_WRENCH | D6_CAN_CONTENT_POSE))) {
+    std::printf(" INVALID(%s)",
+                (s.status & D6_CAN_ST_ENC_FAULT) ? "encoder fault" : "out of joint range");
+  } else if (s.parts & D6_CAN_CONTENT_WRENCH) {
     std::printf(" F=[%.3f %.3f %.3f] N M=[%.6f %.6f %.6f] N.m", s.wrench[0], s.wrench[1],
                 s.wrench[2], s.wrench[3], s.wrench[4], s.wrench[5]);
   }
-  if (s.parts & D6_CAN_CONTENT_POSE) {
+  if (s.valid && (s.parts & D6_CAN_CONTENT_POSE)) {
     std::printf(" X=[%.6f %.6f %.6f] m R=[%.6f %.6f %.6f] rad", s.pose[0], s.pose[1], s.pose[2],
                 s.pose[3], s.pose[4], s.pose[5]);
   }

@@ -210,6 +210,7 @@ void SensorClient::deliver() {
   const uint8_t missing = static_cast<uint8_t>(want & ~got);
   cur_.parts = parts;
   cur_.complete = missing == 0;
+  cur_.valid = (cur_.status & (D6_CAN_ST_ENC_FAULT | D6_CAN_ST_KIN_FAULT)) == 0;
   ++stats_.samples;
   if (!cur_.complete) {
     ++stats_.incomplete_samples;

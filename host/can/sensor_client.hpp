@@ -28,10 +28,16 @@ struct Sample {
   d6_can_layout_t layout = D6_CAN_LAYOUT_CLASSIC;
   uint8_t parts = 0;               ///< D6_CAN_CONTENT_* bits received
   bool complete = false;           ///< every part of the expected content arrived
+  /// False when a frame of it carries D6_CAN_ST_ENC_FAULT (an encoder reading
+  /// was invalid) or D6_CAN_ST_KIN_FAULT (out of the joint range): the sensor
+  /// computed no wrench and no pose for it, and wrench/pose below are only
+  /// the last valid values it holds on the wire. Never use them as a
+  /// measurement of this sample.
+  bool valid = true;
   uint8_t status = 0;              ///< OR of the D6_CAN_ST_* bits of its frames
   uint16_t sat_mask = 0;           ///< bit i: value i of wrench[0..5], pose[0..5] saturated
-  std::array<double, 6> wrench{};  ///< Fx Fy Fz (N), Mx My Mz (N·m), TCP frame
-  std::array<double, 6> pose{};    ///< x y z (m), roll pitch yaw (rad, intrinsic XYZ)
+  std::array<double, 6> wrench{};  ///< Fx Fy Fz (N), Mx My Mz (N·m), TCP frame (see valid)
+  std::array<double, 6> pose{};    ///< x y z (m), roll pitch yaw (rad, intrinsic XYZ) (see valid)
   std::array<uint16_t, 6> raw{};   ///< encoder counts 0..16383
   uint8_t raw_err = 0;             ///< bit i: encoder i+1 invalid
 };

@@ -241,6 +241,7 @@ int main() {
       CHECK(d6_wrench(&p, th, w, x) == D6_OK);
       if (s->status & D6_CAN_ST_SATURATED) continue;
       CHECK(s->status == 0);
+      CHECK(s->valid);
       for (int i = 0; i < 3; ++i) {
         CHECK(near(s->pose[i], x[i], 0.5 * D6_CAN_POSITION_M_PER_LSB + 5e-6));
         CHECK(near(s->pose[3 + i], x[3 + i], 0.5 * D6_CAN_ORIENTATION_RAD_PER_LSB + 1e-4));
@@ -266,6 +267,7 @@ int main() {
       CHECK(s.has_value());
       if (!s) break;
       CHECK(s->status & D6_CAN_ST_ENC_FAULT);
+      CHECK(!s->valid);  // the client publishes no wrench/pose of its own for it
       CHECK(s->raw_err == (1u << f));
       CHECK(s->wrench == prev->wrench);  // held: nothing computed from the bad sample
       CHECK(s->pose == prev->pose);
@@ -274,7 +276,7 @@ int main() {
     vs.line(counts_line(zero));
     ++seq;
     auto s = wait_sample(client, seq, last);
-    CHECK(s.has_value() && s->status == 0);
+    CHECK(s.has_value() && s->status == 0 && s->valid);
     if (s) {
       for (int i = 0; i < 6; ++i) CHECK(std::fabs(s->wrench[i]) < 1e-3);
     }
@@ -339,7 +341,7 @@ int main() {
         const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
         while (delivered == before && std::chrono::steady_clock::now() < deadline) client.poll(1);
         CHECK(last && last->layout == D6_CAN_LAYOUT_FD && (last->status & D6_CAN_ST_ENC_FAULT));
-        CHECK(last && last->raw_err == 1u);
+        CHECK(last && last->raw_err == 1u && !last->valid);
         continue;
       }
       vs.line(counts_line(raw));

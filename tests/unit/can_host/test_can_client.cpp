@@ -344,9 +344,10 @@ struct Feeder {
     feed(f);
   }
   // Sample `seq` (full counter) at 1 kHz time.
-  void sample(uint32_t seq, bool send_moment = true) {
+  void sample(uint32_t seq, bool send_moment = true, uint8_t status = 0) {
     t = 1000000000LL + static_cast<int64_t>(seq) * 1000000LL;
     d6_can_sample_t s = d6test::expected_sample(seq);
+    s.status = static_cast<uint8_t>(s.status | status);
     d6_can_frame_t fr[6];
     assert_int_equal(d6_can_pack_sample(6, &s, D6_CAN_CONTENT_WRENCH, D6_CAN_LAYOUT_CLASSIC, fr, 6),
                      2);
@@ -457,12 +458,32 @@ static void test_protocol_version_mismatch(void **) {
   assert_int_equal(f.got.back().seq, 10);
 }
 
+// Frames flagged ENC_FAULT / KIN_FAULT: the sample is delivered (sequence,
+// raw counts, status) but marked invalid: no wrench or pose of its own.
+static void test_invalid_samples_flagged(void **) {
+  Feeder f(9);
+  f.status(10);
+  f.sample(0);
+  f.sample(1, true, D6_CAN_ST_ENC_FAULT);
+  f.sample(2, true, D6_CAN_ST_KIN_FAULT | D6_CAN_ST_TARED);
+  f.sample(3, true, D6_CAN_ST_TARED | D6_CAN_ST_NOT_ZEROED);
+  assert_int_equal(f.got.size(), 4);
+  const bool want[4] = {true, false, false, true};
+  for (int k = 0; k < 4; ++k) {
+    assert_int_equal(f.got[k].seq, k);
+    assert_true(f.got[k].complete);
+    assert_int_equal(f.got[k].valid, want[k]);
+  }
+  assert_int_equal(f.c->stats().lost_samples, 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_stream_values_classic), cmocka_unit_test(test_loss_counting_wraparound),
       cmocka_unit_test(test_commands_ack_nack),     cmocka_unit_test(test_timeout_no_sensor),
       cmocka_unit_test(test_two_sensors_one_bus),   cmocka_unit_test(test_assembly_by_hand),
       cmocka_unit_test(test_protocol_version_mismatch),
+      cmocka_unit_test(test_invalid_samples_flagged),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
