@@ -34,7 +34,7 @@ enum {
 };
 /// Sampling rate range in Hz.
 #define D6CFG_RATE_MIN_HZ 1u
-#define D6CFG_RATE_MAX_HZ 2000u
+#define D6CFG_RATE_MAX_HZ 5000u  ///< CAN FD reaches it; a board may sample slower (d6_board_max_rate_hz)
 
 typedef struct {
   uint16_t zero_counts[D6CFG_JOINTS];  ///< raw encoder angle at the neutral pose, 0..16383

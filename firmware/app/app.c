@@ -26,6 +26,7 @@ void d6_app_init(d6_app_t *app, const uint8_t *cfg_image_or_null, size_t n, bool
   app->stored_node_id = app->cfg.node_id;
   d6_erck_bank_init(&app->enc);
   app->fix_status = D6FIX_OK;
+  app->max_rate_hz = D6_APP_RATE_MAX_HZ;
   reset_stream_from_cfg(app);
   app->streaming = true;
   app->boot_ns = now_ns;
@@ -179,7 +180,7 @@ void d6_app_command(d6_app_t *app, const d6_can_frame_t *frame, d6_app_reply_t *
       break;
     case D6_CAN_OP_SET_STREAM: {
       const uint8_t content = c.content;
-      if (c.rate_hz > D6_APP_RATE_MAX_HZ ||
+      if (c.rate_hz > app->max_rate_hz ||
           d6_can_bus_load_ppm(c.rate_hz, content, c.layout) > D6_APP_BUS_LOAD_MAX_PPM) {
         r->ack.result = D6_CAN_NACK_RATE;
         r->ack.detail = app->rate_hz;

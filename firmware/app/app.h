@@ -37,7 +37,8 @@ extern "C" {
 #define D6_APP_FW_PATCH 0u
 /// Heartbeat period, ns.
 #define D6_APP_HEARTBEAT_NS ((int64_t)D6_CAN_HEARTBEAT_PERIOD_MS * 1000000)
-/// Highest stream rate the application accepts, Hz (loop budget, see README).
+/// Highest stream rate the application accepts on any board, Hz; each board
+/// may allow less (d6_board_max_rate_hz → d6_app_t::max_rate_hz).
 #define D6_APP_RATE_MAX_HZ D6CFG_RATE_MAX_HZ
 /// Largest bus load a SET_STREAM may ask for, ppm (80 %).
 #define D6_APP_BUS_LOAD_MAX_PPM 800000u
@@ -77,6 +78,7 @@ typedef struct {
   uint8_t content;  ///< D6_CAN_CONTENT_* bits
   d6_can_layout_t layout;
   uint16_t rate_hz;
+  uint16_t max_rate_hz;  ///< highest rate this board samples at (init: D6_APP_RATE_MAX_HZ)
   uint32_t seq;  ///< sequence number of the next streamed sample
   /* tare (bias, TCP frame, pipeline formats) */
   bool tared;

@@ -60,8 +60,13 @@ static void boot(d6_app_t *app, d6_board_t *b) {
   d6_app_init(app, ok ? img : NULL, sizeof img, d6_board_reset_by_watchdog(b), d6_board_time_ns(b));
   d6_board_can_filter(b, app->cfg.node_id);
   d6_board_can_set_fd(b, app->layout == D6_CAN_LAYOUT_FD);
+  const uint32_t board_max = d6_board_max_rate_hz(b);
+  if (board_max >= D6CFG_RATE_MIN_HZ && board_max < app->max_rate_hz) {
+    app->max_rate_hz = (uint16_t)board_max;
+  }
   const uint32_t rate = d6_board_boot_rate_hz(b, app->rate_hz);
   if (rate >= D6CFG_RATE_MIN_HZ && rate <= D6_APP_RATE_MAX_HZ) app->rate_hz = (uint16_t)rate;
+  if (app->rate_hz > app->max_rate_hz) app->rate_hz = app->max_rate_hz; /* stored for a faster board */
   d6_board_set_rate_hz(b, app->rate_hz);
 }
 

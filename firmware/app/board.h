@@ -25,7 +25,12 @@ typedef struct d6_board d6_board_t;
 /// Monotonic time since the board started, ns.
 int64_t d6_board_time_ns(d6_board_t *b);
 
-/// Sets the sampling period of d6_board_wait_tick (1..D6CFG_RATE_MAX_HZ).
+/// Highest sampling rate this board sustains, Hz (≤ D6CFG_RATE_MAX_HZ):
+/// SET_STREAM above it is refused (NACK_RATE), a stored rate above it is
+/// lowered to it at boot.
+uint32_t d6_board_max_rate_hz(d6_board_t *b);
+
+/// Sets the sampling period of d6_board_wait_tick (1..d6_board_max_rate_hz).
 void d6_board_set_rate_hz(d6_board_t *b, uint32_t rate_hz);
 
 /// The rate to boot with, given the stored one: the MCU returns it as is; the

@@ -2,6 +2,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "board_posix.h"
 
+#include "d6cfg/d6cfg.h"
+
 #include <arpa/inet.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -334,6 +336,11 @@ bool d6_board_reset_by_watchdog(d6_board_t *b) {
 }
 void d6_board_reboot(d6_board_t *b) {
   b->reboot = true;
+}
+
+uint32_t d6_board_max_rate_hz(d6_board_t *b) {
+  (void)b;
+  return D6CFG_RATE_MAX_HZ; /* no SPI: counts come from the input */
 }
 
 uint32_t d6_board_boot_rate_hz(d6_board_t *b, uint32_t stored_rate_hz) {

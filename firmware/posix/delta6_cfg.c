@@ -23,7 +23,7 @@ static void usage(FILE *f) {
       "  --zero a,b,c,d,e,f  zero offsets (raw counts 0..16383 at the neutral pose)\n"
       "  --signs s1,...,s6 direction signs, each +1 or -1 (default +1,+1,+1,-1,-1,-1)\n"
       "  --variant NAME    original | double-springs-roll-pitch\n"
-      "  --rate HZ         stream rate at boot (1..2000)\n"
+      "  --rate HZ         stream rate at boot (1..5000; the STM32 board samples at most 2000)\n"
       "  --content C       wrench | pose | raw | wrench+pose | all\n"
       "  --fd / --classic  CAN FD (BRS) or classic frames at boot\n"
       "  --node N          CAN node id 0..15\n"
@@ -170,7 +170,7 @@ int main(int argc, char **argv) {
         return fail("--variant: original or double-springs-roll-pitch", v);
     } else if (strcmp(a, "--rate") == 0) {
       c.rate_hz = (uint16_t)parse_long(v, D6CFG_RATE_MIN_HZ, D6CFG_RATE_MAX_HZ, &ok);
-      if (!ok) return fail("--rate: 1..2000", v);
+      if (!ok) return fail("--rate: 1..5000", v);
     } else if (strcmp(a, "--node") == 0) {
       c.node_id = (uint8_t)parse_long(v, 0, 15, &ok);
       if (!ok) return fail("--node: 0..15", v);

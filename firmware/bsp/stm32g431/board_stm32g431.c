@@ -34,6 +34,14 @@ void d6_board_set_rate_hz(d6_board_t *b, uint32_t rate_hz) {
   b->next_us = g4_tim2_us() + b->period_us;
 }
 
+uint32_t d6_board_max_rate_hz(d6_board_t *b) {
+  (void)b;
+  /* Reading the six encoders takes ~0.5 ms (6 x 6 bytes at 664 kHz plus the
+   * gaps, README), so 2 kHz is the most this board samples at; the CAN FD
+   * stream itself would carry more (d6_can_max_rate_hz). */
+  return G4_MAX_RATE_HZ;
+}
+
 uint32_t d6_board_boot_rate_hz(d6_board_t *b, uint32_t stored_rate_hz) {
   (void)b;
   return stored_rate_hz;

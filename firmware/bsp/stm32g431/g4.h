@@ -29,6 +29,11 @@
 #ifndef G4_SPI_BR
 #define G4_SPI_BR 7u
 #endif
+/// Highest sampling rate, Hz: six encoder transfers (~0.5 ms at G4_SPI_BR 7)
+/// must fit in one period together with the update and the CAN frames.
+#ifndef G4_MAX_RATE_HZ
+#define G4_MAX_RATE_HZ 2000u
+#endif
 /// Idle time between bytes of an encoder transaction and between encoders, µs.
 #ifndef G4_SPI_GAP_US
 #define G4_SPI_GAP_US 2u

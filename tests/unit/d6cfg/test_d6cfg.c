@@ -198,7 +198,7 @@ static void test_out_of_range_values(void **state) {
   d6cfg_default(&c);
   c.rate_hz = 0;
   assert_int_equal(d6cfg_validate(&c), D6CFG_ERR_VALUE);
-  c.rate_hz = 2001;
+  c.rate_hz = D6CFG_RATE_MAX_HZ + 1u;
   assert_int_equal(d6cfg_validate(&c), D6CFG_ERR_VALUE);
   d6cfg_default(&c);
   c.variant = 2;

@@ -420,6 +420,35 @@ static void test_commands_and_nacks(void **state) {
   d6_app_command(&app, &f, &r);
   assert_int_equal(r.ack.result, D6_CAN_NACK_RATE); /* 6 classic frames at 2 kHz > 80 % */
   assert_int_equal(app.rate_hz, 1000);
+  /* CAN FD, one frame per sample: 4 kHz and the protocol's top rate fit the
+   * bus; above it, or above the board's own limit, NACK_RATE. */
+  c.content = D6_CAN_CONTENT_DEFAULT;
+  c.layout = D6_CAN_LAYOUT_FD;
+  const uint16_t fd_rates[] = {4000, D6_APP_RATE_MAX_HZ};
+  for (int k = 0; k < 2; ++k) {
+    c.rate_hz = fd_rates[k];
+    assert_int_equal(d6_can_pack_command(0, &c, &f), D6_CAN_OK);
+    d6_app_command(&app, &f, &r);
+    assert_int_equal(r.ack.result, D6_CAN_ACK_OK);
+    assert_int_equal(r.ack.detail, fd_rates[k]);
+    assert_true(r.effects & D6_APP_FX_RATE);
+  }
+  c.rate_hz = D6_APP_RATE_MAX_HZ + 1;
+  assert_int_equal(d6_can_pack_command(0, &c, &f), D6_CAN_OK);
+  d6_app_command(&app, &f, &r);
+  assert_int_equal(r.ack.result, D6_CAN_NACK_RATE);
+  app.max_rate_hz = 2000; /* a board that samples at most 2 kHz (the STM32G431's SPI) */
+  c.rate_hz = 4000;
+  assert_int_equal(d6_can_pack_command(0, &c, &f), D6_CAN_OK);
+  d6_app_command(&app, &f, &r);
+  assert_int_equal(r.ack.result, D6_CAN_NACK_RATE);
+  assert_int_equal(r.ack.detail, D6_APP_RATE_MAX_HZ);
+  c.rate_hz = 1000;
+  c.layout = D6_CAN_LAYOUT_CLASSIC;
+  assert_int_equal(d6_can_pack_command(0, &c, &f), D6_CAN_OK);
+  d6_app_command(&app, &f, &r);
+  assert_int_equal(r.ack.result, D6_CAN_ACK_OK);
+  app.max_rate_hz = D6_APP_RATE_MAX_HZ;
   /* Query: ACK with the config CRC, then STATUS + INFO. */
   f = command(0, D6_CAN_OP_QUERY, 6);
   d6_app_command(&app, &f, &r);
