@@ -17,9 +17,13 @@ out=$("$bin" --print "$tmp/b")
 check 'grep -q "joint_sign: +1 -1 +1 -1 +1 -1" <<<"$out"'
 check 'grep -q "zero_counts: 100 200" <<<"$out"'
 check 'grep -q "rate_hz: 500" <<<"$out"'
+out_a=$("$bin" --print "$tmp/a")
+# The config CRC tells records apart (it is not the CRC residue of the image).
+check '[ "$(grep config_crc <<<"$out_a")" != "$(grep config_crc <<<"$out")" ]'
 "$bin" --out "$tmp/c" --zero 1,2,3,4,5,16384 2>/dev/null; check '[ $? -eq 2 ]'
 "$bin" --out "$tmp/c" --signs 1,1,0,1,1,1 2>/dev/null; check '[ $? -eq 2 ]'
-"$bin" --out "$tmp/c" --rate 5000 2>/dev/null; check '[ $? -eq 2 ]'
+"$bin" --out "$tmp/c" --rate 5000 >/dev/null; check '[ $? -eq 0 ]'
+"$bin" --out "$tmp/c" --rate 5001 2>/dev/null; check '[ $? -eq 2 ]'
 printf '\x55' | dd of="$tmp/a" bs=1 seek=12 conv=notrunc 2>/dev/null
 "$bin" --print "$tmp/a" >/dev/null 2>"$tmp/err"; check '[ $? -eq 1 ]'
 check 'grep -q "CRC mismatch" "$tmp/err"'
