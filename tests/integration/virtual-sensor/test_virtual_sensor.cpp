@@ -301,6 +301,10 @@ int main() {
     const auto q = client.query(1000);
     feeder2.join();
     CHECK(q.ok());
+    // The firmware speaks this host's protocol version (INFO after the ACK).
+    CHECK(client.heartbeat().info.protocol == D6_CAN_PROTOCOL_VERSION);
+    CHECK(!client.protocol_mismatch());
+    CHECK(client.stats().protocol_mismatch_samples == 0);
     settle(before_query);
     uint8_t img[D6CFG_IMAGE_BYTES];
     FILE *fp = std::fopen(flash.c_str(), "rb");
