@@ -6,12 +6,7 @@ static void apply_cfg(d6_app_t *app) {
   d6fix_params_default(&app->fix, (d6fix_variant_t)app->cfg.variant);
   for (int i = 0; i < D6FIX_JOINTS; ++i) app->fix.joint_sign[i] = app->cfg.joint_sign[i];
   (void)d6fix_params_init(&app->fix); /* signs are ±1 (d6cfg_validate): cannot fail */
-  uint8_t img[D6CFG_IMAGE_BYTES];
-  if (d6cfg_encode(&app->cfg, img, sizeof img) == D6CFG_OK) {
-    app->cfg_crc = d6cfg_crc32(0, img, sizeof img);
-  } else {
-    app->cfg_crc = 0;
-  }
+  app->cfg_crc = d6cfg_record_crc(&app->cfg);
 }
 
 static void reset_stream_from_cfg(d6_app_t *app) {
@@ -31,6 +26,7 @@ void d6_app_init(d6_app_t *app, const uint8_t *cfg_image_or_null, size_t n, bool
   app->stored_node_id = app->cfg.node_id;
   d6_erck_bank_init(&app->enc);
   app->fix_status = D6FIX_OK;
+  app->max_rate_hz = D6_APP_RATE_MAX_HZ;
   reset_stream_from_cfg(app);
   app->streaming = true;
   app->boot_ns = now_ns;
@@ -184,7 +180,7 @@ void d6_app_command(d6_app_t *app, const d6_can_frame_t *frame, d6_app_reply_t *
       break;
     case D6_CAN_OP_SET_STREAM: {
       const uint8_t content = c.content;
-      if (c.rate_hz > D6_APP_RATE_MAX_HZ ||
+      if (c.rate_hz > app->max_rate_hz ||
           d6_can_bus_load_ppm(c.rate_hz, content, c.layout) > D6_APP_BUS_LOAD_MAX_PPM) {
         r->ack.result = D6_CAN_NACK_RATE;
         r->ack.detail = app->rate_hz;

@@ -37,7 +37,8 @@ extern "C" {
 #define D6_APP_FW_PATCH 0u
 /// Heartbeat period, ns.
 #define D6_APP_HEARTBEAT_NS ((int64_t)D6_CAN_HEARTBEAT_PERIOD_MS * 1000000)
-/// Highest stream rate the application accepts, Hz (loop budget, see README).
+/// Highest stream rate the application accepts on any board, Hz; each board
+/// may allow less (d6_board_max_rate_hz → d6_app_t::max_rate_hz).
 #define D6_APP_RATE_MAX_HZ D6CFG_RATE_MAX_HZ
 /// Largest bus load a SET_STREAM may ask for, ppm (80 %).
 #define D6_APP_BUS_LOAD_MAX_PPM 800000u
@@ -56,7 +57,7 @@ typedef struct {
   /* configuration */
   d6cfg_t cfg;                       ///< active persistent configuration
   d6cfg_status_t cfg_status;         ///< result of loading it at boot (defaults unless OK)
-  uint32_t cfg_crc;                  ///< CRC-32 of the active record's image (INFO frame)
+  uint32_t cfg_crc;                  ///< d6cfg_record_crc of the active record (INFO, QUERY ACK)
   uint8_t image[D6CFG_IMAGE_BYTES];  ///< image to store (D6_APP_FX_STORE)
   d6cfg_t cfg_before_store;          ///< restored when the store fails
   uint8_t stored_node_id;     ///< node id of the stored record (SET_NODE_ID: used after reboot)
@@ -77,6 +78,7 @@ typedef struct {
   uint8_t content;  ///< D6_CAN_CONTENT_* bits
   d6_can_layout_t layout;
   uint16_t rate_hz;
+  uint16_t max_rate_hz;  ///< highest rate this board samples at (init: D6_APP_RATE_MAX_HZ)
   uint32_t seq;  ///< sequence number of the next streamed sample
   /* tare (bias, TCP frame, pipeline formats) */
   bool tared;

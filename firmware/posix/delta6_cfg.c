@@ -23,7 +23,7 @@ static void usage(FILE *f) {
       "  --zero a,b,c,d,e,f  zero offsets (raw counts 0..16383 at the neutral pose)\n"
       "  --signs s1,...,s6 direction signs, each +1 or -1 (default +1,+1,+1,-1,-1,-1)\n"
       "  --variant NAME    original | double-springs-roll-pitch\n"
-      "  --rate HZ         stream rate at boot (1..2000)\n"
+      "  --rate HZ         stream rate at boot (1..5000; the STM32 board samples at most 2000)\n"
       "  --content C       wrench | pose | raw | wrench+pose | all\n"
       "  --fd / --classic  CAN FD (BRS) or classic frames at boot\n"
       "  --node N          CAN node id 0..15\n"
@@ -75,8 +75,8 @@ static long parse_long(const char *s, long lo, long hi, int *ok) {
 
 static void print_cfg(const d6cfg_t *c, uint32_t crc) {
   static const char *const variants[2] = {"original", "double-springs-roll-pitch"};
-  printf("version: %u\ncrc32: 0x%08lx\nzeroed: %s\nzero_counts:", (unsigned)D6CFG_VERSION,
-         (unsigned long)crc, c->zeroed ? "yes" : "no");
+  printf("version: %u\nconfig_crc: 0x%08lx (INFO, QUERY detail)\nzeroed: %s\nzero_counts:",
+         (unsigned)D6CFG_VERSION, (unsigned long)crc, c->zeroed ? "yes" : "no");
   for (int i = 0; i < D6CFG_JOINTS; ++i) printf(" %u", (unsigned)c->zero_counts[i]);
   printf("\njoint_sign:");
   for (int i = 0; i < D6CFG_JOINTS; ++i) printf(" %+d", c->joint_sign[i]);
@@ -123,7 +123,7 @@ int main(int argc, char **argv) {
               d6cfg_status_str(st));
       return 1;
     }
-    print_cfg(&c, d6cfg_crc32(0, img, sizeof img));
+    print_cfg(&c, d6cfg_record_crc(&c));
     return 0;
   }
   if (out == NULL) return fail("--out FILE or --print FILE is required (see --help)", NULL);
@@ -170,7 +170,7 @@ int main(int argc, char **argv) {
         return fail("--variant: original or double-springs-roll-pitch", v);
     } else if (strcmp(a, "--rate") == 0) {
       c.rate_hz = (uint16_t)parse_long(v, D6CFG_RATE_MIN_HZ, D6CFG_RATE_MAX_HZ, &ok);
-      if (!ok) return fail("--rate: 1..2000", v);
+      if (!ok) return fail("--rate: 1..5000", v);
     } else if (strcmp(a, "--node") == 0) {
       c.node_id = (uint8_t)parse_long(v, 0, 15, &ok);
       if (!ok) return fail("--node: 0..15", v);
@@ -202,6 +202,6 @@ int main(int argc, char **argv) {
     fprintf(stderr, "delta6-cfg: %s: %s\n", out, strerror(errno));
     return 1;
   }
-  print_cfg(&c, d6cfg_crc32(0, img, sizeof img));
+  print_cfg(&c, d6cfg_record_crc(&c));
   return 0;
 }

@@ -28,10 +28,16 @@ struct Sample {
   d6_can_layout_t layout = D6_CAN_LAYOUT_CLASSIC;
   uint8_t parts = 0;               ///< D6_CAN_CONTENT_* bits received
   bool complete = false;           ///< every part of the expected content arrived
+  /// False when a frame of it carries D6_CAN_ST_ENC_FAULT (an encoder reading
+  /// was invalid) or D6_CAN_ST_KIN_FAULT (out of the joint range): the sensor
+  /// computed no wrench and no pose for it, and wrench/pose below are only
+  /// the last valid values it holds on the wire. Never use them as a
+  /// measurement of this sample.
+  bool valid = true;
   uint8_t status = 0;              ///< OR of the D6_CAN_ST_* bits of its frames
   uint16_t sat_mask = 0;           ///< bit i: value i of wrench[0..5], pose[0..5] saturated
-  std::array<double, 6> wrench{};  ///< Fx Fy Fz (N), Mx My Mz (N·m), TCP frame
-  std::array<double, 6> pose{};    ///< x y z (m), roll pitch yaw (rad, intrinsic XYZ)
+  std::array<double, 6> wrench{};  ///< Fx Fy Fz (N), Mx My Mz (N·m), TCP frame (see valid)
+  std::array<double, 6> pose{};    ///< x y z (m), roll pitch yaw (rad, intrinsic XYZ) (see valid)
   std::array<uint16_t, 6> raw{};   ///< encoder counts 0..16383
   uint8_t raw_err = 0;             ///< bit i: encoder i+1 invalid
 };
@@ -58,6 +64,7 @@ struct ClientStats {
   uint64_t heartbeats = 0;          ///< STATUS frames
   uint64_t reboots = 0;             ///< uptime went backwards
   uint64_t acks = 0;                ///< ACK frames (matched or not)
+  uint64_t protocol_mismatch_samples = 0;  ///< withheld: INFO names another protocol version
 };
 
 /// Why a command failed.
@@ -130,6 +137,17 @@ class SensorClient {
   const std::optional<Sample> &latest() const { return latest_; }
   /// Content the assembler expects: from STATUS/SET_STREAM, else learned from the frames.
   uint8_t expected_content() const;
+  /// True once an INFO frame reported a protocol version other than
+  /// D6_CAN_PROTOCOL_VERSION (e.g. a sensor still on the v1 wire scales, whose
+  /// values this host would decode wrongly). From then on samples are not
+  /// delivered (counted in ClientStats::protocol_mismatch_samples) until an
+  /// INFO with the right version arrives; frames, STATUS and ACKs still are.
+  /// Before the first INFO (≤ 100 ms into a stream) the version is unknown.
+  bool protocol_mismatch() const {
+    return hb_.info_t_ns != 0 && hb_.info.protocol != D6_CAN_PROTOCOL_VERSION;
+  }
+  /// One line for a user when protocol_mismatch(), else empty.
+  std::string protocol_error() const;
 
  private:
   void handle_stream(const d6_can_msg_t &m, int64_t t_ns);
