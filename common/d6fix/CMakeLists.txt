@@ -1,9 +1,11 @@
 # d6fix: the fixed-point sensor pipeline (integer only; also cross-compiled for
 # the firmware and the firmware-in-the-loop tests from the same sources).
-set(D6FIX_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/d6fix.c ${CMAKE_CURRENT_SOURCE_DIR}/d6fix_tables.c
+include(${CMAKE_CURRENT_SOURCE_DIR}/tables.cmake)
+set(D6FIX_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/d6fix.c ${D6FIX_TABLES_C}
     CACHE INTERNAL "d6fix sources for cross builds")
-add_library(d6fix STATIC d6fix.c d6fix_tables.c)
+add_library(d6fix STATIC d6fix.c ${D6FIX_TABLES_C})
 target_include_directories(d6fix PUBLIC ${CMAKE_SOURCE_DIR}/common)
+target_include_directories(d6fix PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # No floating point may creep into the library: -Wdouble-promotion and
 # -Wfloat-equal catch literals and arithmetic, the FIL build uses soft-float
 # free targets, and tests/unit/d6fix checks the object for float symbols.

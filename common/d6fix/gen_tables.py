@@ -1,11 +1,16 @@
 #!/usr/bin/env python3
 """Generates d6fix_tables.c: the constant tables of the fixed-point pipeline.
 
-Run from this folder: python3 gen_tables.py > d6fix_tables.c
-The output is committed (the firmware build has no Python); the unit test
-tests/unit/d6fix checks every entry against libm, so a stale table fails.
+usage: gen_tables.py [OUT.c]   (stdout without OUT.c)
+Run by the build (common/d6fix/tables.cmake) into the build tree, for the host
+and the cross builds; never committed. tests/unit/d6fix checks every entry
+against libm.
 """
 import math
+import sys
+
+if len(sys.argv) > 1:
+    sys.stdout = open(sys.argv[1], "w", encoding="utf-8")
 
 def rnd(v):
     return int(math.floor(v + 0.5))

@@ -5,7 +5,7 @@ d6_add_test(NAME test_d6fix_pipeline SOURCES test_d6fix_pipeline.c errbudget.c L
   LABELS d6fix)
 target_include_directories(test_d6fix_pipeline PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 d6_add_script_test(NAME test_d6fix_nofloat
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_d6fix_nofloat.sh ${CMAKE_SOURCE_DIR}/common/d6fix
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_d6fix_nofloat.sh ${CMAKE_SOURCE_DIR}/common/d6fix ${D6FIX_TABLES_C}
   LABELS d6fix)
 d6_add_script_test(NAME test_delta6_model_fixed
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_delta6_model_fixed.sh $<TARGET_FILE:delta6-model>
