@@ -88,13 +88,8 @@ void FollowerController::hold_with(Fault f) {
 }
 
 const FollowerCommand &FollowerController::step(const FollowerInput &in, double dt_s) {
-  if (state_ != Lifecycle::Active) {
-    last_.fault = Fault::NotActive;
-    return last_;
-  }
-  if (last_.fault != Fault::None) return last_;  // latched: keep holding
-  if (!std::isfinite(dt_s) || !(dt_s > 0.0) || dt_s > params_.dt_max_s) {
-    hold_with(Fault::BadTimeStep);
+  if (detail::step_refused(state_, last_, dt_s, params_.dt_max_s,
+                           [this](Fault f) { hold_with(f); })) {
     return last_;
   }
   const bool fresh = in.target_fresh;

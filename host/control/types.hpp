@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -116,6 +117,23 @@ ParamError check_nonnegative(const std::string &name, const Vec6 &v);
 ParamError check_positive(const std::string &name, double v);
 ParamError check_nonnegative(const std::string &name, double v);
 ParamError check_range(const std::string &name, const Vec6 &v, double lo, double hi);
+
+/// The checks at the top of every controller's step(): not active → fault
+/// NotActive; a latched fault → keep holding; a bad dt → hold_with(BadTimeStep).
+/// Returns true when step() must return its last command unchanged.
+template <class Command, class Hold>
+bool step_refused(Lifecycle s, Command &last, double dt_s, double dt_max_s, Hold hold_with) {
+  if (s != Lifecycle::Active) {
+    last.fault = Fault::NotActive;
+    return true;
+  }
+  if (last.fault != Fault::None) return true;  // latched: keep holding
+  if (!std::isfinite(dt_s) || !(dt_s > 0.0) || dt_s > dt_max_s) {
+    hold_with(Fault::BadTimeStep);
+    return true;
+  }
+  return false;
+}
 }  // namespace detail
 
 }  // namespace control
