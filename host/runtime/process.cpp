@@ -37,6 +37,7 @@ void add_common_options(CLI::App &app, CommonOptions &o) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   app.add_flag("--no-realtime", o.no_realtime, "do not request SCHED_FIFO / mlockall");
   app.add_flag("--print-config", o.print_config, "print the effective configuration and exit");
+  app.add_option("--stats", o.stats_path, "write the run report (JSON: CPU, loop jitter, latencies) here at exit");
 }
 
 void load_config(Config &cfg, const CommonOptions &o) {

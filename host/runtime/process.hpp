@@ -23,6 +23,7 @@ struct CommonOptions {
   std::string log_level = "info";   ///< --log-level trace|debug|info|warn|error
   bool no_realtime = false;         ///< --no-realtime: skip SCHED_FIFO/mlockall
   bool print_config = false;        ///< --print-config: print the effective config and exit
+  std::string stats_path;           ///< --stats FILE: write the run report (report.hpp) at exit
 };
 
 /// Adds the common options to app.
