@@ -180,8 +180,18 @@ IoResult SocketCanPort::receive(TimedFrame &out, int timeout_ms) {
       ++stats_.rx_frames;
       return IoResult::Ok;
     }
+    const int err = errno;
+    if (err == ENETDOWN || err == ENODEV) {
+      // The kernel reports a link that went down once per event, as the
+      // socket's pending error. The socket stays bound: after `ip link set IF
+      // up` frames arrive again on the same port. ENODEV: the interface was
+      // deleted and the socket unbound; only a new port sees a new one.
+      last_error_ = "socketcan: " + ifname_ +
+                    (err == ENETDOWN ? " is down (ENETDOWN)" : " is gone (ENODEV)");
+      return IoResult::Error;
+    }
     const IoResult w =
-        detail::wait_readable(errno, "socketcan: recvmsg", fd_, wake_fd_, deadline, last_error_);
+        detail::wait_readable(err, "socketcan: recvmsg", fd_, wake_fd_, deadline, last_error_);
     if (w != IoResult::Ok) return w;
   }
 }

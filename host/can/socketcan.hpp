@@ -6,6 +6,13 @@
 /// (SO_TIMESTAMPNS, converted to the monotonic clock), non-blocking I/O with
 /// poll() timeouts. Kernels without AF_CAN make the constructor throw a
 /// PortError whose error_number() is EAFNOSUPPORT.
+///
+/// An interface that goes down (`ip link set IF down`) makes the next
+/// receive() return Error once, last_error() "socketcan: IF is down
+/// (ENETDOWN)"; send() fails with ENETDOWN while it is down. The port stays
+/// usable: once the interface is up again frames flow on it without
+/// reopening. FD frames on a classic interface (MTU 16) are refused by send()
+/// (Error, counted in tx_dropped), never truncated.
 #include <atomic>
 #include <string>
 #include <vector>

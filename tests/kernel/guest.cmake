@@ -1,0 +1,33 @@
+# d6_add_guest_test(): a test that runs inside Debian's kernel under QEMU
+# (tests/kernel/run-in-guest), where SocketCAN and vcan exist. Included by the
+# components whose tests need a real kernel; label `kernel`.
+include_guard(GLOBAL)
+
+set(D6_KERNEL_CACHE "${CMAKE_SOURCE_DIR}/build/kernel-cache" CACHE PATH
+    "Where tests/kernel/kernel-fetch keeps the unpacked Debian kernel package")
+set(D6_GUEST_RUN "${CMAKE_SOURCE_DIR}/tests/kernel/run-in-guest")
+
+# d6_add_guest_test(NAME n SCRIPT guest.sh [BINS exe...] [FILES f...] [ARGS a...]
+#                   [LABELS x...] [TIMEOUT s])
+# Boots the guest with BINS (and their libraries) and FILES at their own paths
+# and runs SCRIPT ARGS there with busybox sh; its exit status is the test's.
+# The boot is bounded at TIMEOUT - 20 s (default TIMEOUT 300). Guests take
+# the `qemu-guest` resource lock: one at a time, so that TCG's slowness on a
+# shared machine does not pile up; other tests run beside them.
+function(d6_add_guest_test)
+  cmake_parse_arguments(T "" "NAME;SCRIPT;TIMEOUT" "BINS;FILES;ARGS;LABELS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  math(EXPR _guest_s "${T_TIMEOUT} - 20")
+  set(_cmd bash ${D6_GUEST_RUN} --cache ${D6_KERNEL_CACHE} --timeout ${_guest_s})
+  foreach(_b IN LISTS T_BINS)
+    list(APPEND _cmd --bin ${_b})
+  endforeach()
+  foreach(_f IN LISTS T_FILES)
+    list(APPEND _cmd --file ${_f})
+  endforeach()
+  d6_add_script_test(NAME ${T_NAME} COMMAND ${_cmd} -- ${T_SCRIPT} ${T_ARGS}
+    LABELS kernel ${T_LABELS} TIMEOUT ${T_TIMEOUT})
+  set_tests_properties(${T_NAME} PROPERTIES RESOURCE_LOCK qemu-guest)
+endfunction()
