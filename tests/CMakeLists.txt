@@ -1,8 +1,10 @@
 # Test and benchmark trees. Each folder under tests/unit, tests/integration,
-# tests/peer, tests/fil and tests/bench owns a CMakeLists.txt.
+# tests/peer, tests/fil and tests/bench owns a CMakeLists.txt. tests/kernel is
+# the guest harness (Debian's kernel under QEMU) and its tests.
 # Header-only helpers every test, benchmark and generator may include (util/).
 include_directories(${CMAKE_CURRENT_SOURCE_DIR}/util)
 add_subdirectory(bench)
 foreach(_kind unit integration peer fil)
   d6_add_subdirectories(${_kind})
 endforeach()
+add_subdirectory(kernel)

@@ -1,6 +1,7 @@
 /// d6cat: prints the decoded live stream of a Delta6 sensor on a CAN port
 /// (like candump, decoded) and sends it commands. See --help.
 #include <signal.h>
+#include <time.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -51,6 +52,8 @@ const char kUsage[] =
     "  --help            this text\n"
     "\n"
     "Exit status 0 on success or SIGINT, 1 with a one-line reason on error, 2 on bad usage.\n"
+    "While listening, a port error that leaves the port open (a SocketCAN interface\n"
+    "going down) is reported on stderr and listening goes on until frames return.\n"
     "A sensor whose INFO names another CAN protocol version is an error (its values\n"
     "would be decoded on the wrong scales); --frames only warns.\n";
 
@@ -401,6 +404,10 @@ int main(int argc, char **argv) {
   printing = true;
 
   bool warned_protocol = false;
+  // A port error while the port stays open (e.g. SocketCAN: the interface
+  // went down) is reported once; d6cat keeps listening and says when frames
+  // arrive again. A closed port ends it.
+  int64_t port_lost_ns = -1;
   const int64_t end_ns = duration_s > 0 ? t0 + static_cast<int64_t>(duration_s * 1e9) : -1;
   while (!g_stop && (count < 0 || printed < count)) {
     int slice = 100;
@@ -409,8 +416,22 @@ int main(int argc, char **argv) {
       if (left <= 0) break;
       slice = static_cast<int>(std::min<int64_t>(100, left / 1000000 + 1));
     }
-    if (client.poll(slice) < 0) {
-      die("port " + uri + ": " + (port->is_open() ? port->last_error() : std::string("closed")));
+    const int got = client.poll(slice);
+    if (got < 0) {
+      if (!port->is_open()) die("port " + uri + ": closed");
+      if (port_lost_ns < 0) {
+        port_lost_ns = d6::can::monotonic_ns();
+        std::fprintf(stderr, "d6cat: port %s: %s; waiting for frames again\n", uri.c_str(),
+                     port->last_error().c_str());
+      }
+      struct timespec pause {0, 20 * 1000000L};  // a port that keeps failing does not spin
+      nanosleep(&pause, nullptr);
+      continue;
+    }
+    if (got > 0 && port_lost_ns >= 0) {
+      std::fprintf(stderr, "d6cat: port %s: receiving again after %.3f s\n", uri.c_str(),
+                   static_cast<double>(d6::can::monotonic_ns() - port_lost_ns) * 1e-9);
+      port_lost_ns = -1;
     }
     // Samples of a sensor on other wire scales are withheld by the client:
     // say so instead of printing nothing (--frames still shows its frames).

@@ -5,7 +5,6 @@ include_guard(GLOBAL)
 
 set(D6_KERNEL_CACHE "${CMAKE_SOURCE_DIR}/build/kernel-cache" CACHE PATH
     "Where tests/kernel/kernel-fetch keeps the unpacked Debian kernel package")
-set(D6_GUEST_RUN "${CMAKE_SOURCE_DIR}/tests/kernel/run-in-guest")
 
 # d6_add_guest_test(NAME n SCRIPT guest.sh [BINS exe...] [FILES f...] [ARGS a...]
 #                   [LABELS x...] [TIMEOUT s])
@@ -20,7 +19,7 @@ function(d6_add_guest_test)
     set(T_TIMEOUT 300)
   endif()
   math(EXPR _guest_s "${T_TIMEOUT} - 20")
-  set(_cmd bash ${D6_GUEST_RUN} --cache ${D6_KERNEL_CACHE} --timeout ${_guest_s})
+  set(_cmd bash ${CMAKE_SOURCE_DIR}/tests/kernel/run-in-guest --cache ${D6_KERNEL_CACHE} --timeout ${_guest_s})
   foreach(_b IN LISTS T_BINS)
     list(APPEND _cmd --bin ${_b})
   endforeach()

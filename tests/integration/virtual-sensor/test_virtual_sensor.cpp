@@ -10,7 +10,8 @@
 // a 200 Hz stream rate, the 10 Hz heartbeat, and a clean exit on SIGTERM.
 //
 // Exit 77 (skipped) when the UDP bus cannot be opened here (no multicast
-// route on loopback: scripts/setup adds it).
+// route on loopback: scripts/setup adds it). With a CAN URI as its argument
+// it runs on that bus instead (tests/kernel: socketcan:vcan0 in a guest).
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
@@ -150,7 +151,7 @@ bool near(double a, double b, double tol) {
 
 }  // namespace
 
-int main() {
+int main(int argc, char **argv) {
   const char *bin_dir = std::getenv("D6_BIN_DIR");
   const std::string bin = std::string(bin_dir ? bin_dir : "build/bin") + "/delta6-virtual";
   if (access(bin.c_str(), X_OK) != 0) {
@@ -158,14 +159,20 @@ int main() {
     return 1;
   }
   // A bus of our own: group and port from the pid, so parallel runs don't meet.
+  // Or the bus given as the argument (tests/kernel: socketcan:vcan0 in a guest).
   const int pid = static_cast<int>(getpid());
-  const std::string can = "udp:239.255." + std::to_string(10 + pid % 200) + "." +
-                          std::to_string(1 + (pid / 200) % 250) + ":" +
-                          std::to_string(20000 + pid % 20000);
+  const std::string can = argc > 1 ? std::string(argv[1])
+                                   : "udp:239.255." + std::to_string(10 + pid % 200) + "." +
+                                         std::to_string(1 + (pid / 200) % 250) + ":" +
+                                         std::to_string(20000 + pid % 20000);
   std::unique_ptr<d6::can::Port> port;
   try {
     port = d6::can::open_port(can);
   } catch (const std::exception &e) {
+    if (argc > 1) {
+      std::fprintf(stderr, "FAIL: cannot open %s: %s\n", can.c_str(), e.what());
+      return 1;
+    }
     std::printf("SKIP: cannot open the UDP CAN bus %s: %s\n", can.c_str(), e.what());
     return 77;
   }
