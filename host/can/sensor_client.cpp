@@ -346,6 +346,9 @@ int SensorClient::poll(int timeout_ms) {
       if (left > 0) return n;  // interrupted by a signal: give the caller a look
       continue;
     }
+    // A port error is reported even after frames were handled in this call:
+    // the port reports some (e.g. SocketCAN ENETDOWN) only once.
+    if (r == IoResult::Error) return -1;
     return n > 0 ? n : -1;
   }
 }

@@ -106,7 +106,8 @@ class SensorClient {
   /// Feeds one received frame.
   void handle(const TimedFrame &tf);
   /// Receives and handles frames for up to timeout_ms; returns the number handled,
-  /// or -1 when the port is closed or failed.
+  /// or -1 when the port is closed or failed (also after handling frames: a port
+  /// may report an error only once).
   int poll(int timeout_ms);
   /// Delivers the sample being assembled, if any (e.g. at the end of a stream).
   void flush();

@@ -7,3 +7,11 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/guest.cmake)
 d6_add_guest_test(NAME kernel-virtual-sensor SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/guest/virtual-sensor.sh
   BINS $<TARGET_FILE:test-virtual-sensor> $<TARGET_FILE:delta6-virtual>
   ARGS $<TARGET_FILE:test-virtual-sensor> LABELS integration)
+
+# can-utils and cantools: candump -L logs the stream, cantools decodes the log
+# on the host to d6cat's values; cansend's commands are ACKed / NACKed; vcan0
+# goes down mid-stream and d6cat recovers.
+d6_add_guest_test(NAME kernel-interop SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/guest/interop.sh
+  BINS $<TARGET_FILE:d6cat> $<TARGET_FILE:delta6-virtual> /usr/bin/candump /usr/bin/cansend
+  CHECK "${D6_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_interop.py \"$D6_GUEST_OUT\" --dbc ${CMAKE_SOURCE_DIR}/proto/delta6.dbc"
+  LABELS integration)

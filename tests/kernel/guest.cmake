@@ -7,19 +7,24 @@ set(D6_KERNEL_CACHE "${CMAKE_SOURCE_DIR}/build/kernel-cache" CACHE PATH
     "Where tests/kernel/kernel-fetch keeps the unpacked Debian kernel package")
 
 # d6_add_guest_test(NAME n SCRIPT guest.sh [BINS exe...] [FILES f...] [ARGS a...]
-#                   [LABELS x...] [TIMEOUT s])
+#                   [CHECK "host command"] [LABELS x...] [TIMEOUT s])
 # Boots the guest with BINS (and their libraries) and FILES at their own paths
 # and runs SCRIPT ARGS there with busybox sh; its exit status is the test's.
+# CHECK: a host command run afterwards (bash -c) on the files the script left
+# in $D6_GUEST_OUT (same variable on the host); its status decides then.
 # The boot is bounded at TIMEOUT - 20 s (default TIMEOUT 300). Guests take
 # the `qemu-guest` resource lock: one at a time, so that TCG's slowness on a
 # shared machine does not pile up; other tests run beside them.
 function(d6_add_guest_test)
-  cmake_parse_arguments(T "" "NAME;SCRIPT;TIMEOUT" "BINS;FILES;ARGS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;SCRIPT;TIMEOUT;CHECK" "BINS;FILES;ARGS;LABELS" ${ARGN})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
   math(EXPR _guest_s "${T_TIMEOUT} - 20")
   set(_cmd bash ${CMAKE_SOURCE_DIR}/tests/kernel/run-in-guest --cache ${D6_KERNEL_CACHE} --timeout ${_guest_s})
+  if(T_CHECK)
+    list(APPEND _cmd --check "${T_CHECK}")
+  endif()
   foreach(_b IN LISTS T_BINS)
     list(APPEND _cmd --bin ${_b})
   endforeach()

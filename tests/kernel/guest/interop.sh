@@ -1,0 +1,145 @@
+# Guest side of kernel-interop (busybox sh, root, vcan0 = CAN FD):
+#  1. delta6-virtual streams on socketcan:vcan0 in real time, its counts
+#     changing every few ms (a feeder loop), while `candump -L` records vcan0;
+#  2. d6cat on socketcan:vcan0: commands with ACKs (zero, query, tare,
+#     clear-tare, set-stream classic and FD), and decoded samples in both
+#     layouts, kept for the host-side comparison with cantools;
+#  3. cansend: a tare command, a too-short command, one with a reserved byte
+#     set and one with an unknown opcode; candump shows the ACK / NACKs;
+#  4. `ip link set vcan0 down` mid-stream and up again: d6cat reports it and
+#     goes on by itself, and so does the sensor.
+# Files left in $D6_GUEST_OUT go back to the host (check_interop.py).
+# Needs $D6_BIN_DIR/{delta6-virtual,d6cat}, candump, cansend.
+bin=$D6_BIN_DIR
+out=$D6_GUEST_OUT
+can=socketcan:vcan0
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+has() { grep -q "$2" "$1" || fail "$1 lacks '$2'"; }
+pids=""
+stop_all() {
+  for p in $pids; do kill "$p" 2>/dev/null; done
+  for p in $pids; do wait "$p" 2>/dev/null; done
+  pids=""
+}
+trap stop_all EXIT
+
+candump -L vcan0 >"$out/candump.log" 2>/tmp/candump.err &
+cd_pid=$!
+pids="$pids $cd_pid"
+# Counts near a neutral pose that ZERO stores below, moving every 5 ms, so
+# that consecutive samples differ (the host matches them by value).
+mkfifo /tmp/counts
+(
+  i=0
+  while :; do
+    echo "$((8000 + i % 61)) $((8100 + (i * 7) % 53)) $((8200 + (i * 3) % 47)) $((8300 + (i * 5) % 43)) $((8400 + (i * 11) % 59)) $((8500 + (i * 13) % 41))"
+    i=$((i + 1))
+    usleep 5000
+  done
+) >/tmp/counts &
+feed_pid=$!
+pids="$pids $feed_pid"
+"$bin/delta6-virtual" --can $can --counts stdin --rate 100 --flash /tmp/flash.bin \
+  </tmp/counts 2>"$out/delta6-virtual.err" &
+vs_pid=$!
+pids="$pids $vs_pid"
+
+d6() { "$bin/d6cat" --can $can --timeout-ms 2000 "$@"; }
+
+echo "== commands with ACKs =="
+# ZERO is refused (NACK fault) until the sensor has read its first counts:
+# a few tries while it starts.
+tries=0
+until d6 --zero --query >/tmp/cmd1.txt 2>&1; do
+  tries=$((tries + 1))
+  cat /tmp/cmd1.txt
+  [ $tries -lt 10 ] || { fail "d6cat --zero --query"; break; }
+  usleep 300000
+done
+cat /tmp/cmd1.txt
+has /tmp/cmd1.txt "ack zero ok"
+has /tmp/cmd1.txt "ack query ok"
+has /tmp/cmd1.txt "protocol=2"
+d6 --tare --clear-tare >/tmp/cmd2.txt 2>&1 || fail "d6cat --tare --clear-tare: exit $?"
+cat /tmp/cmd2.txt
+has /tmp/cmd2.txt "ack tare ok"
+has /tmp/cmd2.txt "ack clear-tare ok"
+
+echo "== classic stream: 100 samples =="
+d6 --layout classic --rate 100 >/tmp/cmd3.txt 2>&1 || fail "d6cat --layout classic: exit $?"
+has /tmp/cmd3.txt "ack set-stream rate=100 content=wrench+pose layout=classic ok"
+d6 --count 100 >"$out/d6cat-classic.txt" 2>/tmp/classic.err || fail "d6cat --count 100: exit $?"
+cat /tmp/classic.err
+head -n 2 "$out/d6cat-classic.txt"
+[ "$(grep -c ' F=\[' "$out/d6cat-classic.txt")" -eq 100 ] || fail "not 100 classic samples"
+has /tmp/classic.err "lost 0 samples"
+
+echo "== FD stream: 100 samples =="
+d6 --layout fd --rate 200 >/tmp/cmd4.txt 2>&1 || fail "d6cat --layout fd: exit $?"
+cat /tmp/cmd4.txt
+has /tmp/cmd4.txt "layout=fd ok"
+d6 --count 100 >"$out/d6cat-fd.txt" 2>/tmp/fd.err || fail "d6cat --count 100 (FD): exit $?"
+cat /tmp/fd.err
+head -n 2 "$out/d6cat-fd.txt"
+[ "$(grep -c ' F=\[' "$out/d6cat-fd.txt")" -eq 100 ] || fail "not 100 FD samples"
+has /tmp/fd.err "lost 0 samples"
+d6 --layout classic --rate 100 >/dev/null 2>&1 || fail "back to classic"
+
+echo "== cansend: tare, too short, reserved byte, unknown opcode =="
+# Each: one ACK frame (id 0x020, node 0) expected within 3 s, echoing
+# opcode and token; byte 2 is the result (0 ok, 2 length, 3 argument, 1 opcode).
+ack_for() {  # ack_for FRAME EXPECTED_ACK_PREFIX
+  candump -L -n 1 -T 3000 vcan0,020:7FF >/tmp/ack.txt 2>&1 &
+  a=$!
+  usleep 200000
+  cansend vcan0 "$1" || fail "cansend $1"
+  wait $a
+  echo "cansend $1 -> $(cat /tmp/ack.txt)"
+  grep -q "vcan0 $2" /tmp/ack.txt || fail "$1: expected an ACK $2..."
+}
+ack_for 010#01AA000000000000 020#01AA00
+d6 --count 3 >/tmp/tared.txt 2>/dev/null
+# D6_CAN_ST_TARED is 0x08: the low hex digit of st= is 8..f.
+[ "$(grep -cE 'st=0x.[89a-f] ' /tmp/tared.txt)" -eq 3 ] || fail "samples after the cansend tare are not flagged tared"
+ack_for 010#01BB 020#01BB02
+ack_for 010#01CC0000000000FF 020#01CC03
+ack_for 010#EEDD000000000000 020#EEDD01
+ack_for 010#02EE000000000000 020#02EE00   # clear-tare again
+kill "$cd_pid"
+wait "$cd_pid" 2>/dev/null
+
+echo "== vcan0 down mid-stream, then up =="
+d6 --duration 7 >"$out/d6cat-linkdown.txt" 2>"$out/d6cat-linkdown.err" &
+l_pid=$!
+sleep 2
+ip link set vcan0 down || fail "ip link set vcan0 down"
+echo "vcan0 down at ~2 s"
+sleep 2
+ip link set vcan0 up || fail "ip link set vcan0 up"
+echo "vcan0 up at ~4 s"
+wait $l_pid || fail "d6cat through the link outage: exit $?"
+cat "$out/d6cat-linkdown.err"
+has "$out/d6cat-linkdown.err" "vcan0 is down"
+has "$out/d6cat-linkdown.err" "receiving again after"
+# Samples before the outage, none during it, and again after it.
+awk '$1 + 0 < 1.9 { a++ } $1 + 0 > 2.2 && $1 + 0 < 3.9 { b++ } $1 + 0 > 4.5 { c++ }
+     END { printf "samples before %d, during %d, after %d\n", a, b, c; exit !(a > 50 && b == 0 && c > 100) }' \
+  "$out/d6cat-linkdown.txt" || fail "samples do not stop during the outage and resume after it"
+kill -0 "$vs_pid" 2>/dev/null || fail "delta6-virtual did not survive the outage"
+
+# ---- delta6d (the runtime's daemon, another branch) ----------------------
+# Once $bin/delta6d exists: start `delta6d --can socketcan:vcan0` here (LCM
+# on the guest's loopback, e.g. udpm://239.255.76.67:7667?ttl=0), check that
+# it publishes the samples d6cat sees above, reports the vcan0 outage and
+# recovers, then stop it by its PID. Until then this says so.
+if [ -x "$bin/delta6d" ]; then
+  echo "NOTE: delta6d exists but its socketcan:vcan0 check is not written yet (here)"
+else
+  echo "delta6d: not built in this tree; its socketcan:vcan0 check is not run"
+fi
+# ---------------------------------------------------------------------------
+
+stop_all
+echo "interop (guest side): $fails failure(s)"
+[ $fails -eq 0 ]
