@@ -15,3 +15,10 @@ d6_add_guest_test(NAME kernel-interop SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/guest/i
   BINS $<TARGET_FILE:d6cat> $<TARGET_FILE:delta6-virtual> /usr/bin/candump /usr/bin/cansend
   CHECK "${D6_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_interop.py \"$D6_GUEST_OUT\" --dbc ${CMAKE_SOURCE_DIR}/proto/delta6.dbc"
   LABELS integration)
+
+# The SocketCAN figures of `make bench` (scripts/bench.d/60-socketcan runs it
+# in the guest). Not named bench-*: it needs the guest's vcan0.
+find_package(Threads REQUIRED)
+add_executable(socketcan-bench socketcan_bench.cpp)
+target_link_libraries(socketcan-bench PRIVATE d6_can_host Threads::Threads)
+set_target_properties(socketcan-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
