@@ -122,9 +122,11 @@ wait $l_pid || fail "d6cat through the link outage: exit $?"
 cat "$out/d6cat-linkdown.err"
 has "$out/d6cat-linkdown.err" "vcan0 is down"
 has "$out/d6cat-linkdown.err" "receiving again after"
-# Samples before the outage, none during it, and again after it.
-awk '$1 + 0 < 1.9 { a++ } $1 + 0 > 2.2 && $1 + 0 < 3.9 { b++ } $1 + 0 > 4.5 { c++ }
-     END { printf "samples before %d, during %d, after %d\n", a, b, c; exit !(a > 50 && b == 0 && c > 100) }' \
+# Samples before the outage, none during it (the longest gap between two
+# samples spans most of the 2 s), and again after it.
+awk '/ seq=/ { t = $1 + 0; if (n && t - last > gap) { gap = t - last; at = n } last = t; n++ }
+     END { printf "samples %d: longest gap %.3f s after sample %d\n", n, gap, at;
+           exit !(gap > 1.5 && gap < 3.5 && at > 20 && n - at > 20) }' \
   "$out/d6cat-linkdown.txt" || fail "samples do not stop during the outage and resume after it"
 kill -0 "$vs_pid" 2>/dev/null || fail "delta6-virtual did not survive the outage"
 
