@@ -14,7 +14,7 @@ d6_add_guest_test(NAME kernel-virtual-sensor SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/
 d6_add_guest_test(NAME kernel-interop SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/guest/interop.sh
   BINS $<TARGET_FILE:d6cat> $<TARGET_FILE:delta6-virtual> /usr/bin/candump /usr/bin/cansend
   CHECK "${D6_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_interop.py \"$D6_GUEST_OUT\" --dbc ${CMAKE_SOURCE_DIR}/proto/delta6.dbc"
-  LABELS integration)
+  LABELS integration TIMEOUT 600)
 
 # The SocketCAN figures of `make bench` (scripts/bench.d/60-socketcan runs it
 # in the guest). Not named bench-*: it needs the guest's vcan0.
@@ -22,3 +22,8 @@ find_package(Threads REQUIRED)
 add_executable(socketcan-bench socketcan_bench.cpp)
 target_link_libraries(socketcan-bench PRIVATE d6_can_host Threads::Threads)
 set_target_properties(socketcan-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
+
+# The harness: exit status, arguments, environment, --out, --check, timeout.
+d6_add_script_test(NAME kernel-harness COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/harness_test.sh
+  LABELS kernel TIMEOUT 600)
+set_tests_properties(kernel-harness PROPERTIES RESOURCE_LOCK qemu-guest)

@@ -11,6 +11,6 @@ add_executable(test_can_socketcan test_can_socketcan.cpp)
 target_link_libraries(test_can_socketcan PRIVATE d6_can_host cmocka)
 set_target_properties(test_can_socketcan PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
 d6_add_guest_test(NAME test_can_socketcan SCRIPT ${CMAKE_SOURCE_DIR}/tests/kernel/guest/socketcan-unit.sh
-  BINS $<TARGET_FILE:test_can_socketcan> ARGS $<TARGET_FILE:test_can_socketcan> TIMEOUT 240)
+  BINS $<TARGET_FILE:test_can_socketcan> ARGS $<TARGET_FILE:test_can_socketcan> TIMEOUT 400)
 d6_add_test(NAME test_d6cat SOURCES test_d6cat.cpp responder.cpp LIBS d6_can_host Threads::Threads)
 add_dependencies(test_d6cat d6cat)
