@@ -6,7 +6,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/guest.cmake)
 
 d6_add_guest_test(NAME kernel-virtual-sensor SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/guest/virtual-sensor.sh
   BINS $<TARGET_FILE:test-virtual-sensor> $<TARGET_FILE:delta6-virtual>
-  ARGS $<TARGET_FILE:test-virtual-sensor> LABELS integration)
+  ARGS $<TARGET_FILE:test-virtual-sensor> LABELS integration TIMEOUT 600)
 
 # can-utils and cantools: candump -L logs the stream, cantools decodes the log
 # on the host to d6cat's values; cansend's commands are ACKed / NACKed; vcan0
