@@ -95,8 +95,8 @@ bool stream(const std::string &bin, const std::string &uri, const char *name, un
   }
   d6::can::CommandResult r;
   for (int i = 0; i < 20; ++i) {  // the sensor may still be starting
-    r = client.set_stream(static_cast<uint16_t>(rate_hz), D6_CAN_CONTENT_WRENCH | D6_CAN_CONTENT_POSE,
-                          layout, 500);
+    r = client.set_stream(static_cast<uint16_t>(rate_hz),
+                          D6_CAN_CONTENT_WRENCH | D6_CAN_CONTENT_POSE, layout, 500);
     if (r.ok()) break;
   }
   if (!r.ok()) {
@@ -123,8 +123,8 @@ bool stream(const std::string &bin, const std::string &uri, const char *name, un
       static_cast<unsigned long long>(frames), static_cast<unsigned long long>(samples),
       samples / dt, dt, static_cast<unsigned long long>(lost), rate_hz * per_sample);
   std::printf("%s_lost_samples: %llu samples (of %llu in %.2f s)\n", name,
-              static_cast<unsigned long long>(lost), static_cast<unsigned long long>(samples + lost),
-              dt);
+              static_cast<unsigned long long>(lost),
+              static_cast<unsigned long long>(samples + lost), dt);
   return true;
 }
 
@@ -197,7 +197,8 @@ int main(int argc, char **argv) {
       seconds = std::atof(argv[i + 1]);
   }
   if (bin.empty() || !(seconds > 0)) {
-    std::fprintf(stderr, "usage: socketcan-bench --virtual DELTA6_VIRTUAL [--if vcan0] [--seconds S]\n");
+    std::fprintf(stderr,
+                 "usage: socketcan-bench --virtual DELTA6_VIRTUAL [--if vcan0] [--seconds S]\n");
     return 2;
   }
   const std::string uri = "socketcan:" + ifname;
