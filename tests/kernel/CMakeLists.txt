@@ -24,6 +24,10 @@ target_link_libraries(socketcan-bench PRIVATE d6_can_host Threads::Threads)
 set_target_properties(socketcan-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
 
 # The harness: exit status, arguments, environment, --out, --check, timeout.
-d6_add_script_test(NAME kernel-harness COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/harness_test.sh
-  LABELS kernel TIMEOUT 600)
-set_tests_properties(kernel-harness PROPERTIES RESOURCE_LOCK qemu-guest)
+# Three boots of shell scripts that do not depend on the build: in the normal
+# build only (the ASan build runs the same harness through the tests above).
+if(NOT D6_SANITIZE)
+  d6_add_script_test(NAME kernel-harness COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/harness_test.sh
+    LABELS kernel TIMEOUT 600)
+  set_tests_properties(kernel-harness PROPERTIES RESOURCE_LOCK qemu-guest)
+endif()
