@@ -8,6 +8,7 @@
 #include <spdlog/sinks/stdout_sinks.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 
 namespace d6::rt {
@@ -37,6 +38,21 @@ void add_common_options(CLI::App &app, CommonOptions &o) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   app.add_flag("--no-realtime", o.no_realtime, "do not request SCHED_FIFO / mlockall");
   app.add_flag("--print-config", o.print_config, "print the effective configuration and exit");
+}
+
+int parse_command_line(CLI::App &app, int argc, char **argv, const std::string &name) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp &e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp &e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError &e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "%s: %s (see --help)\n", name.c_str(), e.what());
+    return kExitUsage;
+  }
+  return -1;
 }
 
 void load_config(Config &cfg, const CommonOptions &o) {

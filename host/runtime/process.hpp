@@ -28,6 +28,11 @@ struct CommonOptions {
 /// Adds the common options to app.
 void add_common_options(CLI::App &app, CommonOptions &o);
 
+/// Parses argv. Returns -1 to go on; otherwise the exit code: 0 after
+/// --help (printed on stdout), kExitUsage after a usage error (one line
+/// `name: reason (see --help)` on stderr).
+int parse_command_line(CLI::App &app, int argc, char **argv, const std::string &name);
+
 /// Loads defaults + --config + --set into cfg (throws ConfigError).
 void load_config(Config &cfg, const CommonOptions &o);
 
