@@ -160,6 +160,7 @@ GuardOutput Guard::step(int64_t now_ns, double dt_s, bool arm_ok, const Vec6 &cu
     base_valid_ = true;
   }
   if (!have_cmd_ || last_accept_ns_ == 0) {
+    base_valid_ = false;  // idle: commanding will start from wherever the arm is then
     out.mode = kModeIdle;
     return out;
   }

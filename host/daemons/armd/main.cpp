@@ -144,8 +144,9 @@ int run(rt::Config &cfg, const rt::CommonOptions &co, const arm::DriverInfo &inf
     spdlog::error("event=exit reason=\"{}\"", e.what());
     return rt::kExitFailure;
   }
-  spdlog::info("event=start driver={} rate_hz={} lcm_url={} prefix=\"{}\" config={}", info.name, s.rate_hz,
-               bus->url(), s.prefix, cfg.dump());
+  spdlog::info("event=start driver={} rate_hz={} lcm_url={} prefix=\"{}\" max_step_m={} max_speed_mps={} "
+               "command_timeout_s={}",
+               info.name, s.rate_hz, bus->url(), s.prefix, gp.max_step_m, gp.max_speed_mps, gp.command_timeout_s);
   rt::apply_realtime(s.priority, !co.no_realtime);
   if (!driver->connect()) spdlog::warn("event=connect state=failed reason=\"{}\" (retrying)", driver->status().fault_text);
 
