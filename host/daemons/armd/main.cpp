@@ -134,6 +134,10 @@ int run(rt::Config &cfg, const rt::CommonOptions &co, const arm::DriverInfo &inf
   const arm::GuardParams gp = guard_params(cfg);
   const arm::GripperGuardParams ggp = gripper_params(cfg);
   std::unique_ptr<arm::ArmDriver> driver = info.make(cfg);  // ConfigError: exit 2 in main
+  if (co.print_config) {  // every key checked above
+    std::printf("%s\n", cfg.dump().c_str());
+    return rt::kExitOk;
+  }
 
   rt::init_logging("armd", co.log_level);
   rt::install_stop_handlers();
@@ -308,10 +312,6 @@ int main(int argc, char **argv) {
     std::vector<std::string> allowed;
     for (const auto &d : arm::drivers()) allowed.push_back(d.name);
     const std::string name = cfg.choice("driver.name", allowed);
-    if (co.print_config) {
-      std::printf("%s\n", cfg.dump().c_str());
-      return rt::kExitOk;
-    }
     return run(cfg, co, *arm::find_driver(name));
   } catch (const rt::ConfigError &e) {
     std::fprintf(stderr, "armd: %s\n", e.what());

@@ -54,20 +54,43 @@ struct Totals {
            port_failures = 0, requests = 0, bad_requests = 0;
 };
 
+/// Every key read and checked once, before anything runs (errors name the key).
+struct Settings {
+  std::string ch_sample, ch_request, ch_reply, ch_health, uri, prefix;
+  uint8_t node = 0;
+  int64_t reopen_min_ns = 0, reopen_max_ns = 0, hb_timeout_ns = 0;
+  int cmd_timeout_ms = 200, priority = 85;
+  explicit Settings(const rt::Config &cfg) {
+    prefix = cfg.str("lcm.prefix");
+    ch_sample = prefix + cfg.str("channels.sample");
+    ch_request = prefix + cfg.str("channels.request");
+    ch_reply = prefix + cfg.str("channels.reply");
+    ch_health = prefix + cfg.str("channels.health");
+    uri = cfg.str("can.uri");
+    node = static_cast<uint8_t>(cfg.integer("can.node", 0, 15));
+    reopen_min_ns = static_cast<int64_t>(cfg.num_in("can.reopen_min_s", 0.001, 60) * 1e9);
+    reopen_max_ns = static_cast<int64_t>(cfg.num_in("can.reopen_max_s", 0.001, 600) * 1e9);
+    if (reopen_max_ns < reopen_min_ns) throw rt::ConfigError("can.reopen_max_s: must be >= can.reopen_min_s");
+    hb_timeout_ns = static_cast<int64_t>(cfg.num_in("sensor.heartbeat_timeout_s", 0.05, 60) * 1e9);
+    cmd_timeout_ms = static_cast<int>(cfg.integer("sensor.command_timeout_ms", 1, 10000));
+    priority = static_cast<int>(cfg.integer("realtime.priority", 1, 99));
+  }
+};
+
 class Daemon {
  public:
-  Daemon(rt::Config &cfg, rt::Bus &bus) : bus_(bus) {
-    const std::string prefix = cfg.str("lcm.prefix");
-    ch_sample_ = prefix + cfg.str("channels.sample");
-    ch_request_ = prefix + cfg.str("channels.request");
-    ch_reply_ = prefix + cfg.str("channels.reply");
-    uri_ = cfg.str("can.uri");
-    node_ = static_cast<uint8_t>(cfg.integer("can.node", 0, 15));
-    reopen_min_ns_ = static_cast<int64_t>(cfg.num_in("can.reopen_min_s", 0.001, 60) * 1e9);
-    reopen_max_ns_ = static_cast<int64_t>(cfg.num_in("can.reopen_max_s", 0.001, 600) * 1e9);
-    hb_timeout_ns_ = static_cast<int64_t>(cfg.num_in("sensor.heartbeat_timeout_s", 0.05, 60) * 1e9);
-    cmd_timeout_ms_ = static_cast<int>(cfg.integer("sensor.command_timeout_ms", 1, 10000));
-    health_ = std::make_unique<rt::HealthPublisher>(bus_, "delta6d", prefix + cfg.str("channels.health"));
+  Daemon(const Settings &st, rt::Bus &bus) : bus_(bus) {
+    ch_sample_ = st.ch_sample;
+    ch_request_ = st.ch_request;
+    ch_reply_ = st.ch_reply;
+    uri_ = st.uri;
+    node_ = st.node;
+    reopen_min_ns_ = st.reopen_min_ns;
+    reopen_max_ns_ = st.reopen_max_ns;
+    hb_timeout_ns_ = st.hb_timeout_ns;
+    cmd_timeout_ms_ = st.cmd_timeout_ms;
+    backoff_ns_ = reopen_min_ns_;
+    health_ = std::make_unique<rt::HealthPublisher>(bus_, "delta6d", st.ch_health);
     // The published sensor_seq never goes backwards, across sensor restarts and
     // port reopens (bridged: +1) and across delta6d restarts (it starts at the
     // monotonic clock in µs, which outruns any sample rate below 1 MHz).
@@ -224,6 +247,14 @@ class Daemon {
     m.valid = s.valid && s.complete && finite;
     ++t_.samples;
     if (!m.valid) ++t_.invalid;
+    if (m.valid != last_valid_) {
+      if (m.valid)
+        spdlog::info("event=samples state=valid node={}", node_);
+      else
+        spdlog::warn("event=samples state=invalid node={} status=0x{:02x} complete={} (published flagged)", node_,
+                     s.status, s.complete ? "yes" : "no");
+      last_valid_ = m.valid;
+    }
     bus_.publish(ch_sample_, m);
   }
 
@@ -295,13 +326,10 @@ class Daemon {
   std::unique_ptr<can::Port> port_;
   std::unique_ptr<can::SensorClient> client_;
   int64_t next_open_ns_ = 0, backoff_ns_ = 0, opened_ns_ = 0;
-  bool hb_lost_ = false, rebase_ = true, in_sample_ = false;
+  bool hb_lost_ = false, rebase_ = true, in_sample_ = false, last_valid_ = true;
   int64_t first_frame_ns_ = 0, last_sample_ns_ = 0, next_seq_ = 1;
   uint64_t last_client_seq_ = 0, lost_seen_ = 0, restarts_seen_ = 0, late_base_ = 0;
   Totals t_;
-
- public:
-  void init_backoff() { backoff_ns_ = reopen_min_ns_; }
 };
 
 }  // namespace
@@ -326,12 +354,11 @@ int main(int argc, char **argv) {
     rt::load_config(cfg, co);
     if (!can_uri.empty()) cfg.set("can.uri=\"" + can_uri + "\"");
     if (!node.empty()) cfg.set("can.node=" + node);
-    cfg.integer("can.node", 0, 15);
+    const Settings st(cfg);
     if (co.print_config) {
       std::printf("%s\n", cfg.dump().c_str());
       return rt::kExitOk;
     }
-    const int priority = static_cast<int>(cfg.integer("realtime.priority", 1, 99));
     rt::init_logging("delta6d", co.log_level);
     rt::install_stop_handlers();
     std::unique_ptr<rt::Bus> bus;
@@ -341,8 +368,7 @@ int main(int argc, char **argv) {
       spdlog::error("event=exit reason=\"{}\"", e.what());
       return rt::kExitFailure;
     }
-    Daemon d(cfg, *bus);
-    d.init_backoff();
+    Daemon d(st, *bus);
     try {
       d.open_first();
     } catch (const can::PortError &e) {
@@ -350,9 +376,8 @@ int main(int argc, char **argv) {
       spdlog::error("event=exit reason=\"{}\"", e.what());
       return rt::kExitFailure;
     }
-    spdlog::info("event=start lcm_url={} can={} node={} prefix=\"{}\"", bus->url(), cfg.str("can.uri"),
-                 cfg.integer("can.node", 0, 15), cfg.str("lcm.prefix"));
-    rt::apply_realtime(priority, !co.no_realtime);
+    spdlog::info("event=start lcm_url={} can={} node={} prefix=\"{}\"", bus->url(), st.uri, st.node, st.prefix);
+    rt::apply_realtime(st.priority, !co.no_realtime);
     while (!rt::stop_requested())
       if (!d.pass()) return rt::kExitFailure;
     d.publish_health(rt::now_ns(), true);

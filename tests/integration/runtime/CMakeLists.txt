@@ -1,0 +1,7 @@
+# The runtime processes as processes, against their real peers where cheap
+# (delta6-virtual), or against the messages directly (a UDP peer that speaks the
+# sim arm link in place of the world).
+d6_add_test(NAME test_delta6d SOURCES test_delta6d.cpp LIBS d6_can_host d6_runtime LABELS integration TIMEOUT 90)
+add_dependencies(test_delta6d delta6d delta6-virtual)
+d6_add_script_test(NAME delta6d-cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/delta6d_cli.sh $<TARGET_FILE:delta6d>
+  TIMEOUT 60 LABELS integration)
