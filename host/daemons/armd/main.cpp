@@ -192,7 +192,8 @@ int run(rt::Config &cfg, const rt::CommonOptions &co, const arm::DriverInfo &inf
   int64_t prev_tick = 0, state_seq = 0, gripper_seq = 0;
   int32_t logged_flags = 0;
   int8_t logged_mode = -1;
-  std::string logged_fault = "?";
+  int32_t logged_fault = -1;
+  int64_t flags_logged_ns = 0;
   while (!rt::stop_requested()) {
     const int64_t tick = loop.wait_next();
     if (bus->handle(0) < 0) {
@@ -210,14 +211,14 @@ int run(rt::Config &cfg, const rt::CommonOptions &co, const arm::DriverInfo &inf
     const arm::DriverStatus st = driver->status();
     if (ok) have_reading = true;
     last_ok = ok;
-    if (ok != logged_ok || (!ok && st.fault_text != logged_fault)) {
+    if (ok != logged_ok || (!ok && st.fault_code != logged_fault)) {
       if (ok)
         spdlog::info("event=link state=up driver={} (resuming from the current pose)", info.name);
       else
         spdlog::warn("event=link state=fault code={} fault=\"{}\" reason=\"{}\" (not commanding)", st.fault_code,
                      arm::fault_name(st.fault_code), st.fault_text);
       logged_ok = ok;
-      logged_fault = ok ? "" : st.fault_text;
+      logged_fault = ok ? arm::kFaultNone : st.fault_code;
     }
     int8_t mode = g.mode;
     if (guard.estop_latched())
@@ -226,11 +227,14 @@ int run(rt::Config &cfg, const rt::CommonOptions &co, const arm::DriverInfo &inf
       mode = arm::kModeFault;
     else if (mode == arm::kModeFault)
       mode = arm::kModeIdle;  // the link came back during this cycle
-    if (mode != logged_mode || (g.flags & ~arm::kGuardClampedStep) != logged_flags) {
+    // Mode changes at once; guard flag changes (clamped step aside) at most once a second.
+    const int32_t flags = g.flags & ~arm::kGuardClampedStep;
+    if (mode != logged_mode || (flags != logged_flags && now - flags_logged_ns >= 1000000000LL)) {
       spdlog::info("event=mode mode={} guard_flags={} reason=\"{}\"", mode_name(mode), g.flags,
                    mode == arm::kModeFault ? st.fault_text : g.reason);
       logged_mode = mode;
-      logged_flags = g.flags & ~arm::kGuardClampedStep;
+      logged_flags = flags;
+      flags_logged_ns = now;
     }
 
     d6lcm::arm_state_t as{};

@@ -5,3 +5,7 @@ d6_add_test(NAME test_delta6d SOURCES test_delta6d.cpp LIBS d6_can_host d6_runti
 add_dependencies(test_delta6d delta6d delta6-virtual)
 d6_add_script_test(NAME delta6d-cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/delta6d_cli.sh $<TARGET_FILE:delta6d>
   TIMEOUT 60 LABELS integration)
+d6_add_test(NAME test_armd SOURCES test_armd.cpp LIBS d6_runtime LABELS integration TIMEOUT 90)
+add_dependencies(test_armd armd)
+d6_add_script_test(NAME armd-cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/armd_cli.sh $<TARGET_FILE:armd>
+  TIMEOUT 60 LABELS integration)
