@@ -194,7 +194,7 @@ class Daemon {
     opened_ns_ = rt::now_ns();
     backoff_ns_ = reopen_min_ns_;
     if (!first) ++t_.reopens;
-    spdlog::info("event=port state=open uri={} node={} fd={}", uri_, node_, port_->fd_capable() ? "yes" : "no");
+    spdlog::info("event=port state=open uri={} node={} can_fd={}", uri_, node_, port_->fd_capable() ? "yes" : "no");
     return true;
   }
 

@@ -26,6 +26,23 @@ printf 'can:\n  node: 99\n' > "$tmp/bad.yaml"
 out=$("$bin" --config "$tmp/bad.yaml" 2>&1); check config-file-range 2 $?; expect_msg config-file-range "can.node" "$out"
 printf 'can:\n  nodee: 1\n' > "$tmp/typo.yaml"
 out=$("$bin" --config "$tmp/typo.yaml" 2>&1); check config-file-typo 2 $?; expect_msg config-file-typo "can.nodee" "$out"
+# A SocketCAN interface that is not there: exit 1 with the reason where the
+# kernel has no AF_CAN; else (AF_CAN, no such interface) it keeps retrying and
+# says so, and stops on SIGTERM.
+port=$((43000 + $$ % 9000))
+"$bin" --can socketcan:d6nosuch0 --lcm-url "udpm://239.255.76.70:$port?ttl=0" --no-realtime >"$tmp/sc.log" 2>&1 &
+pid=$!
+sleep 1
+if kill -0 $pid 2>/dev/null; then
+  expect_msg socketcan-retry "state=down" "$(cat "$tmp/sc.log")"
+  kill -TERM $pid
+  wait $pid
+  check socketcan-retry-sigterm 0 $?
+else
+  wait $pid
+  check socketcan-no-af-can 1 $?
+  expect_msg socketcan-no-af-can "event=exit reason=" "$(cat "$tmp/sc.log")"
+fi
 # A short run: starts, publishes nothing without a sensor, stops on SIGTERM.
 port=$((41000 + $$ % 9000))
 "$bin" --can "udp:239.255.77.$((1 + $$ % 250)):$port" --lcm-url "udpm://239.255.76.68:$port?ttl=0" --no-realtime \
