@@ -63,8 +63,10 @@ class Bus {
   template <class T>
   void subscribe(const std::string &channel, std::function<void(const T &, const RxMeta &)> handler) {
     auto h = std::make_unique<Handler<T>>(this, channel, std::move(handler));
-    lcm::Subscription *s = lcm_.subscribe(channel, &Handler<T>::on_raw, h.get());
-    (void)s;
+    // The C API directly: lcm-cpp's untyped subscription template trips
+    // UBSan's vptr check in the sanitizer build (its callback casts user data
+    // to a polymorphic type), so the handler is the callback's user data.
+    lcm_subscribe(lcm_.getUnderlyingLCM(), channel.c_str(), &Handler<T>::on_c, h.get());
     handlers_.push_back(std::move(h));
   }
 
@@ -80,6 +82,10 @@ class Bus {
   struct Handler : HandlerBase {
     Handler(Bus *b, std::string ch, std::function<void(const T &, const RxMeta &)> f)
         : bus(b), channel(std::move(ch)), fn(std::move(f)) {}
+    static void on_c(const lcm_recv_buf_t *rbuf, const char *chan, void *user) {
+      lcm::ReceiveBuffer rb{rbuf->data, rbuf->data_size, rbuf->recv_utime};
+      static_cast<Handler *>(user)->on_raw(&rb, std::string(chan));
+    }
     void on_raw(const lcm::ReceiveBuffer *rbuf, const std::string &chan) {
       int64_t t = rx_now_ns();
       T msg;

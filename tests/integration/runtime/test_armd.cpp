@@ -12,6 +12,7 @@
 #include <stdint.h>
 
 #include <array>
+#include <filesystem>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -132,7 +133,10 @@ int setup(void **state) {
 }
 
 int teardown(void **state) {
-  delete static_cast<Env *>(*state);
+  auto *e = static_cast<Env *>(*state);
+  const std::string dir = e->dir;
+  delete e;  // stops armd first
+  std::filesystem::remove_all(dir);
   return 0;
 }
 

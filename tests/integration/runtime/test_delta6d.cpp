@@ -13,6 +13,7 @@
 #include <stdint.h>
 
 #include <array>
+#include <filesystem>
 #include <cmath>
 #include <deque>
 #include <memory>
@@ -125,7 +126,9 @@ int setup(void **state) {
 
 int teardown(void **state) {
   auto *e = static_cast<Env *>(*state);
-  delete e;
+  const std::string dir = e->dir;
+  delete e;  // stops the children first
+  std::filesystem::remove_all(dir);
   return 0;
 }
 
