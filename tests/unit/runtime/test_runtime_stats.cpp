@@ -46,7 +46,9 @@ static void test_loop(void **) {
   int64_t last = 0;
   for (int i = 0; i < 50; ++i) {
     const int64_t s = loop.wait_next();
-    if (last) assert_true(s - last == 2000000);
+    // Scheduled times are whole periods apart (more than one when a loaded
+    // machine made the loop miss a tick: skipped, never bunched).
+    if (last) assert_true(s - last >= 2000000 && (s - last) % 2000000 == 0);
     last = s;
   }
   const int64_t el = d6::rt::now_ns() - t0;
