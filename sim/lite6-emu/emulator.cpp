@@ -353,7 +353,9 @@ class Emu {
     }
     for (int i = 3; i < 6; ++i) t[i] = cur[i] + wrap_pi(t[i] - cur[i]);
     const double step = (t.head<3>() - cur_mm.head<3>()).norm();
+    max_target_offset_mm_ = std::max(max_target_offset_mm_, step);
     if (step > o_.max_step_mm) {
+      std::fprintf(stderr, "lite6-emu: servo target %.3f mm from the pose (limit %.3f mm)\n", step, o_.max_step_mm);
       raise_error(60);
       r->status |= lp::kStatusError;
       return;
@@ -451,6 +453,7 @@ class Emu {
       << "servo_accepted " << servo_accepted_ << "\n"
       << "servo_refused " << servo_refused_ << "\n"
       << "max_target_step_mm " << max_target_step_mm_ << "\n"
+      << "max_target_offset_mm " << max_target_offset_mm_ << "\n"
       << "max_speed_mm_s " << max_speed_mm_s_ << "\n"
       << "state " << int{reported_state()} << "\n"
       << "mode " << int{mode_} << "\n"
@@ -474,7 +477,7 @@ class Emu {
   bool fault_done_ = false, have_target_ = false;
   Eigen::Vector3d last_target_mm_ = Eigen::Vector3d::Zero();
   uint64_t requests_ = 0, servo_accepted_ = 0, servo_refused_ = 0;
-  double max_target_step_mm_ = 0.0, max_speed_mm_s_ = 0.0;
+  double max_target_step_mm_ = 0.0, max_target_offset_mm_ = 0.0, max_speed_mm_s_ = 0.0;
 };
 
 }  // namespace

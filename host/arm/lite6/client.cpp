@@ -384,7 +384,19 @@ bool Client::poll(int timeout_ms) {
   const int64_t until = now_ns() + int64_t{timeout_ms} * 1000000;
   for (;;) {
     const int64_t left = until - now_ns();
-    const bool got = read_report_bytes(left > 0 ? static_cast<int>((left + 999999) / 1000000) : 0);
+    const int left_ms = left > 0 ? static_cast<int>((left + 999999) / 1000000) : 0;
+    if (rep_fd_ < 0) {
+      // No report socket: reconnect when due, else wait out the caller's time.
+      if (cmd_fd_ >= 0 && now_ns() >= next_reconnect_ns_) open_report();
+      if (rep_fd_ < 0) {
+        const int64_t to_retry = (next_reconnect_ns_ - now_ns()) / 1000000;
+        const int w = static_cast<int>(std::max<int64_t>(0, std::min<int64_t>(left_ms, to_retry)));
+        if (w > 0) ::poll(nullptr, 0, w);
+        if (now_ns() >= until) break;
+        continue;
+      }
+    }
+    const bool got = read_report_bytes(left_ms);
     Report r;
     ReportError why = ReportError::kNone;
     std::string err;
@@ -406,10 +418,9 @@ bool Client::poll(int timeout_ms) {
       if (r.error_code && fault_ == Fault::kNone && opt_.report_kind != ReportKind::kReal)
         set_fault(Fault::kController, r.error_code, error_text(r.error_code));
     }
-    if (!got || now_ns() >= until) break;
+    if ((!got && rep_fd_ >= 0) || now_ns() >= until) break;
   }
   const int64_t t = now_ns();
-  if (rep_fd_ < 0 && cmd_fd_ >= 0 && t >= next_reconnect_ns_) open_report();
   if (cmd_fd_ >= 0 && t - report_t_ns_ > int64_t{opt_.report_timeout_ms} * 1000000 && fault_ == Fault::kNone)
     set_fault(Fault::kReportLost, 0, "no report packet within " + std::to_string(opt_.report_timeout_ms) + " ms");
   if (cmd_fd_ >= 0 && t - last_cmd_ns_ > static_cast<int64_t>(opt_.keepalive_s * 1e9)) {

@@ -23,7 +23,7 @@ namespace d6::lite6 {
 /// Limits applied to every servo target before it is sent.
 struct Limits {
   double f_c_hz = 250.0;          ///< send rate; steps are sized for it (100..250 Hz)
-  double max_step_mm = 10.0;      ///< distance of a target from the reported pose (controller's servo limit)
+  double max_step_mm = 8.0;       ///< distance of a target from the reported pose (the controller errs at 10 mm: margin)
   double v_max_mm_s = 500.0;      ///< Lite6 TCP speed limit: target-to-target step <= v_max / f_c
   double max_rot_step_rad = 0.1;  ///< per Euler component, from the reported pose
   double w_max_rad_s = 3.14;      ///< per Euler component, target to target

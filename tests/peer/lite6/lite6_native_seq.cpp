@@ -32,6 +32,8 @@ int main(int argc, char **argv) {
     }
   }
   o.limits.f_c_hz = rate_hz;
+  o.cmd_timeout_ms = 1000;  // a loaded test machine; the SDK waits longer still
+  o.report_timeout_ms = 1000;
   l6::Client c(o);
   auto fail = [&](const char *what) {
     std::fprintf(stderr, "lite6_native_seq: %s failed: %s: %s\n", what, l6::fault_name(c.fault()), c.fault_text().c_str());
