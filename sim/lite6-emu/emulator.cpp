@@ -1,5 +1,6 @@
 #include "lite6-emu/emulator.hpp"
 
+#include "lite6/frames.hpp"
 #include "lite6/protocol.hpp"
 
 #include <arpa/inet.h>
@@ -156,7 +157,7 @@ class Emu {
  private:
   static Vec6 pose0() {
     Vec6 p;
-    p << 0.25, 0.0, 0.20, M_PI, 0.0, 0.0;  // a Lite6 working pose: tool pointing down
+    p << 0.25, 0.0, 0.20, M_PI, 0.0, 0.0;  // a Lite6 working pose: tool pointing down (roll π in either convention)
     return p;
   }
 
@@ -333,26 +334,24 @@ class Emu {
       ++servo_refused_;
       return;  // the not-ready / error bits say why
     }
-    Vec6 t;
-    for (int i = 0; i < 6; ++i) t[i] = lp::get_f32_le(q.params.data() + 4 * i);
+    std::array<double, 6> lt{};  // the controller's units and angles
+    for (size_t i = 0; i < 6; ++i) lt[i] = lp::get_f32_le(q.params.data() + 4 * i);
     const float tool_frame = lp::get_f32_le(q.params.data() + 32);
-    for (int i = 0; i < 6; ++i)
-      if (!std::isfinite(t[i])) {
+    for (double v : lt)
+      if (!std::isfinite(v)) {
         r->status |= lp::kStatusInvalid;
         ++servo_refused_;
         return;
       }
-    const Vec6 &cur = arm_.pose();
-    Vec6 cur_mm = cur;
-    cur_mm.head<3>() *= 1000.0;
     if (tool_frame != 0.0f) {
       // tool-frame targets are relative steps; this emulator serves the base frame only
       r->status |= lp::kStatusInvalid;
       ++servo_refused_;
       return;
     }
-    for (int i = 3; i < 6; ++i) t[i] = cur[i] + wrap_pi(t[i] - cur[i]);
-    const double step = (t.head<3>() - cur_mm.head<3>()).norm();
+    const Vec6 &cur = arm_.pose();
+    const Eigen::Vector3d t_mm(lt[0], lt[1], lt[2]);
+    const double step = (t_mm - cur.head<3>() * 1000.0).norm();
     max_target_offset_mm_ = std::max(max_target_offset_mm_, step);
     if (step > o_.max_step_mm) {
       std::fprintf(stderr, "lite6-emu: servo target %.3f mm from the pose (limit %.3f mm)\n", step, o_.max_step_mm);
@@ -360,10 +359,13 @@ class Emu {
       r->status |= lp::kStatusError;
       return;
     }
-    Vec6 m = t;
-    m.head<3>() /= 1000.0;
-    if (have_target_) max_target_step_mm_ = std::max(max_target_step_mm_, (t.head<3>() - last_target_mm_).norm());
-    last_target_mm_ = t.head<3>();
+    // The model's pose: m, intrinsic XYZ angles taken nearest the current ones.
+    const std::array<double, 6> pp = lp::project_pose(lt);
+    Vec6 m;
+    for (int i = 0; i < 6; ++i) m[i] = pp[static_cast<size_t>(i)];
+    for (int i = 3; i < 6; ++i) m[i] = cur[i] + wrap_pi(m[i] - cur[i]);
+    if (have_target_) max_target_step_mm_ = std::max(max_target_step_mm_, (t_mm - last_target_mm_).norm());
+    last_target_mm_ = t_mm;
     have_target_ = true;
     arm_.command(m, ++servo_accepted_);
     if (o_.inject_error && servo_accepted_ == static_cast<uint64_t>(o_.inject_after)) raise_error(o_.inject_error);
@@ -378,9 +380,9 @@ class Emu {
 
   std::array<float, 6> pose_report() const {
     const Vec6 &p = arm_.reported_pose();
+    const std::array<double, 6> l = lp::lite6_pose({p[0], p[1], p[2], p[3], p[4], p[5]});
     std::array<float, 6> f{};
-    for (int i = 0; i < 3; ++i) f[static_cast<size_t>(i)] = static_cast<float>(p[i] * 1000.0);
-    for (int i = 3; i < 6; ++i) f[static_cast<size_t>(i)] = static_cast<float>(wrap_pi(p[i]));
+    for (size_t i = 0; i < 6; ++i) f[i] = static_cast<float>(l[i]);
     return f;
   }
 

@@ -1,16 +1,21 @@
 // The Lite6 protocol codec: command frames and report packets round-trip over
 // random samples (fixed seed), streams split anywhere reassemble, and malformed
 // input (length fields, size fields, state/mode ranges, non-finite values,
-// truncation, bad version strings) is rejected with a reason.
-#include "cmocka.hpp"
+// truncation, bad version strings) is rejected with a reason. The pose
+// conventions at the boundary (frames.hpp) agree as rotation matrices.
 #include "d6_splitmix.h"
+#include "lite6/frames.hpp"
 #include "lite6/protocol.hpp"
+
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
+
+#include "cmocka.hpp"  // last: its fail() macro clashes with <ios>
 
 namespace l6 = d6::lite6;
 
@@ -304,6 +309,50 @@ static void test_version(void **) {
   assert_non_null(strstr(l6::error_text(77).c_str(), "77"));
 }
 
+/// Frames: the controller's fixed-axis roll/pitch/yaw (R = Rz·Ry·Rx, mm) and the
+/// project's intrinsic XYZ (R = Rx·Ry·Rz, m) describe the same rotation matrix.
+static void test_frames(void **) {
+  using Eigen::AngleAxisd;
+  using Eigen::Matrix3d;
+  using Eigen::Vector3d;
+  uint64_t seed = 0xf4a3;
+  double worst = 0.0;
+  for (int n = 0; n < 5000; ++n) {
+    std::array<double, 6> l{};
+    for (int i = 0; i < 3; ++i) l[static_cast<size_t>(i)] = -500 + 1000 * d6_splitmix_unit(&seed);
+    l[3] = -M_PI + 2 * M_PI * d6_splitmix_unit(&seed);
+    l[4] = -1.5 + 3.0 * d6_splitmix_unit(&seed);  // away from the gimbal lock at ±π/2
+    l[5] = -M_PI + 2 * M_PI * d6_splitmix_unit(&seed);
+    const auto p = l6::project_pose(l);
+    const Matrix3d Rl = (AngleAxisd(l[5], Vector3d::UnitZ()) * AngleAxisd(l[4], Vector3d::UnitY()) *
+                         AngleAxisd(l[3], Vector3d::UnitX())).toRotationMatrix();
+    const Matrix3d Rp = (AngleAxisd(p[3], Vector3d::UnitX()) * AngleAxisd(p[4], Vector3d::UnitY()) *
+                         AngleAxisd(p[5], Vector3d::UnitZ())).toRotationMatrix();
+    worst = std::max(worst, (Rl - Rp).cwiseAbs().maxCoeff());
+    for (int i = 0; i < 3; ++i) assert_true(std::fabs(p[static_cast<size_t>(i)] - l[static_cast<size_t>(i)] * 1e-3) < 1e-12);
+    const auto back = l6::lite6_pose(p);
+    for (size_t i = 0; i < 3; ++i) assert_true(std::fabs(back[i] - l[i]) < 1e-9);
+    for (size_t i = 3; i < 6; ++i) assert_true(std::fabs(std::remainder(back[i] - l[i], 2 * M_PI)) < 1e-9);
+  }
+  assert_true(worst < 1e-12);
+  // A rotation about one axis reads the same in both conventions.
+  for (size_t axis = 3; axis < 6; ++axis) {
+    std::array<double, 6> l{};
+    l[axis] = 0.7;
+    const auto p = l6::project_pose(l);
+    for (size_t i = 3; i < 6; ++i) assert_true(std::fabs(p[i] - l[i]) < 1e-12);
+  }
+  // The gimbal lock maps back to the same matrix.
+  const std::array<double, 6> g{0, 0, 0, 0.3, M_PI / 2, -0.4};
+  const auto gb = l6::project_pose(l6::lite6_pose(l6::project_pose(g)));
+  const auto gp = l6::project_pose(g);
+  const Matrix3d A = (AngleAxisd(gp[3], Vector3d::UnitX()) * AngleAxisd(gp[4], Vector3d::UnitY()) *
+                      AngleAxisd(gp[5], Vector3d::UnitZ())).toRotationMatrix();
+  const Matrix3d B = (AngleAxisd(gb[3], Vector3d::UnitX()) * AngleAxisd(gb[4], Vector3d::UnitY()) *
+                      AngleAxisd(gb[5], Vector3d::UnitZ())).toRotationMatrix();
+  assert_true((A - B).cwiseAbs().maxCoeff() < 1e-9);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_request_round_trip),
@@ -312,6 +361,7 @@ int main(void) {
       cmocka_unit_test(test_report_round_trip_and_framing),
       cmocka_unit_test(test_report_malformed),
       cmocka_unit_test(test_version),
+      cmocka_unit_test(test_frames),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
