@@ -23,7 +23,9 @@ import sys
 import tempfile
 import time
 
-STEPS, STEP_MM, RATE_HZ = 100, 0.5, 100.0
+# 25 mm/s: the servo's lag (~4 mm) stays well inside the native client's 8 mm
+# step limit even on a loaded machine, so no limit acts and the calls are the same.
+STEPS, STEP_MM, RATE_HZ = 100, 0.25, 100.0
 # The targets: this start pose (the emulator's, mm and rad) plus STEP_MM * k in x,
 # the same numbers in both runs (get_position's values are rounded by the SDK).
 START = [250.0, 0.0, 200.0, math.pi, 0.0, 0.0]
@@ -146,6 +148,9 @@ def main():
         if r.returncode != 0:
             sys.exit("native sequence failed (%d): %s" % (r.returncode, r.stderr))
         final = [float(v) for v in r.stdout.split("final", 1)[1].split()]
+        clamped = int(r.stdout.split("clamped", 1)[1].split()[0])
+        if clamped:
+            sys.exit("the native client's limits acted on %d targets (machine too loaded to compare)" % clamped)
         assert abs(final[0] - want) < 0.5, "native: the arm did not follow: x %.3f" % final[0]
 
         fs, fn = frames(os.path.join(d, "sdk.cap")), frames(os.path.join(d, "native.cap"))

@@ -1,7 +1,8 @@
 // The native client's run of the peer test's call sequence (check_sdk.py runs
 // the same calls through the official SDK): version, clean error, clean warn,
 // motion enable, servo mode, ready state, get position, N servo-Cartesian
-// targets stepping +x from a fixed start pose, get position. Prints "final x y z roll pitch yaw".
+// targets stepping +x from a fixed start pose, get position. Prints how many
+// targets a limit acted on and "final x y z roll pitch yaw".
 #include "lite6/client.hpp"
 
 #include <chrono>
@@ -17,7 +18,7 @@ namespace l6 = d6::lite6;
 int main(int argc, char **argv) {
   l6::Options o;
   int steps = 100;
-  double step_mm = 0.5, rate_hz = 100.0;
+  double step_mm = 0.25, rate_hz = 100.0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
     if (k == "--host") o.host = v;
@@ -65,6 +66,7 @@ int main(int argc, char **argv) {
   std::this_thread::sleep_for(std::chrono::seconds(1));
   std::array<float, 6> p1{};
   if (!c.get_position(&p1)) return fail("get_position");
+  std::printf("clamped %llu\n", static_cast<unsigned long long>(c.clamped_steps()));
   std::printf("final %.3f %.3f %.3f %.6f %.6f %.6f\n", p1[0], p1[1], p1[2], p1[3], p1[4], p1[5]);
   return 0;
 }
