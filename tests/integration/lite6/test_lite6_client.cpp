@@ -30,10 +30,16 @@ static l6::Options options(const Lite6EmuProcess &e) {
   o.limits.f_c_hz = 250.0;
   // Generous bounds: the machine running the tests may be loaded (the
   // timeouts themselves are tested in test_controller_lost).
-  o.cmd_timeout_ms = 1000;
-  o.report_timeout_ms = 1000;
+  o.cmd_timeout_ms = 3000;
+  o.report_timeout_ms = 3000;
   return o;
 }
+
+/// A client call that must succeed; on failure the client's fault says why.
+#define CHECK_OK(c, call)                                                                                   \
+  do {                                                                                                      \
+    if (!(call)) fail_msg("%s failed: %s: %s", #call, l6::fault_name((c).fault()), (c).fault_text().c_str()); \
+  } while (0)
 
 #define START_EMU(name, ...)                                  \
   Lite6EmuProcess name(emu_path(), {__VA_ARGS__});            \
@@ -88,9 +94,9 @@ static int stream(l6::Client &c, const std::array<double, 6> &goal, double secon
 static void test_follow_with_clamped_steps(void **) {
   START_EMU(emu);
   l6::Client c(options(emu));
-  assert_true(c.connect());
+  CHECK_OK(c, c.connect());
   assert_int_equal(c.version().type, l6::kLite6Type);
-  assert_true(c.start_servo());
+  CHECK_OK(c, c.start_servo());
   const auto p0 = pose_of(c);
   auto goal = p0;
   goal[0] += 60.0;  // 60 mm away: every step is limited
@@ -118,8 +124,8 @@ static void test_follow_with_clamped_steps(void **) {
 static void test_controller_error_mid_motion(void **) {
   START_EMU(emu, "--inject-error", "31", "--inject-after", "60");
   l6::Client c(options(emu));
-  assert_true(c.connect());
-  assert_true(c.start_servo());
+  CHECK_OK(c, c.connect());
+  CHECK_OK(c, c.start_servo());
   auto goal = pose_of(c);
   goal[1] += 40.0;
   const int sent = stream(c, goal, 1.0, false);
@@ -139,7 +145,7 @@ static void test_controller_error_mid_motion(void **) {
   assert_true(std::fabs(a[1] - b[1]) < 0.05);
   assert_int_equal(c.report().state, l6::kStateStopped);
   // Recovery on request, then motion resumes from the reported pose: no jump.
-  assert_true(c.recover());
+  CHECK_OK(c, c.recover());
   const auto here = c.report().pose_mm_rad;
   assert_true(c.servo_cartesian(goal, &r));
   assert_true(dist3(r.pose_mm_rad, here) <= 2.0 + 1e-3);
@@ -154,8 +160,8 @@ static void test_servo_limit_error_60(void **) {
   // The emulated controller's limit is tighter than the client's: error 60.
   START_EMU(emu, "--max-step-mm", "1.0");
   l6::Client c(options(emu));
-  assert_true(c.connect());
-  assert_true(c.start_servo());
+  CHECK_OK(c, c.connect());
+  CHECK_OK(c, c.start_servo());
   auto goal = pose_of(c);
   goal[2] += 50.0;
   stream(c, goal, 1.0, false);
@@ -169,8 +175,8 @@ static void test_servo_limit_error_60(void **) {
 static void check_report_fault(const char *kind, const char *words) {
   START_EMU(emu, "--report-fault", kind, "--report-fault-after", "40");
   l6::Client c(options(emu));
-  assert_true(c.connect());
-  assert_true(c.start_servo());
+  CHECK_OK(c, c.connect());
+  CHECK_OK(c, c.start_servo());
   auto goal = pose_of(c);
   goal[0] -= 30.0;
   const int sent = stream(c, goal, 1.5, false);
@@ -184,7 +190,7 @@ static void check_report_fault(const char *kind, const char *words) {
   bool fresh = false;
   for (int i = 0; i < 100 && !fresh; ++i) fresh = c.poll(10);
   assert_true(fresh);
-  assert_true(c.recover());
+  CHECK_OK(c, c.recover());
   const int more = stream(c, goal, 0.3);
   assert_true(more > 10);
   c.close();
@@ -202,14 +208,14 @@ static void test_report_truncated(void **) { check_report_fault("truncate", "tru
 static void test_controller_lost(void **) {
   START_EMU(emu);
   l6::Options o = options(emu);
-  o.report_timeout_ms = 400;
+  o.report_timeout_ms = 1000;
   l6::Client c(o);
-  assert_true(c.connect());
-  assert_true(c.start_servo());
+  CHECK_OK(c, c.connect());
+  CHECK_OK(c, c.start_servo());
   emu.stop(SIGKILL);
-  for (int i = 0; i < 60; ++i) c.poll(10);  // the f_c loop keeps polling
+  for (int i = 0; i < 150; ++i) c.poll(10);  // the f_c loop keeps polling
   assert_int_equal(static_cast<int>(c.fault()), static_cast<int>(l6::Fault::kReportLost));
-  assert_non_null(strstr(c.fault_text().c_str(), "no report packet within 400 ms"));
+  assert_non_null(strstr(c.fault_text().c_str(), "no report packet within 1000 ms"));
   l6::StepResult r;
   assert_false(c.servo_cartesian(pose_of(c), &r));
   assert_false(r.sent);
@@ -221,8 +227,8 @@ static void test_estop_keepalive_gripper(void **) {
   l6::Options o = options(emu);
   o.keepalive_s = 0.1;
   l6::Client c(o);
-  assert_true(c.connect());
-  assert_true(c.start_servo());
+  CHECK_OK(c, c.connect());
+  CHECK_OK(c, c.start_servo());
   // keepalive: an idle command socket gets get_state requests
   const size_t before = emu.captured_registers().size();
   for (int i = 0; i < 40; ++i) c.poll(10);
@@ -244,7 +250,7 @@ static void test_estop_keepalive_gripper(void **) {
   l6::StepResult r;
   assert_false(c.servo_cartesian(pose_of(c), &r));
   assert_false(r.sent);
-  assert_true(c.recover());
+  CHECK_OK(c, c.recover());
   assert_true(c.servo_cartesian(pose_of(c), &r));
   c.close();
   assert_int_equal(emu.stop(), 0);
