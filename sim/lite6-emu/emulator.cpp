@@ -126,6 +126,7 @@ class Emu {
 
   int run(bool (*stop)()) {
     const int64_t t0 = now_ns();
+    t0_ns_ = t0;
     t_ns_ = t0;
     for (auto &p : ports_) p.next_ns = t0;
     while (!stop() && !(o_.duration_s > 0 && now_ns() - t0 > static_cast<int64_t>(o_.duration_s * 1e9))) {
@@ -135,7 +136,8 @@ class Emu {
       const size_t first_conn = pf.size();
       for (auto &c : conns_) pf.push_back({c.fd, POLLIN, 0});
       const int64_t wait = std::max<int64_t>(0, t_ns_ + period_ns_ - now_ns());
-      const int r = ::poll(pf.data(), pf.size(), static_cast<int>(wait / 1000000));
+      // Rounded up: waking early would spin; a tick up to 1 ms late is caught up in advance().
+      const int r = ::poll(pf.data(), pf.size(), static_cast<int>((wait + 999999) / 1000000));
       if (r < 0 && errno != EINTR) throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
       advance(now_ns());
       if (r <= 0) continue;
@@ -405,7 +407,8 @@ class Emu {
   /// Physics to time t in f_c steps; reports that are due.
   void advance(int64_t t) {
     while (t_ns_ + period_ns_ <= t) {
-      arm_.step(t_ns_, static_cast<double>(period_ns_) * 1e-9);
+      // The model's clock starts at 0 with the emulator (it samples commands from t = 0).
+      arm_.step(t_ns_ - t0_ns_, static_cast<double>(period_ns_) * 1e-9);
       t_ns_ += period_ns_;
       const double v = arm_.rate().head<3>().norm() * 1000.0;
       if (v > max_speed_mm_s_) max_speed_mm_s_ = v;
@@ -469,7 +472,7 @@ class Emu {
   Lite6EmuOptions o_;
   ArmServo arm_;
   int64_t period_ns_ = 4000000;
-  int64_t t_ns_ = 0;
+  int64_t t_ns_ = 0, t0_ns_ = 0;
   int cmd_listen_ = -1, cmd_port_ = -1;
   std::vector<ReportPort> ports_;
   std::vector<Conn> conns_;
