@@ -5,6 +5,7 @@
 
 #include "arm/driver.hpp"
 #include "arm/sim_driver.hpp"
+#include "lite6/lite6_driver.hpp"
 #include "runtime/config.hpp"
 
 namespace d6::arm {
@@ -36,6 +37,7 @@ const std::vector<DriverInfo> &drivers() {
         "link_timeout_ms: 20   # no reply for this long: fault, stop commanding\n",
         {{"--sim-port", "driver.sim.port", "UDP port of the sim world's arm link (driver.sim.port)"}},
         make_sim});
+    v.push_back(lite6_driver_info());
     std::sort(v.begin(), v.end(), [](const DriverInfo &a, const DriverInfo &b) { return a.name < b.name; });
     return v;
   }();

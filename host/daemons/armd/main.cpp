@@ -302,6 +302,8 @@ int main(int argc, char **argv) {
   rt::add_common_options(app, co);
   std::string driver_name;
   app.add_option("--driver", driver_name, "arm driver (driver.name): " + names);
+  std::string host;
+  app.add_option("--host", host, "address of the arm's controller (driver.NAME.host of the chosen driver)");
   std::map<std::string, std::string> driver_opts;
   for (const auto &d : arm::drivers())
     for (const auto &o : d.options) app.add_option(o.flag, driver_opts[o.key], o.help);
@@ -316,6 +318,7 @@ int main(int argc, char **argv) {
     std::vector<std::string> allowed;
     for (const auto &d : arm::drivers()) allowed.push_back(d.name);
     const std::string name = cfg.choice("driver.name", allowed);
+    if (!host.empty()) cfg.set("driver." + name + ".host=" + host);
     return run(cfg, co, *arm::find_driver(name));
   } catch (const rt::ConfigError &e) {
     std::fprintf(stderr, "armd: %s\n", e.what());
