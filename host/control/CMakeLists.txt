@@ -15,4 +15,4 @@ add_library(d6_control STATIC
   follower.cpp
   coupling.cpp)
 target_include_directories(d6_control PUBLIC ${CMAKE_SOURCE_DIR}/host)
-target_link_libraries(d6_control PUBLIC se3 delta6 Eigen3::Eigen m)
+target_link_libraries(d6_control PUBLIC d6_geometry se3 delta6 Eigen3::Eigen m)

@@ -53,30 +53,6 @@ FrameState difference(const FrameState &a, const FrameState &b) {
   return from_se3(out);
 }
 
-Vec6 pose_compose(const Vec6 &a, const Vec6 &b) {
-  Vec6 o;
-  se3_pose_compose(a.data(), b.data(), o.data());
-  return o;
-}
-
-Vec6 pose_difference(const Vec6 &a, const Vec6 &b) {
-  Vec6 o;
-  se3_pose_difference(a.data(), b.data(), o.data());
-  return o;
-}
-
-Vec6 pose_between(const Vec6 &a, const Vec6 &b) {
-  Vec6 o;
-  se3_pose_between(a.data(), b.data(), o.data());
-  return o;
-}
-
-bool all_finite(const Vec6 &v) {
-  for (int i = 0; i < 6; ++i)
-    if (!std::isfinite(v[i])) return false;
-  return true;
-}
-
 const char *fault_name(Fault f) {
   switch (f) {
     case Fault::None:

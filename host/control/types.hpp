@@ -1,8 +1,9 @@
 #pragma once
 /// @file types.hpp
 /// Shared vocabulary of the control library: 6-vectors, frame states χ,
-/// fault codes, parameter errors, the controller lifecycle, and thin C++
-/// wrappers around the ⊕ / ⊖ operators of common/se3 (se3.h).
+/// fault codes, parameter errors, the controller lifecycle, and the χ-level
+/// ⊕ / ⊖ operators of common/se3 (se3.h). The pose-only helpers and the
+/// vector types come from host/geometry (geometry/pose.hpp), re-exported here.
 ///
 /// Conventions (shared/docs/architecture.md, paper Sec. IV):
 /// - pose X = [x y z φ ϑ ψ] (m, rad), intrinsic XYZ Euler angles;
@@ -20,22 +21,23 @@
 #include <string>
 #include <utility>
 
+#include "geometry/pose.hpp"
 #include "se3/se3.h"
 
 namespace d6 {
 namespace control {
 
 /// A 6-vector: pose, twist, wrench or per-axis parameter ([lin ×3, ang ×3]).
-using Vec6 = Eigen::Matrix<double, 6, 1>;
-/// A 3-vector.
-using Vec3 = Eigen::Matrix<double, 3, 1>;
-
+using geometry::Vec6;
+using geometry::Vec3;
 /// Builds a Vec6 from six numbers (handy for parameter defaults).
-inline Vec6 vec6(double a, double b, double c, double d, double e, double f) {
-  Vec6 v;
-  v << a, b, c, d, e, f;
-  return v;
-}
+using geometry::vec6;
+/// Pose-only ⊕ vec(T(a)·T(b)), ⊖ vec(T(a)·T(b)⁻¹), and b seen from a vec(T(a)⁻¹·T(b)).
+using geometry::pose_between;
+using geometry::pose_compose;
+using geometry::pose_difference;
+/// True if all six values are finite.
+using geometry::all_finite;
 
 /// Frame state χ = (X, Ẋ, Ẍ) of a frame B in its parent A; see se3.h.
 /// twist = [v; ω] and accel = [a; α] are expressed in A.
@@ -60,15 +62,6 @@ FrameState from_se3(const se3_state_t &s);
 FrameState compose(const FrameState &a, const FrameState &b);
 /// χ_a ⊖ χ_b (a: B in G, b: B in C → C in G), se3_difference.
 FrameState difference(const FrameState &a, const FrameState &b);
-/// Pose-only ⊕: vec(T(a)·T(b)).
-Vec6 pose_compose(const Vec6 &a, const Vec6 &b);
-/// Pose-only ⊖: vec(T(a)·T(b)⁻¹).
-Vec6 pose_difference(const Vec6 &a, const Vec6 &b);
-/// Pose of b seen from a: vec(T(a)⁻¹·T(b)).
-Vec6 pose_between(const Vec6 &a, const Vec6 &b);
-
-/// True if all six values are finite.
-bool all_finite(const Vec6 &v);
 
 /// Why a step did not run normally. A controller that faults holds its last
 /// safe command (see each controller) until it is re-activated.

@@ -8,31 +8,6 @@
 
 namespace d6sim {
 
-Mat3 rot_from_rpy(const Vec3 &rpy) {
-  double r[3] = {rpy[0], rpy[1], rpy[2]}, R[3][3];
-  se3_rot_from_rpy(r, R);
-  Mat3 M;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) M(i, j) = R[i][j];
-  return M;
-}
-
-Vec3 rpy_from_rot(const Mat3 &M) {
-  double R[3][3], r[3];
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) R[i][j] = M(i, j);
-  se3_rpy_from_rot(R, r);
-  return Vec3(r[0], r[1], r[2]);
-}
-
-Vec3 omega_from_rates(const Vec3 &rpy, const Vec3 &rates) {
-  double r[3] = {rpy[0], rpy[1], rpy[2]}, J[3][3];
-  se3_euler_rate_jacobian(r, J);
-  Vec3 w;
-  for (int i = 0; i < 3; ++i) w[i] = J[i][0] * rates[0] + J[i][1] * rates[1] + J[i][2] * rates[2];
-  return w;
-}
-
 // ---------------------------------------------------------------- Rig
 
 Rig::Rig(World &w, const RigConfig &cfg)

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "control/types.hpp"
+#include "geometry/pose.hpp"
 #include "world/arm_model.hpp"
 #include "world/compliance.hpp"
 
@@ -28,15 +29,14 @@ namespace d6sim {
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
-/// R = Rx(φ)·Ry(ϑ)·Rz(ψ) and back (se3.h conventions), on Eigen types.
-Mat3 rot_from_rpy(const Vec3 &rpy);
-Vec3 rpy_from_rot(const Mat3 &R);
-/// ω = J_XYZ(rpy)·rates.
-Vec3 omega_from_rates(const Vec3 &rpy, const Vec3 &rates);
-/// vec(T(a)⁻¹·T(b)) (e.g. the TCP pose in the flange frame) and vec(T(a)·T(b)):
-/// the controllers' own pose helpers (host/control/types.hpp, on se3.h).
-using d6::control::pose_between;
-using d6::control::pose_compose;
+/// The pose helpers (host/geometry, on se3.h): R = Rx(φ)·Ry(ϑ)·Rz(ψ) and back,
+/// ω = J_XYZ(rpy)·rates, vec(T(a)⁻¹·T(b)) (e.g. the TCP pose in the flange
+/// frame) and vec(T(a)·T(b)), the same the controllers use.
+using d6::geometry::omega_from_rates;
+using d6::geometry::pose_between;
+using d6::geometry::pose_compose;
+using d6::geometry::rot_from_rpy;
+using d6::geometry::rpy_from_rot;
 
 struct RigConfig {
   std::string name = "rig";
