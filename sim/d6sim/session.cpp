@@ -8,9 +8,6 @@ namespace d6sim {
 
 namespace ctl = d6::control;
 
-/// What an invalid sensor sample is handed to the controllers as.
-static const Vec6 kInvalid = Vec6::Constant(std::numeric_limits<double>::quiet_NaN());
-
 /// p.num(key), finite and > 0 / ≥ 0, or a ConfigError naming the key.
 static double positive(const Params &p, const std::string &key) {
   const double v = p.num(key);
@@ -223,8 +220,8 @@ void validate_params(const Params &p) {
 Session::Session(const Params &p, const SessionConfig &c)
     : world_(1.0 / p.num("rates.f_physics_hz")),
       l2f_(link_params(p, c.net, 2 * c.seed + 1)),
-      f2l_(link_params(p, c.net, 2 * c.seed + 2)),
       l2f2_(link_params(p, c.net, 0x9e3779b97f4a7c15ull ^ (2 * c.seed + 1))),
+      f2l_(link_params(p, c.net, 2 * c.seed + 2)),
       f2l2_(link_params(p, c.net, 0x9e3779b97f4a7c15ull ^ (2 * c.seed + 2))) {
   stop_ = c.stop;
   const double legs = p.num("server.legs");
@@ -233,31 +230,54 @@ Session::Session(const Params &p, const SessionConfig &c)
   ctl::WatchdogParams wp;
   wp.timeout_s = p.num("teleop.watchdog_timeout_s");
   if (!wp.valid()) throw ConfigError("bad value for teleop.watchdog_timeout_s: expected > 0 s");
-  lref_.set_params(wp);
-  fdx_.set_params(wp);
   fc_period_ns_ = period_ns(p, "rates.f_c_hz");
   loop_l_ns_ = period_ns(p, "rates.f_admt_hz");
   loop_f_ns_ = period_ns(p, "rates.f_impd_hz");
   tele_ns_ = period_ns(p, "rates.f_tele_hz");
-  dt_l_ = 1.0 / p.num("rates.f_admt_hz");
-  dt_f_ = 1.0 / p.num("rates.f_impd_hz");
+  // The nodes' input rules as the processes use them, with timeouts no
+  // shorter than a few periods of the world's own rates; the teleop age check
+  // is off: both ends read the one world clock, and the emulated two-leg
+  // server may exceed the hold timeout on a message while the arrival-time
+  // watchdog decides (as before the nodes existed).
+  d6::nodes::NodeTiming timing;
+  timing.teleop = wp;
+  timing.teleop_max_age_s = 0.0;
+  timing.sensor_timeout_s = std::max(timing.sensor_timeout_s, 5.0 / p.num("rates.f_physics_hz"));
+  timing.arm_state_timeout_s = std::max(timing.arm_state_timeout_s, 5.0 / p.num("rates.f_c_hz"));
   if (c.leader) {
     leader_ = &world_.add_rig(rig_config(p, "leader", static_cast<uint32_t>(3 * c.seed + 1)));
     if (c.leader_clamped) leader_->clamp();
-    const ctl::ParamError e = lctl_.configure(leader_params(p));
+    d6::nodes::LeaderNodeParams np;
+    np.controller = leader_params(p);
+    np.timing = timing;
+    np.timing.dt_s = 1.0 / p.num("rates.f_admt_hz");
+    const ctl::ParamError e = lnode_.configure(np);
     if (!e.ok()) throw ConfigError("leader: " + e.message());
   }
   if (c.follower) {
     follower_ = &world_.add_rig(rig_config(p, "follower", static_cast<uint32_t>(3 * c.seed + 2)));
-    const ctl::ParamError e = fctl_.configure(follower_params(p));
+    d6::nodes::FollowerNodeParams np;
+    np.controller = follower_params(p);
+    np.timing = timing;
+    np.timing.dt_s = 1.0 / p.num("rates.f_impd_hz");
+    const ctl::ParamError e = fnode_.configure(np);
     if (!e.ok()) throw ConfigError("follower: " + e.message());
     if (c.follower_plate_depth_m)
       follower_->add_plate(plate_config(p, follower_->tcp_pose()[2] + *c.follower_plate_depth_m));
   }
   publish_arm_states();
-  if (leader_ && !lctl_.activate(lflange_meas_, delta6_state(*leader_)))
+  // Before the first physics step there is no sensor sample yet: the Delta6
+  // rests at its neutral pose, which is what the controllers start from.
+  auto at_rest = [this](const Rig &r) {
+    d6::nodes::SensorSample s = sensor_sample(r, world_.t_ns());
+    s.valid = true;
+    s.pose_tcp = delta6_state(r).pose;
+    s.wrench_tcp.setZero();
+    return s;
+  };
+  if (leader_ && !lnode_.activate(lin_.arm, at_rest(*leader_)))
     throw std::runtime_error("leader controller refused to activate");
-  if (follower_ && !fctl_.activate(fflange_meas_, delta6_state(*follower_)))
+  if (follower_ && !fnode_.activate(fin_.arm, at_rest(*follower_)))
     throw std::runtime_error("follower controller refused to activate");
 }
 
@@ -275,11 +295,21 @@ ctl::FrameState Session::delta6_state(const Rig &r) {
   return s;
 }
 
+d6::nodes::SensorSample Session::sensor_sample(const Rig &r, int64_t t_ns) {
+  d6::nodes::SensorSample s;
+  s.present = true;
+  s.t_ns = t_ns;
+  s.valid = r.sample().valid;
+  s.wrench_tcp = r.sample().wrench_tcp;
+  s.pose_tcp = r.sample().pose_rel;
+  return s;
+}
+
 Vec6 Session::leader_tcp_measured() const {
-  return leader_ ? pose_compose(lflange_meas_.pose, delta6_state(*leader_).pose) : Vec6::Zero();
+  return leader_ ? pose_compose(lin_.arm.flange.pose, delta6_state(*leader_).pose) : Vec6::Zero();
 }
 Vec6 Session::follower_tcp_measured() const {
-  return follower_ ? pose_compose(fflange_meas_.pose, delta6_state(*follower_).pose) : Vec6::Zero();
+  return follower_ ? pose_compose(fin_.arm.flange.pose, delta6_state(*follower_).pose) : Vec6::Zero();
 }
 
 uint64_t Session::packets_lost() const {
@@ -289,79 +319,83 @@ uint64_t Session::packets_lost() const {
 uint64_t Session::packets_sent() const { return l2f_.link().sent() + f2l_.link().sent(); }
 
 void Session::publish_arm_states() {
-  if (leader_) lflange_meas_ = flange_state(*leader_);
-  if (follower_) {
-    fflange_meas_ = flange_state(*follower_);
-    fflange_seq_ = follower_->arm().reported_command_seq();
+  const int64_t now = world_.t_ns();
+  if (leader_) {
+    lin_.arm.present = true;
+    lin_.arm.t_ns = now;
+    lin_.arm.flange = flange_state(*leader_);
   }
+  if (follower_) {
+    fin_.arm.present = true;
+    fin_.arm.t_ns = now;
+    fin_.arm.flange = flange_state(*follower_);
+    fin_.arm.command_seq_applied = follower_->arm().reported_command_seq();
+  }
+}
+
+void Session::sample_sensors() {
+  if (leader_) lin_.sensor = sensor_sample(*leader_, world_.t_ns());
+  if (follower_) fin_.sensor = sensor_sample(*follower_, world_.t_ns());
 }
 
 void Session::leader_tick() {
-  ctl::LeaderInput in;
-  // An invalid sensor sample reaches the controller as non-finite: it holds its
-  // last safe command and reports the fault (no silent zero wrench).
-  in.wrench_hand = leader_->sample().valid ? leader_->sample().wrench_tcp : kInvalid;
-  const ctl::WatchdogStatus ws = lref_.poll(world_.t_ns());
-  in.wrench_reference = ctl::haptic_reference(leader_reference_held());
-  in.reference_fresh = ws.fresh;
-  const ctl::LeaderCommand &cmd = lctl_.step(in, dt_l_);
-  if (!cmd.ok()) ++lfaults_;
-  leader_->arm().command(cmd.flange.pose);
+  const d6::nodes::LeaderNodeOutput &out = lnode_.step(lin_, world_.t_ns());
+  if (out.arm.send) leader_->arm().command(out.arm.flange_pose);
 }
 
 void Session::follower_tick() {
-  ctl::FollowerInput in;
-  in.flange = fflange_meas_;
-  in.flange_command_seq = fflange_seq_;
-  in.delta6 = delta6_state(*follower_);
-  in.wrench = follower_->sample().valid ? follower_->sample().wrench_tcp : kInvalid;
-  if (follower_local_target) {
-    in.tcp_target = follower_local_target(t_s());
-    in.target_fresh = true;
-  } else {
-    const ctl::WatchdogStatus ws = fdx_.poll(world_.t_ns());
-    in.tcp_target = ctl::follower_target(fctl_.tcp_pose_0(), follower_increment_held());
-    in.target_fresh = ws.fresh;
-  }
-  const ctl::FollowerCommand &cmd = fctl_.step(in, dt_f_);
-  if (!cmd.ok()) ++ffaults_;
-  fext_last_ = cmd.wrench_external;
-  follower_->arm().command(cmd.flange.pose, cmd.seq);
+  if (follower_local_target)
+    fin_.local_target = follower_local_target(t_s());
+  else
+    fin_.local_target.reset();
+  const d6::nodes::FollowerNodeOutput &out = fnode_.step(fin_, world_.t_ns());
+  if (out.arm.send) follower_->arm().command(out.arm.flange_pose, out.arm.seq);
 }
 
 void Session::tele_tick() {
   const int64_t now = world_.t_ns();
   // Leader → server → follower: ΔX^L.
-  if (leader_motion_source || leader_) {
-    const Vec6 dx = leader_motion_source ? leader_motion_source(t_s())
-                                         : ctl::leader_increment(lctl_.tcp_pose_0(), leader_tcp_measured());
-    l2f_.send({++seq_l2f_, now, dx}, now);
+  if (leader_motion_source) {
+    d6::nodes::TeleopSetpoint m;
+    m.seq = ++seq_l2f_;
+    m.source_time_ns = now;
+    m.dx_leader = leader_motion_source(t_s());
+    l2f_.send(m, now);
+  } else if (leader_) {
+    if (const auto m = lnode_.setpoint(lin_, now)) l2f_.send(*m, now);
   }
   // Follower → server → leader: W^F_ext.
-  if (follower_wrench_source || follower_) {
-    const Vec6 w = follower_wrench_source ? follower_wrench_source(t_s()) : fext_last_;
-    f2l_.send({++seq_f2l_, now, w}, now);
+  if (follower_wrench_source) {
+    d6::nodes::TeleopFeedback m;
+    m.seq = ++seq_f2l_;
+    m.source_time_ns = now;
+    m.wrench_ext = follower_wrench_source(t_s());
+    f2l_.send(m, now);
+  } else if (follower_) {
+    if (const auto m = fnode_.feedback(fin_, now)) f2l_.send(*m, now);
   }
 }
 
 void Session::deliver() {
   const int64_t now = world_.t_ns();
-  TeleMsg m;
   int64_t arr = 0;
+  d6::nodes::TeleopSetpoint sp;
+  d6::nodes::TeleopFeedback fb;
   if (legs_ == 2) {  // the server relays each message the moment it arrives
-    while (l2f_.receive(now, m, &arr)) l2f2_.send(m, arr);
-    while (f2l_.receive(now, m, &arr)) f2l2_.send(m, arr);
+    while (l2f_.receive(now, sp, &arr)) l2f2_.send(sp, arr);
+    while (f2l_.receive(now, fb, &arr)) f2l2_.send(fb, arr);
   }
   auto &to_f = legs_ == 2 ? l2f2_ : l2f_;
   auto &to_l = legs_ == 2 ? f2l2_ : f2l_;
-  while (to_f.receive(now, m, &arr)) fdx_.offer(m.value, m.seq, m.stamp_ns, arr);
-  while (to_l.receive(now, m, &arr)) lref_.offer(m.value, m.seq, m.stamp_ns, arr);
+  while (to_f.receive(now, sp, &arr)) fnode_.offer_setpoint(sp, arr);
+  while (to_l.receive(now, fb, &arr)) lnode_.offer_feedback(fb, arr);
 }
 
 void Session::step() {
   if (stop_ && *stop_) throw Interrupted();
   if (before_step) before_step(*this);
   world_.step();
+  sample_sensors();
   const int64_t now = world_.t_ns();
   if (now >= next_fc_) {
     publish_arm_states();

@@ -1,8 +1,9 @@
 #pragma once
 /// @file session.hpp
 /// One simulated teleoperation session: the ODE world with the leader and/or
-/// follower rig, the real controllers (host/control: LeaderController,
-/// FollowerController, coupling, latest-sample hold + watchdog) at
+/// follower rig, the real nodes (host/nodes: LeaderNode, FollowerNode, i.e. the
+/// controllers of host/control with the coupling, the teleop latest-sample
+/// hold + watchdog and the input rules the processes use) at
 /// f_admt / f_impd, the arms' state published at f_c, and the teleop streams at
 /// f_tele through the network emulation (host/netem DelayLine, one per
 /// direction, Table I profile from params.yaml). Messages carry sequence
@@ -18,12 +19,12 @@
 #include <stdexcept>
 #include <string>
 
-#include "control/coupling.hpp"
 #include "control/follower.hpp"
 #include "control/leader.hpp"
-#include "control/watchdog.hpp"
 #include "d6sim/config.hpp"
 #include "netem/netem.hpp"
+#include "nodes/follower.hpp"
+#include "nodes/leader.hpp"
 #include "world/hand.hpp"
 #include "world/world.hpp"
 
@@ -80,60 +81,59 @@ class Session {
   World &world() { return world_; }
   Rig *leader() { return leader_; }
   Rig *follower() { return follower_; }
-  d6::control::LeaderController &leader_ctl() { return lctl_; }
-  d6::control::FollowerController &follower_ctl() { return fctl_; }
+  d6::control::LeaderController &leader_ctl() { return lnode_.controller(); }
+  d6::control::FollowerController &follower_ctl() { return fnode_.controller(); }
+  d6::nodes::LeaderNode &leader_node() { return lnode_; }
+  d6::nodes::FollowerNode &follower_node() { return fnode_; }
   /// Measured TCP poses (flange state as published at f_c ⊕ Delta6 measurement).
   Vec6 leader_tcp_measured() const;
   Vec6 follower_tcp_measured() const;
   /// The held teleop samples at the receivers.
   /// (Zero before the first sample.)
-  Vec6 leader_reference_held() const { return lref_.value(); }
-  Vec6 follower_increment_held() const { return fdx_.value(); }
+  Vec6 leader_reference_held() const { return lnode_.feedback_wrench_held(); }
+  Vec6 follower_increment_held() const { return fnode_.increment_held(); }
   /// The initial TCP poses captured at activation (X^L_0, X^F_0).
-  const Vec6 &leader_tcp0() const { return lctl_.tcp_pose_0(); }
-  const Vec6 &follower_tcp0() const { return fctl_.tcp_pose_0(); }
+  const Vec6 &leader_tcp0() const { return lnode_.controller().tcp_pose_0(); }
+  const Vec6 &follower_tcp0() const { return fnode_.controller().tcp_pose_0(); }
   /// Fresh → stale transitions of the held teleop streams (the watchdog fired):
   /// the leader's haptic reference W^L_d and the follower's target ΔX^L.
-  uint64_t leader_watchdog_timeouts() const { return lref_.timeouts(); }
-  uint64_t follower_watchdog_timeouts() const { return fdx_.timeouts(); }
-  uint64_t leader_faults() const { return lfaults_; }
-  uint64_t follower_faults() const { return ffaults_; }
+  uint64_t leader_watchdog_timeouts() const { return lnode_.feedback().timeouts(); }
+  uint64_t follower_watchdog_timeouts() const { return fnode_.setpoints().timeouts(); }
+  /// Control steps whose command carried a latched controller fault.
+  uint64_t leader_faults() const { return lnode_.counters().controller_faults; }
+  uint64_t follower_faults() const { return fnode_.counters().controller_faults; }
   uint64_t packets_lost() const;
   uint64_t packets_sent() const;
 
  private:
   void publish_arm_states();
+  void sample_sensors();
   void leader_tick();
   void follower_tick();
   void tele_tick();
   void deliver();
   static d6::control::FrameState flange_state(const Rig &r);
   static d6::control::FrameState delta6_state(const Rig &r);
+  static d6::nodes::SensorSample sensor_sample(const Rig &r, int64_t t_ns);
 
   World world_;
   Rig *leader_ = nullptr;
   Rig *follower_ = nullptr;
-  d6::control::LeaderController lctl_;
-  d6::control::FollowerController fctl_;
-  d6::control::FrameState lflange_meas_, fflange_meas_;
-  uint64_t fflange_seq_ = 0;  ///< follower command seq the published state contains (0: measured)
-  struct TeleMsg {
-    uint64_t seq = 0;
-    int64_t stamp_ns = 0;  ///< sender's clock at send time
-    Vec6 value = Vec6::Zero();
-  };
+  d6::nodes::LeaderNode lnode_;
+  d6::nodes::FollowerNode fnode_;
+  /// The nodes' latest inputs: the arm states as published at f_c, the
+  /// Delta6 samples of the physics step.
+  d6::nodes::LeaderNodeInputs lin_;
+  d6::nodes::FollowerNodeInputs fin_;
   /// Leader → server and follower → server legs; with server.legs = 2 the
   /// server forwards each message on arrival over a second, independent leg
   /// (l2f2_: server → follower, f2l2_: server → leader) with the same profile.
-  d6::netem::DelayLine<TeleMsg> l2f_, f2l_, l2f2_, f2l2_;
+  d6::netem::DelayLine<d6::nodes::TeleopSetpoint> l2f_, l2f2_;
+  d6::netem::DelayLine<d6::nodes::TeleopFeedback> f2l_, f2l2_;
   int legs_ = 1;
-  d6::control::LatestSampleHold<Vec6> lref_, fdx_;
-  Vec6 fext_last_ = Vec6::Zero();
   int64_t fc_period_ns_, loop_l_ns_, loop_f_ns_, tele_ns_;
   int64_t next_fc_ = 0, next_l_ = 0, next_f_ = 0, next_tele_ = 0;
-  double dt_l_, dt_f_;
-  uint64_t seq_l2f_ = 0, seq_f2l_ = 0;
-  uint64_t lfaults_ = 0, ffaults_ = 0;
+  uint64_t seq_l2f_ = 0, seq_f2l_ = 0;  ///< of the generated streams
   const volatile std::sig_atomic_t *stop_ = nullptr;
 };
 
