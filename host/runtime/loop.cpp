@@ -18,7 +18,10 @@ int64_t PeriodicLoop::wait_next() {
   ts.tv_nsec = static_cast<long>(next_ns_ % 1000000000LL);
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
   }
-  const int64_t woke = now_ns();
+  return tick(now_ns());
+}
+
+int64_t PeriodicLoop::tick(int64_t woke) {
   const int64_t scheduled = next_ns_;
   const int64_t late = woke - scheduled;
   jitter_.add(late);
