@@ -81,7 +81,15 @@ void Config::set(const std::string &assignment) {
     m[*it] = tree;
     tree = m;
   }
-  overlay(tree, root_, "");
+  try {
+    overlay(tree, root_, "");
+  } catch (const ConfigError &e) {
+    // Name the whole key the user gave, not only its first unknown part.
+    const std::string m = e.what(), tail = ": unknown key";
+    if (m.size() >= tail.size() && m.compare(m.size() - tail.size(), tail.size(), tail) == 0)
+      throw ConfigError(key + ": unknown key");
+    throw;
+  }
 }
 
 YAML::Node Config::lookup(const std::string &key) const {
