@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <stdexcept>
@@ -127,7 +128,7 @@ LocalInputs::LocalInputs(rt::Bus &bus, const std::string &prefix, const nodes::N
           ++counters.received;
         }
         sensor = s;
-        last_sensor_arrival_ns = meta.arrival_ns;
+        if (ok) sensor_latency.add(meta.arrival_ns - m.t_ns);
       });
   bus.subscribe<d6lcm::arm_state_t>(prefix + "ARM_STATE", [this](const d6lcm::arm_state_t &m, const rt::RxMeta &meta) {
     if (!finite6(m.flange_pose_m_rad) || !finite6(m.flange_twist_mps_radps) || m.command_seq_applied < 0 ||
@@ -165,6 +166,14 @@ LocalInputs::LocalInputs(rt::Bus &bus, const std::string &prefix, const nodes::N
         gripper.position_m = m.position_m;
         gripper.force_n = m.force_n;
       });
+}
+
+std::string latency_text(const rt::Histogram &sensor, const rt::Histogram &command) {
+  char b[160];
+  std::snprintf(b, sizeof b, " sensor_latency_p50_us=%.0f sensor_latency_p99_us=%.0f command_latency_p50_us=%.0f command_latency_p99_us=%.0f",
+                1e-3 * static_cast<double>(sensor.percentile_ns(0.5)), 1e-3 * static_cast<double>(sensor.percentile_ns(0.99)),
+                1e-3 * static_cast<double>(command.percentile_ns(0.5)), 1e-3 * static_cast<double>(command.percentile_ns(0.99)));
+  return b;
 }
 
 bool from_lcm(const d6lcm::teleop_setpoint_t &m, nodes::TeleopSetpoint &out) {

@@ -28,6 +28,7 @@
 #include "runtime/config.hpp"
 #include "runtime/health.hpp"
 #include "runtime/loop.hpp"
+#include "runtime/stats.hpp"
 
 namespace d6::apps {
 
@@ -87,12 +88,15 @@ class LocalInputs {
   nodes::GripperState gripper;
   InputCounters counters;
   uint64_t lost() const { return sensor_check_.lost() + arm_check_.lost() + gripper_check_.lost(); }
-  /// t_ns of the latest accepted sensor sample's message (latency statistics).
-  int64_t last_sensor_arrival_ns = 0;
+  /// Sensor sample → node: arrival (bus dispatch) − the sample's t_ns (delta6d's receive time).
+  rt::Histogram sensor_latency;
 
  private:
   StreamCheck sensor_check_, arm_check_, gripper_check_;
 };
+
+/// " sensor_latency_p99_us=… command_latency_p99_us=…" for HEALTH detail and the stop log.
+std::string latency_text(const rt::Histogram &sensor, const rt::Histogram &command);
 
 /// LCM ↔ node messages. from_lcm() returns false for a message that cannot be
 /// represented (seq <= 0); the node validates the content.

@@ -3,19 +3,12 @@
 // GRIPPER_STATE of its host bus, publishing ARM_COMMAND and GRIPPER_COMMAND
 // (position reference δ̂); TELEOP_SETPOINT in (validated, held, watchdog),
 // TELEOP_FEEDBACK out at f_tele through the network model.
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
-
-#include <memory>
-
-#include "apps/common/node_app.hpp"
+#include "apps/common/node_main.hpp"
 #include "nodes/follower.hpp"
-#include "runtime/clock.hpp"
-#include "runtime/process.hpp"
 
 using namespace d6;
 
-static const char *const kFollowerDefaultsYaml = R"(
+constexpr const char *kFollowerDefaultsYaml = R"(
 follower:
   K: [300, 300, 500, 2.4, 2.4, 1.2]     # K^F, N/m and N*m/rad (Table II)
   B: [2, 2, 3, 0.2, 0.2, 0.1]           # B^F, N*s/m and N*m*s/rad (Table II)
@@ -34,9 +27,9 @@ follower:
   gripper_force_limit_n: 20             # squeeze limit sent with every position command
 )";
 
-static std::string defaults() { return std::string(apps::kCommonDefaultsYaml) + kFollowerDefaultsYaml; }
+namespace {
 
-static nodes::FollowerNodeParams follower_params(const rt::Config &c, const apps::CommonSettings &s) {
+nodes::FollowerNodeParams follower_params(const rt::Config &c, const apps::CommonSettings &s) {
   nodes::FollowerNodeParams p;
   p.timing = s.timing;
   control::FollowerParams &f = p.controller;
@@ -62,123 +55,38 @@ static nodes::FollowerNodeParams follower_params(const rt::Config &c, const apps
   return p;
 }
 
-int main(int argc, char **argv) {
-  CLI::App app{
+struct Follower {
+  using Node = nodes::FollowerNode;
+  using Inputs = nodes::FollowerNodeInputs;
+  using Params = nodes::FollowerNodeParams;
+  using InLcm = d6lcm::teleop_setpoint_t;
+  using OutLcm = d6lcm::teleop_feedback_t;
+  static constexpr const char *kName = "d6-follower";
+  static constexpr const char *kAbout =
       "d6-follower: the follower's impedance node. Runs the Delta6 impedance loop at loop.rate_hz on the latest\n"
       "<prefix>DELTA6_SAMPLE, ARM_STATE and GRIPPER_STATE towards X^F_0 + dX^L of the received TELEOP_SETPOINT,\n"
       "publishes ARM_COMMAND and GRIPPER_COMMAND (the gripper's position reference), and sends TELEOP_FEEDBACK\n"
       "(W^F_ext, grip force) at teleop.rate_hz through the network model.\n"
-      "Exit: 0 stopped, 1 run-time failure, 2 usage/config error."};
-  rt::CommonOptions o;
-  rt::add_common_options(app, o);
-  std::string net;
-  app.add_option("--net", net, "network model of the teleop leg (sets teleop.net)")
-      ->check(CLI::IsMember({"local", "good", "fair", "poor"}));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError &e) {
-    return app.exit(e) == 0 ? 0 : rt::kExitUsage;
+      "Exit: 0 stopped, 1 run-time failure, 2 usage/config error.";
+  static constexpr const char *kDefaultsYaml = kFollowerDefaultsYaml;
+  static constexpr const char *kInChannel = "TELEOP_SETPOINT";
+  static constexpr const char *kOutChannel = "TELEOP_FEEDBACK";
+  static constexpr const char *kStale = "stale (target held)";
+  static Params params(const rt::Config &c, const apps::CommonSettings &s) { return follower_params(c, s); }
+  static void offer(Node &n, const InLcm &m, int64_t arrival_ns, uint64_t &unrepresentable) {
+    nodes::TeleopSetpoint sp;
+    if (apps::from_lcm(m, sp))
+      n.offer_setpoint(sp, arrival_ns);
+    else
+      ++unrepresentable;
   }
-  rt::Config cfg(defaults());
-  apps::CommonSettings s;
-  nodes::FollowerNodeParams fp;
-  try {
-    rt::load_config(cfg, o);
-    if (!net.empty()) cfg.set("teleop.net=" + net);
-    s = apps::read_common(cfg);
-    fp = follower_params(cfg, s);
-  } catch (const rt::ConfigError &e) {
-    std::fprintf(stderr, "d6-follower: %s\n", e.what());
-    return rt::kExitUsage;
+  static std::optional<OutLcm> produce(Node &n, const Inputs &in, int64_t now_ns) {
+    if (const auto m = n.feedback(in, now_ns)) return apps::to_lcm(*m);
+    return std::nullopt;
   }
-  if (o.print_config) {
-    std::fputs(cfg.dump().c_str(), stdout);
-    std::fputs("\n", stdout);
-    return rt::kExitOk;
-  }
-  rt::init_logging("d6-follower", o.log_level);
-  const int stop_fd = rt::install_stop_handlers();
-  try {
-    nodes::FollowerNode node;
-    const control::ParamError pe = node.configure(fp);
-    if (!pe.ok()) throw std::runtime_error("follower node: " + pe.message());
-    rt::Bus bus(s.lcm_url);
-    std::unique_ptr<rt::Bus> own_teleop;
-    if (s.teleop_url != s.lcm_url) own_teleop = std::make_unique<rt::Bus>(s.teleop_url);
-    rt::Bus &tbus = own_teleop ? *own_teleop : bus;
-    apps::LocalInputs inputs(bus, s.prefix, s.timing);
-    apps::TeleopLeg<d6lcm::teleop_feedback_t> leg(tbus, s.teleop_prefix + "TELEOP_FEEDBACK", s.link);
-    uint64_t malformed_teleop_seq = 0;
-    tbus.subscribe<d6lcm::teleop_setpoint_t>(
-        s.teleop_prefix + "TELEOP_SETPOINT", [&](const d6lcm::teleop_setpoint_t &m, const rt::RxMeta &meta) {
-          nodes::TeleopSetpoint sp;
-          if (!apps::from_lcm(m, sp)) {
-            ++malformed_teleop_seq;
-            return;
-          }
-          node.offer_setpoint(sp, meta.arrival_ns);
-        });
-    rt::HealthPublisher health(bus, "d6-follower", s.prefix + "HEALTH");
-    spdlog::info("event=start lcm_url={} prefix=\"{}\" teleop_url={} net={} rate_hz={} tele_hz={}", s.lcm_url,
-                 s.prefix, s.teleop_url, s.net, s.loop_rate_hz, s.tele_rate_hz);
-    rt::apply_realtime(s.realtime_priority, !o.no_realtime);
-    rt::PeriodicLoop loop(static_cast<int64_t>(1e9 / s.loop_rate_hz));
-    nodes::Hold last_hold = nodes::Hold::NoArmState;
-    bool last_fresh = false;
-    auto in = [&] {
-      nodes::FollowerNodeInputs i;
-      i.sensor = inputs.sensor;
-      i.arm = inputs.arm;
-      i.gripper = inputs.gripper;
-      return i;
-    };
-    apps::LoopHooks hooks;
-    hooks.tick = [&](int64_t now) {
-      const nodes::FollowerNodeOutput &out = node.step(in(), now);
-      if (out.arm.send) bus.publish(s.prefix + "ARM_COMMAND", apps::to_lcm(out.arm, rt::now_ns()));
-      if (out.gripper.send) bus.publish(s.prefix + "GRIPPER_COMMAND", apps::to_lcm(out.gripper, rt::now_ns()));
-      if (out.hold != last_hold) {
-        spdlog::info("event=hold from={} to={}", nodes::hold_name(last_hold), nodes::hold_name(out.hold));
-        last_hold = out.hold;
-      }
-      if (out.active && out.target_fresh != last_fresh) {
-        spdlog::info("event=teleop state={}", out.target_fresh ? "fresh" : "stale (target held)");
-        last_fresh = out.target_fresh;
-      }
-      const nodes::NodeCounters &c = node.counters();
-      rt::HealthCounters hc;
-      hc.received = inputs.counters.received + c.teleop_received;
-      hc.lost = inputs.lost();
-      hc.invalid = inputs.counters.invalid + c.teleop_invalid + bus.malformed_total() +
-                   (own_teleop ? own_teleop->malformed_total() : 0) + malformed_teleop_seq;
-      hc.late = inputs.counters.late + c.teleop_late;
-      hc.deadline_misses = loop.deadline_misses();
-      hc.period_jitter_p99_us = 1e-3 * static_cast<double>(loop.jitter().percentile_ns(0.99));
-      int8_t st = d6lcm::node_health_t::STATE_OK;
-      if (!out.active) st = d6lcm::node_health_t::STATE_STARTING;
-      else if (out.hold == nodes::Hold::ControllerFault) st = d6lcm::node_health_t::STATE_FAULT;
-      else if (out.hold != nodes::Hold::None || !out.target_fresh) st = d6lcm::node_health_t::STATE_DEGRADED;
-      health.maybe_publish(now, hc, st,
-                           std::string("hold=") + nodes::hold_name(out.hold) +
-                               " teleop=" + (out.target_fresh ? "fresh" : "stale") +
-                               " controller_fault=" + control::fault_name(node.controller().fault()));
-    };
-    hooks.tele = [&](int64_t now) {
-      if (const auto m = node.feedback(in(), now)) leg.send(apps::to_lcm(*m), now);
-    };
-    hooks.next_arrival = [&] { return leg.next_arrival_ns(); };
-    hooks.flush = [&](int64_t now) { leg.flush(now); };
-    std::vector<rt::Bus *> buses{&bus};
-    if (own_teleop) buses.push_back(own_teleop.get());
-    apps::run_loop(buses, stop_fd, loop, static_cast<int64_t>(1e9 / s.tele_rate_hz), hooks);
-    const nodes::NodeCounters &c = node.counters();
-    spdlog::info("event=stop signal={} steps={} commands={} holds={} sensor_invalid={} sensor_stale={} arm_stale={} "
-                 "teleop_received={} teleop_invalid={} teleop_late={} teleop_timeouts={} feedback_sent={} lost={}",
-                 rt::stop_signal(), c.steps, c.commands, c.holds, c.sensor_invalid, c.sensor_stale, c.arm_stale,
-                 c.teleop_received, c.teleop_invalid, c.teleop_late, c.teleop_timeouts, leg.sent(), leg.lost());
-  } catch (const std::exception &e) {
-    spdlog::error("event=failure reason=\"{}\"", e.what());
-    return rt::kExitFailure;
-  }
-  return rt::kExitOk;
-}
+  static bool fresh(const nodes::FollowerNodeOutput &o) { return o.target_fresh; }
+};
+
+}  // namespace
+
+int main(int argc, char **argv) { return apps::node_main<Follower>(argc, argv); }
