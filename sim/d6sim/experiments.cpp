@@ -363,6 +363,8 @@ Metrics run_collision(const Params &p, const RunOptions &o) {
   m.num("controller_faults", static_cast<double>(s.follower_faults()));
   m.num("ik_failures", static_cast<double>(s.follower()->ik_failures()));
   m.num("invalid_samples", static_cast<double>(s.follower()->invalid_samples()));
+  // Control steps the follower node held on an invalid sample (nothing moves).
+  m.num("sensor_holds", static_cast<double>(s.follower_node().counters().sensor_invalid));
   tr.write(path(o, "collision.csv"));
   if (o.plots) {
     const std::string c = path(o, "collision.csv");

@@ -1,7 +1,11 @@
 #!/usr/bin/env python3
 """Compares two d6sim metrics.json files: every key of the recorded one must
 be present in the new one with the same value (numbers within a relative
-1e-12, everything else equal). Prints each difference; exit 1 if any."""
+1e-12, everything else equal). Prints each difference; exit 1 if any.
+
+The recorded file prints numbers with 6 significant digits (%.6g). Should the
+writer print more digits one day, a new number that carries more digits than
+that is compared after rounding it the same way (%.6g), exactly."""
 import json
 import math
 import sys
@@ -30,6 +34,9 @@ def walk(path, a, b, out):
             out.append(f"{path}: recorded {a}, now {b!r}")
         elif a != b and not (math.isnan(a) and math.isnan(b)):
             scale = max(abs(a), abs(b))
+            finer = float("%.6g" % b) != b  # printed with more digits than the record
+            if finer and float("%.6g" % b) == a:
+                return
             if not (abs(a - b) <= REL * scale):
                 out.append(f"{path}: recorded {a!r}, now {b!r} (rel {abs(a - b) / scale:.3g})")
     elif a != b:

@@ -76,9 +76,10 @@ static void test_collision_fast(void **state) {
 }
 
 // A target 108 mm beyond the plate asks for ~54 N, beyond the Delta6's range:
-// the firmware pipeline flags the samples invalid, and the follower, handed a
-// non-finite wrench, holds its last safe command with a fault instead of
-// pressing on against a silent zero.
+// the firmware pipeline flags the samples invalid, and the follower node, handed
+// an invalid sample, holds its last command (the controller does not run, so
+// nothing moves and nothing winds up) instead of pressing on against a silent
+// zero; holding on an input is not a controller fault.
 static void test_sensor_out_of_range_faults(void **state) {
   (void)state;
   d6sim::Params p = d6test::params();
@@ -86,9 +87,11 @@ static void test_sensor_out_of_range_faults(void **state) {
   p.set("collision.hold_s=1");
   const Metrics m = d6sim::run_collision(p, d6test::options("collrange"));
   d6test::show("collision beyond range", m, "invalid_samples");
+  d6test::show("", m, "sensor_holds");
   d6test::show("", m, "controller_faults");
   assert_true(m.get("invalid_samples") > 0);
-  assert_true(m.get("controller_faults") > 0);
+  assert_true(m.get("sensor_holds") > 0);
+  assert_true(m.get("controller_faults") == 0);
   assert_true(m.get("ik_failures") == 0);
 }
 
