@@ -78,6 +78,11 @@ class LatestSampleHold {
     return true;
   }
 
+  /// A restarted sender counts from 1 again: forgets the sequence number only
+  /// (the held value, the counters and the watchdog state stay), so the next
+  /// offer is accepted whatever its seq.
+  void restart_sequence() { seq_ = 0; }
+
   /// Watchdog evaluation at local time now_ns; updates the edge flags and counters.
   WatchdogStatus poll(std::int64_t now_ns) {
     WatchdogStatus s;

@@ -42,6 +42,7 @@ Offer FollowerNode::offer_setpoint(const TeleopSetpoint &m, std::int64_t arrival
     ++counters_.teleop_invalid;
     return Offer::Invalid;
   }
+  if (detail::sender_restarted(sp_, m.seq, m.source_time_ns, arrival_ns)) sp_.restart_sequence();
   if (detail::too_old(m.source_time_ns, arrival_ns, params_.timing) ||
       !sp_.offer(m, m.seq, m.source_time_ns, arrival_ns)) {
     ++counters_.teleop_late;

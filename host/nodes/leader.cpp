@@ -43,6 +43,7 @@ Offer LeaderNode::offer_feedback(const TeleopFeedback &m, std::int64_t arrival_n
     ++counters_.teleop_invalid;
     return Offer::Invalid;
   }
+  if (detail::sender_restarted(fb_, m.seq, m.source_time_ns, arrival_ns)) fb_.restart_sequence();
   if (detail::too_old(m.source_time_ns, arrival_ns, params_.timing) ||
       !fb_.offer(m, m.seq, m.source_time_ns, arrival_ns)) {
     ++counters_.teleop_late;

@@ -176,6 +176,20 @@ static void test_leader_feedback_validation_and_watchdog(void **state) {
   assert_true(n.controller().last().reference_zeroed);
 }
 
+// A restarted leader/follower counts from 1 again: heard once its old stream
+// has been quiet for longer than the hold timeout; a reordered old message is not.
+static void test_restarted_sender(void **state) {
+  (void)state;
+  LeaderNode n = make_leader();
+  assert_int_equal(n.offer_feedback(feedback(100, 0, -1.0), 0), Offer::Accepted);
+  assert_int_equal(n.offer_feedback(feedback(1, 100 * kMs, -2.0), 100 * kMs), Offer::Late);  // not quiet yet
+  assert_int_equal(n.offer_feedback(feedback(50, -10 * kMs, -2.0), 400 * kMs), Offer::Late);  // old, reordered
+  assert_int_equal(n.offer_feedback(feedback(1, 400 * kMs, -3.0), 400 * kMs), Offer::Accepted);
+  assert_true(n.feedback_wrench_held()[2] == -3.0);
+  assert_int_equal(n.offer_feedback(feedback(2, 420 * kMs, -4.0), 420 * kMs), Offer::Accepted);
+  assert_int_equal(n.offer_feedback(feedback(2, 430 * kMs, -4.0), 430 * kMs), Offer::Late);
+}
+
 static TeleopSetpoint setpoint(uint64_t seq, int64_t t, double dz) {
   TeleopSetpoint m;
   m.seq = seq;
@@ -331,6 +345,7 @@ int main(void) {
       cmocka_unit_test(test_leader_no_arm_state_no_command),
       cmocka_unit_test(test_leader_holds_on_bad_inputs),
       cmocka_unit_test(test_leader_feedback_validation_and_watchdog),
+      cmocka_unit_test(test_restarted_sender),
       cmocka_unit_test(test_follower_setpoints_and_gripper),
       cmocka_unit_test(test_follower_command_numbers),
       cmocka_unit_test(test_random_garbage_never_moves_wildly),
