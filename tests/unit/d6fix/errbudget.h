@@ -28,6 +28,23 @@ typedef struct {
 #define D6FIX_BUDGET_FORCE_N 0.02
 #define D6FIX_BUDGET_MOMENT_MNM 0.5
 
+/// Regression bounds, about 3x the largest error measured on d6_params_default
+/// (both variants, this sampling: pos 0.054 um, rot 0.00071 mrad, force
+/// 0.000042 N, moment 0.00072 mN·m), so that a change that makes the pipeline
+/// tens of times worse fails here long before it reaches the budget.
+/// The budgets above stay the outer bound. A deliberate change of the
+/// arithmetic that moves these maxima re-measures them (the test prints them).
+#define D6FIX_REGRESS_POS_UM 0.16
+#define D6FIX_REGRESS_ROT_MRAD 0.0022
+#define D6FIX_REGRESS_FORCE_N 0.00013
+#define D6FIX_REGRESS_MOMENT_MNM 0.0022
+/// Wire values add the rounding to one wire LSB (at most half an LSB: 1 um,
+/// 0.025 mrad, 1 mN, 0.025 mN·m) to the full-resolution error.
+#define D6FIX_REGRESS_WPOS_UM (1.0 + D6FIX_REGRESS_POS_UM)
+#define D6FIX_REGRESS_WROT_MRAD (0.025 + D6FIX_REGRESS_ROT_MRAD)
+#define D6FIX_REGRESS_WFORCE_N (0.001 + D6FIX_REGRESS_FORCE_N)
+#define D6FIX_REGRESS_WMOMENT_MNM (0.025 + D6FIX_REGRESS_MOMENT_MNM)
+
 /// Runs the comparison; returns 0, or -1 if the parameters do not convert.
 int d6fix_errbudget(d6_variant_t variant, long n_random, uint64_t seed, d6fix_err_t *e);
 #endif

@@ -31,15 +31,25 @@ static void budget(d6_variant_t v) {
          e.max_moment_nm);
   assert_int_equal(e.mismatches, 0);
   assert_true(e.samples == 100729);
+  /* the budgets: the outer bound */
   assert_true(e.pos_um <= D6FIX_BUDGET_POS_UM);
   assert_true(e.rot_mrad <= D6FIX_BUDGET_ROT_MRAD);
   assert_true(e.force_n <= D6FIX_BUDGET_FORCE_N);
   assert_true(e.moment_mnm <= D6FIX_BUDGET_MOMENT_MNM);
-  /* the wire adds at most half an LSB, still inside the budget */
   assert_true(e.wpos_um <= D6FIX_BUDGET_POS_UM);
   assert_true(e.wrot_mrad <= D6FIX_BUDGET_ROT_MRAD);
   assert_true(e.wforce_n <= D6FIX_BUDGET_FORCE_N);
   assert_true(e.wmoment_mnm <= D6FIX_BUDGET_MOMENT_MNM);
+  /* regression bounds near the measured maxima (errbudget.h) */
+  assert_true(e.pos_um <= D6FIX_REGRESS_POS_UM);
+  assert_true(e.rot_mrad <= D6FIX_REGRESS_ROT_MRAD);
+  assert_true(e.force_n <= D6FIX_REGRESS_FORCE_N);
+  assert_true(e.moment_mnm <= D6FIX_REGRESS_MOMENT_MNM);
+  /* the wire adds at most half an LSB */
+  assert_true(e.wpos_um <= D6FIX_REGRESS_WPOS_UM);
+  assert_true(e.wrot_mrad <= D6FIX_REGRESS_WROT_MRAD);
+  assert_true(e.wforce_n <= D6FIX_REGRESS_WFORCE_N);
+  assert_true(e.wmoment_mnm <= D6FIX_REGRESS_WMOMENT_MNM);
 }
 
 static void test_budget_original(void **state) {
