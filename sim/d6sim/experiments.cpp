@@ -326,6 +326,14 @@ Metrics run_collision(const Params &p, const RunOptions &o) {
   const double tc = t_contact > 0 ? t_contact : tc_nominal;
   // Pre-contact plateau: the second half of the free descent.
   const double pa = t0 + 0.5 * (tc - t0), pb = tc - 0.05;
+  // When the Delta6 feels the plate: the first sample after the start of the
+  // plateau (past the start-up transient) with 0.25 N of measured push; -1 if none.
+  double t_contact_measured = -1;
+  for (size_t i = 0; i < T.size(); ++i)
+    if (T[i] >= pa && fmeas[i] > 0.25) {
+      t_contact_measured = T[i];
+      break;
+    }
   const double pre_ref = mean_over(fref, pa, pb);
   const double pre_zerr = mean_over(zerr_m, pa, pb);
   const double steady_f = mean_over(fmeas, t_end - 1.0, t_end);
@@ -346,6 +354,7 @@ Metrics run_collision(const Params &p, const RunOptions &o) {
   common_metrics(m, "collision", p, o);
   m.num("velocity_mps", v);
   m.num("contact_time_s", t_contact);
+  m.num("contact_time_measured_s", t_contact_measured);
   m.num("precontact_force_n", pre_ref);
   m.num("precontact_z_err_m", pre_zerr);
   m.num("precontact_z_err_true_m", mean_over(zerr, pa, pb));

@@ -3,11 +3,13 @@
 // the simulation's own prediction band, stated next to the paper's number.
 // - bandwidth: local > 3 Hz (paper > 3 Hz), contracting under poor (paper 2.2 Hz);
 // - combined delay at 1.5 Hz under good: 110-230 ms (paper ~185 ms);
-// - collision at 0.05 and 0.2 m/s: the pre-contact reference force carries the
-//   damping term, F = K z_err - B z' (eq. 5 along the descent; the paper prints
-//   + B z'_d, README), steady F/z_err within 5 % of K = 500 N/m after a 3 s
-//   hold (paper: within measurement uncertainty), no force overshoot beyond
-//   0.1 N, no faults.
+// - collision at 0.05 and 0.2 m/s, checked on the force the Delta6 measured:
+//   before contact it measures no push (the plateau the paper plots is the
+//   impedance's virtual force K z_err - B z', eq. 5, which the controller
+//   computes and the sensor does not see), |F| below 3 % of that plateau;
+//   it feels the plate within 20 ms of the first contact; steady F/z_err
+//   within 5 % of K = 500 N/m after a 3 s hold (paper: within measurement
+//   uncertainty), no force overshoot beyond 0.1 N, no faults.
 #include <cmath>
 
 #include "sim_test_util.hpp"
@@ -30,10 +32,16 @@ static void test_follower_bode(void **state) {
     d6test::show("follower", *m, "bandwidth_3db_hz");
     d6test::show("", *m, "delay_ms_at_1p5hz");
   }
-  // -1: no -3 dB point up to the highest frequency swept.
-  auto bw = [](const Metrics &m) { return m.get("bandwidth_3db_hz") < 0 ? 1e9 : m.get("bandwidth_3db_hz"); };
-  assert_true(bw(ml) > 3.0);
-  assert_true(bw(mp) > 1.5 && bw(mp) <= bw(ml));
+  // -1: no -3 dB point up to the highest frequency swept (4 Hz), so the
+  // bandwidth is at least that: enough for "local > 3 Hz". The contraction
+  // under poor needs a -3 dB point inside the sweep.
+  auto bw_at_least = [](const Metrics &m) {
+    const double b = m.get("bandwidth_3db_hz");
+    return b < 0 ? 4.0 : b;
+  };
+  assert_true(bw_at_least(ml) > 3.0);
+  assert_true(mp.get("bandwidth_3db_hz") > 1.5);
+  assert_true(mp.get("bandwidth_3db_hz") < bw_at_least(ml));
   assert_true(mg.get("delay_ms_at_1p5hz") > 110 && mg.get("delay_ms_at_1p5hz") < 230);
   assert_true(mp.get("delay_ms_at_1p5hz") > mg.get("delay_ms_at_1p5hz"));
 }
@@ -43,20 +51,22 @@ static void check_collision(double v) {
   p.set("collision.velocity", d6sim::format_double(v));
   const Metrics m = d6sim::run_collision(p, d6test::options(v < 0.1 ? "coll005" : "coll02"));
   d6test::show("collision", m, "precontact_force_n");
-  d6test::show("", m, "precontact_force_pred_n");
-  d6test::show("", m, "precontact_force_eq5_n");
-  d6test::show("", m, "precontact_force_pred_k_only_n");
+  d6test::show("", m, "precontact_force_measured_n");
+  d6test::show("", m, "contact_time_s");
+  d6test::show("", m, "contact_time_measured_s");
   d6test::show("", m, "stiffness_recovered_npm");
   d6test::show("", m, "force_overshoot_n");
   const double K = 500.0;
   assert_true(m.get("contact_time_s") > 0);
-  // Pre-contact plateau: F = K z_err - B z' (eq. 5) to 2 %, and the damping
-  // term K z_err - F is B z'_d (0.15 N, 0.6 N) to 10 %.
-  const double B = 3.0;
-  assert_true(std::fabs(m.get("precontact_force_n") - m.get("precontact_force_eq5_n")) <
-              0.02 * m.get("precontact_force_eq5_n"));
-  assert_true(std::fabs(m.get("precontact_force_pred_k_only_n") - m.get("precontact_force_n") - B * v) <
-              0.1 * B * v);
+  // Pre-contact: the Delta6 measures no push while the controller's reference
+  // (K z_err - B z') is on its plateau; the sensor, not the controller, tells
+  // when the plate is touched.
+  const double f_pre = m.get("precontact_force_measured_n"), f_plateau = m.get("precontact_force_n");
+  assert_true(f_plateau > 0);
+  assert_true(std::fabs(f_pre) < 0.03 * f_plateau);
+  const double dt_feel = m.get("contact_time_measured_s") - m.get("contact_time_s");
+  assert_true(m.get("contact_time_measured_s") > 0);
+  assert_true(dt_feel >= 0 && dt_feel < 0.020);
   // Persistent ~8 mm offset against the plate.
   assert_true(std::fabs(m.get("steady_z_err_m") - 0.008) < 5e-4);
   assert_true(std::fabs(m.get("stiffness_recovered_npm") - K) < 0.05 * K);
