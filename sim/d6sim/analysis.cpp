@@ -16,6 +16,10 @@ std::complex<double> first_harmonic(const std::vector<double> &t, const std::vec
   return acc * (2.0 / static_cast<double>(n));
 }
 
+BodePoint bode_point(double f_hz, std::complex<double> H) {
+  return {f_hz, 20.0 * std::log10(std::abs(H)), std::arg(H) * 180.0 / M_PI};
+}
+
 void unwrap_phase(std::vector<BodePoint> &pts) {
   for (size_t i = 0; i < pts.size(); ++i) {
     double p = pts[i].phase_deg;
@@ -46,6 +50,11 @@ static double interp(const std::vector<BodePoint> &pts, double f, bool gain) {
 
 double interp_gain_db(const std::vector<BodePoint> &pts, double f) { return interp(pts, f, true); }
 double interp_phase_deg(const std::vector<BodePoint> &pts, double f) { return interp(pts, f, false); }
+
+double delay_s_from_phase(const std::vector<BodePoint> &pts, double f) {
+  if (pts.empty() || !(f > 0)) return NAN;
+  return -interp_phase_deg(pts, f) / (360.0 * f);
+}
 
 double bandwidth_3db_hz(const std::vector<BodePoint> &pts) {
   if (pts.size() < 2) return -1.0;

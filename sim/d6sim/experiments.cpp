@@ -137,7 +137,7 @@ SweepResult run_sweep(const Params &p, const RunOptions &o, const std::string &p
       if (i == k15 && (s.world().t_ns() % 5000000) == 0) tr.row(pr.trace_row(t));
     }
     const auto H = first_harmonic(tt, meas, f) / first_harmonic(tt, ref, f);
-    r.bode.push_back({f, 20 * std::log10(std::abs(H)), std::arg(H) * 180 / M_PI});
+    r.bode.push_back(bode_point(f, H));
     if (i == k15) tr.write(path(o, "time_1p5hz.csv"));
     r.lost += s.packets_lost();
     r.sent += s.packets_sent();
@@ -155,7 +155,7 @@ void bode_sweep_metrics(Metrics &m, const RunOptions &o, const SweepResult &r) {
   bode_metrics(m, bode);
   m.num("gain_db_at_1p5hz", interp_gain_db(bode, 1.5));
   m.num("phase_deg_at_1p5hz", interp_phase_deg(bode, 1.5));
-  m.num("delay_ms_at_1p5hz", -interp_phase_deg(bode, 1.5) / (360.0 * 1.5) * 1e3);
+  m.num("delay_ms_at_1p5hz", delay_s_from_phase(bode, 1.5) * 1e3);
   m.num("bandwidth_3db_hz", bandwidth_3db_hz(bode));
   m.num("time_trace_freq_hz", r.trace_freq_hz);
   m.num("packets_sent", static_cast<double>(r.sent));
