@@ -2,7 +2,7 @@
 """Baseline for `make bench`: the public Delta6 Python SDK's forward wrench
 and inverse wrench map, timed in the same command as our C model, with the
 ratio. The SDK is read at run time exactly as the peer check does
-(tests/peer/delta6-sdk/sdk_peer.py: $D6_DELTA6_SDK or the local mirror); when
+(tests/peer/delta6-sdk/sdk_peer.py: from $D6_DELTA6_SDK); when
 it is absent the baseline lines say so and nothing else is printed.
 
 usage: sdk_baseline.py BENCH_DELTA6_EXE
@@ -12,7 +12,6 @@ import random
 import statistics
 import subprocess
 import sys
-import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -46,22 +45,21 @@ def ours(exe):
 
 def main():
     exe = sys.argv[1]
-    with tempfile.TemporaryDirectory() as tmp:
-        sdk, why = load_sdk(tmp)
-        if sdk is None:
-            print(f"sdk_baseline: skipped ({why})")
-            return 0
-        rng = random.Random(7)
-        robot = sdk.DeltaRobot()
-        thetas = [[rng.uniform(-0.3, 0.3) for _ in range(6)] for _ in range(20)]
+    sdk, why = load_sdk()
+    if sdk is None:
+        print(f"sdk_baseline: skipped ({why})")
+        return 0
+    rng = random.Random(7)
+    robot = sdk.DeltaRobot()
+    thetas = [[rng.uniform(-0.3, 0.3) for _ in range(6)] for _ in range(20)]
 
-        def fwd(*th):
-            robot.update(*th)
-            return robot.get_end_force()
+    def fwd(*th):
+        robot.update(*th)
+        return robot.get_end_force()
 
-        wrenches = [fwd(*th) for th in thetas[:5]]
-        fwd_us = median_us(fwd, thetas)
-        inv_us = median_us(robot.calculate_euler_pose, wrenches)
+    wrenches = [fwd(*th) for th in thetas[:5]]
+    fwd_us = median_us(fwd, thetas)
+    inv_us = median_us(robot.calculate_euler_pose, wrenches)
     c = ours(exe)
     print(f"sdk_forward_wrench_us: {fwd_us:.1f} us (public Python SDK, median of {REPEATS} batches of {len(thetas)})")
     print(f"sdk_inverse_wrench_us: {inv_us:.1f} us (public Python SDK calculate_euler_pose, fsolve from 0, median of {REPEATS} batches of {len(wrenches)})")
