@@ -4,7 +4,7 @@
 /// The Delta6 sensor pipeline in fixed point, for the sensor MCU: raw 14-bit
 /// encoder counts → calibrated joint angles → forward kinematics (TCP pose) →
 /// spring torques → forward wrench in the TCP frame → scaled int16 wire values.
-/// Same math as the double model (delta6/delta6.h, shared/docs/delta6-model.md),
+/// Same math as the double model (delta6/delta6.h, common/delta6/README.md),
 /// integer operations only: no float/double anywhere in this library, so it
 /// runs on a Cortex-M0+ without FPU. C99, no heap, no globals, no I/O; every
 /// function is a pure function of its arguments and bit-identical on every

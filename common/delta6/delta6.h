@@ -4,7 +4,8 @@
 /// The Delta6 compliant sensor's kinematic and wrench model, double precision,
 /// portable C99: pure functions, no heap, no globals, no I/O. It reproduces
 /// the public Delta6 Python SDK (delta6_kinematics/delta6_analytics.py) to
-/// 1e-9 on any valid joint angles; see shared/docs/delta6-model.md.
+/// 1e-9 on any valid joint angles. The sensor, its geometry, the model and
+/// the deliberate deviations from the SDK: common/delta6/README.md.
 ///
 /// Units: joint angles θ in rad (the SDK's joint angles: encoder differences
 /// from the neutral pose, direction signs applied); pose [x y z roll pitch yaw]

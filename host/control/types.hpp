@@ -4,7 +4,7 @@
 /// fault codes, parameter errors, the controller lifecycle, and thin C++
 /// wrappers around the ⊕ / ⊖ operators of common/se3 (se3.h).
 ///
-/// Conventions (shared/docs/architecture.md, paper Sec. IV):
+/// Conventions (README.md at the top, "Architecture"; paper Sec. IV):
 /// - pose X = [x y z φ ϑ ψ] (m, rad), intrinsic XYZ Euler angles;
 /// - wrench W = [Fx Fy Fz Mx My Mz] (N, N·m), expressed in the TCP frame {T}
 ///   unless a name says otherwise; the Delta6 reports the *external* wrench
