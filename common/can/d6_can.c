@@ -4,50 +4,96 @@
 
 #include <string.h>
 
+#if defined(__GNUC__)
+#define D6_CAN_INLINE static inline __attribute__((always_inline))
+#else
+#define D6_CAN_INLINE static inline
+#endif
+
 // ---------------------------------------------------------------------------
-// Little-endian field access
+// Fields, as the generated tables (d6_can_dbc.h, from proto/delta6.dbc) place
+// them: Intel order, bit b of a frame is bit b % 8 of byte b / 8. With
+// constant positions these inline to plain loads and stores.
 
-static void put_u16(uint8_t *p, uint16_t v) {
-  p[0] = (uint8_t)(v & 0xFFU);
-  p[1] = (uint8_t)(v >> 8);
+// The unsigned value of bits [start, start + bits) of d (bits 1..32).
+D6_CAN_INLINE uint32_t get_bits(const uint8_t *d, uint32_t start, uint32_t bits) {
+  const uint32_t first = start >> 3, last = (start + bits - 1U) >> 3;
+  uint64_t acc = 0U;
+  for (uint32_t i = first; i <= last; ++i) acc |= (uint64_t)d[i] << (8U * (i - first));
+  acc >>= (start & 7U);
+  return (uint32_t)(bits >= 32U ? acc : acc & ((1ULL << bits) - 1U));
 }
 
-static void put_u32(uint8_t *p, uint32_t v) {
-  p[0] = (uint8_t)(v & 0xFFU);
-  p[1] = (uint8_t)((v >> 8) & 0xFFU);
-  p[2] = (uint8_t)((v >> 16) & 0xFFU);
-  p[3] = (uint8_t)(v >> 24);
-}
-
-static uint16_t get_u16(const uint8_t *p) {
-  return (uint16_t)(p[0] | ((uint16_t)p[1] << 8));
-}
-
-static uint32_t get_u32(const uint8_t *p) {
-  return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
-}
-
-// Two's complement without implementation-defined conversions.
-static uint16_t u16_of_i16(int16_t v) {
-  return v < 0 ? (uint16_t)(65536L + (long)v) : (uint16_t)v;
-}
-
-static int16_t i16_of_u16(uint16_t u) {
-  return u >= 32768U ? (int16_t)((long)u - 65536L) : (int16_t)u;
-}
-
-static void put_i16(uint8_t *p, int16_t v) {
-  put_u16(p, u16_of_i16(v));
-}
-static int16_t get_i16(const uint8_t *p) {
-  return i16_of_u16(get_u16(p));
-}
-
-static bool all_zero(const uint8_t *p, size_t n) {
-  for (size_t i = 0; i < n; ++i) {
-    if (p[i] != 0U) return false;
+// Writes the low `bits` bits of v at [start, start + bits) of d; the other
+// bits of partly covered bytes are kept, whole bytes are stored.
+D6_CAN_INLINE void put_bits(uint8_t *d, uint32_t start, uint32_t bits, uint32_t v) {
+  const uint32_t sh = start & 7U, first = start >> 3, last = (start + bits - 1U) >> 3;
+  const uint64_t mask = (bits >= 32U ? 0xFFFFFFFFULL : ((1ULL << bits) - 1U)) << sh;
+  const uint64_t val = ((uint64_t)v << sh) & mask;
+  for (uint32_t i = first; i <= last; ++i) {
+    const uint32_t k = 8U * (i - first);
+    const uint8_t m = (uint8_t)(mask >> k);
+    d[i] = (uint8_t)((m == 0xFFU ? 0U : ((uint32_t)d[i] & ~(uint32_t)m)) | (uint32_t)(uint8_t)(val >> k));
   }
-  return true;
+}
+
+// Two's complement of a `bits`-wide field (bits < 32) without
+// implementation-defined conversions.
+D6_CAN_INLINE int32_t sext(uint32_t u, uint32_t bits) {
+  const uint32_t sign = 1U << (bits - 1U);
+  return (u & sign) != 0U ? (int32_t)((int64_t)u - ((int64_t)1 << bits)) : (int32_t)u;
+}
+D6_CAN_INLINE uint32_t twos(int32_t v, uint32_t bits) {
+  return (uint32_t)(v < 0 ? (int64_t)v + ((int64_t)1 << bits) : (int64_t)v);
+}
+
+// F names a signal of the generated tables: D6DBC_<F>_START, D6DBC_<F>_BITS.
+#define GET(d, F) get_bits((d), D6DBC_##F##_START, D6DBC_##F##_BITS)
+#define PUT(d, F, v) put_bits((d), D6DBC_##F##_START, D6DBC_##F##_BITS, (uint32_t)(v))
+#define GET_S(d, F) sext(GET(d, F), D6DBC_##F##_BITS)
+#define PUT_S(d, F, v) PUT(d, F, twos((v), D6DBC_##F##_BITS))
+// The status byte of a stream frame: bits Saturated..StatusReserved of M.
+#define GET_ST(d, M) get_bits((d), D6DBC_##M##_SATURATED_START, 8U)
+#define PUT_ST(d, M, v) put_bits((d), D6DBC_##M##_SATURATED_START, 8U, (uint32_t)(v))
+
+// What the codec assumes of the DBC, checked when it is compiled (C99: an
+// array of negative size is an error that names the check).
+#define D6_CAN_CHECK(name, cond) typedef char d6_can_check_##name[(cond) ? 1 : -1]
+#define STATUS_BYTE_CHECK(M)                                                                     \
+  D6_CAN_CHECK(M##_status_byte, D6DBC_##M##_STATUS_RESERVED_START + D6DBC_##M##_STATUS_RESERVED_BITS == \
+                                    D6DBC_##M##_SATURATED_START + 8U &&                            \
+                                D6DBC_##M##_NOT_ZEROED_START < D6DBC_##M##_STATUS_RESERVED_START)
+STATUS_BYTE_CHECK(FORCE);
+STATUS_BYTE_CHECK(RAW_A);
+STATUS_BYTE_CHECK(FD_SAMPLE);
+STATUS_BYTE_CHECK(FD_RAW);
+D6_CAN_CHECK(stream_status_bits_alike, D6DBC_FORCE_NOT_ZEROED_START - D6DBC_FORCE_SATURATED_START ==
+                                           D6DBC_FD_SAMPLE_NOT_ZEROED_START - D6DBC_FD_SAMPLE_SATURATED_START &&
+                                       D6DBC_RAW_A_NOT_ZEROED_START - D6DBC_RAW_A_SATURATED_START ==
+                                           D6DBC_FD_RAW_NOT_ZEROED_START - D6DBC_FD_RAW_SATURATED_START);
+D6_CAN_CHECK(fault_word, D6DBC_STATUS_FAULT_RESERVED_START + D6DBC_STATUS_FAULT_RESERVED_BITS ==
+                             D6DBC_STATUS_FAULT_ENCODER_START + 16U);
+D6_CAN_CHECK(vec3_int16, D6DBC_FORCE_FX_BITS == 16U && D6DBC_FORCE_FX_SIGNED && D6DBC_FD_SAMPLE_FX_BITS == 16U);
+D6_CAN_CHECK(classic_len, D6DBC_COMMAND_LEN == D6_CAN_CLASSIC_LEN && D6DBC_FORCE_LEN == D6_CAN_CLASSIC_LEN);
+D6_CAN_CHECK(rate_fits, D6DBC_COMMAND_RATE_HZ_MAX <= 65535L && D6DBC_STATUS_RATE_HZ_BITS == 16U);
+
+// One raw encoder word: count, error bit, reserved bit (checked to be
+// contiguous: the codec moves count | err << BITS as one field).
+#define RAW_WORD_CHECK(M, E)                                                                    \
+  D6_CAN_CHECK(M##_##E##_word, D6DBC_##M##_##E##_ERR_START == D6DBC_##M##_##E##_COUNT_START + D6DBC_##M##_##E##_COUNT_BITS && \
+                                   D6DBC_##M##_##E##_RESERVED_START == D6DBC_##M##_##E##_ERR_START + 1U)
+RAW_WORD_CHECK(RAW_A, ENC1);
+RAW_WORD_CHECK(RAW_A, ENC2);
+RAW_WORD_CHECK(RAW_A, ENC3);
+RAW_WORD_CHECK(RAW_B, ENC4);
+RAW_WORD_CHECK(FD_RAW, ENC1);
+RAW_WORD_CHECK(FD_RAW, ENC6);
+
+// The first n ≤ 8 bytes as a little-endian 64-bit word.
+static uint64_t get_u64_le(const uint8_t *p, size_t n) {
+  uint64_t v = 0U;
+  for (size_t i = 0; i < n; ++i) v |= (uint64_t)p[i] << (8U * i);
+  return v;
 }
 
 // ---------------------------------------------------------------------------
@@ -80,26 +126,53 @@ const char *d6_can_err_str(d6_can_err_t err) {
 uint8_t d6_can_msg_len(d6_can_msg_type_t type) {
   switch (type) {
     case D6_CAN_MSG_COMMAND:
+      return (uint8_t)D6DBC_COMMAND_LEN;
     case D6_CAN_MSG_ACK:
+      return (uint8_t)D6DBC_ACK_LEN;
     case D6_CAN_MSG_FORCE:
     case D6_CAN_MSG_MOMENT:
     case D6_CAN_MSG_POSITION:
     case D6_CAN_MSG_ORIENTATION:
+      return (uint8_t)D6DBC_FORCE_LEN;  // one layout (gen_dbc.py checks)
     case D6_CAN_MSG_RAW_A:
     case D6_CAN_MSG_RAW_B:
+      return (uint8_t)D6DBC_RAW_A_LEN;
     case D6_CAN_MSG_STATUS:
+      return (uint8_t)D6DBC_STATUS_LEN;
     case D6_CAN_MSG_INFO:
-      return (uint8_t)D6_CAN_CLASSIC_LEN;
+      return (uint8_t)D6DBC_INFO_LEN;
     case D6_CAN_MSG_FD_SAMPLE:
-      return (uint8_t)D6_CAN_FD_SAMPLE_LEN;
+      return (uint8_t)D6DBC_FD_SAMPLE_LEN;
     case D6_CAN_MSG_FD_RAW:
-      return (uint8_t)D6_CAN_FD_RAW_LEN;
+      return (uint8_t)D6DBC_FD_RAW_LEN;
   }
   return 0U;
 }
 
 bool d6_can_msg_is_fd(d6_can_msg_type_t type) {
-  return type == D6_CAN_MSG_FD_SAMPLE || type == D6_CAN_MSG_FD_RAW;
+  switch (type) {
+    case D6_CAN_MSG_COMMAND:
+      return D6DBC_COMMAND_FD != 0;
+    case D6_CAN_MSG_ACK:
+      return D6DBC_ACK_FD != 0;
+    case D6_CAN_MSG_FORCE:
+    case D6_CAN_MSG_MOMENT:
+    case D6_CAN_MSG_POSITION:
+    case D6_CAN_MSG_ORIENTATION:
+      return D6DBC_FORCE_FD != 0;
+    case D6_CAN_MSG_RAW_A:
+    case D6_CAN_MSG_RAW_B:
+      return D6DBC_RAW_A_FD != 0;
+    case D6_CAN_MSG_STATUS:
+      return D6DBC_STATUS_FD != 0;
+    case D6_CAN_MSG_INFO:
+      return D6DBC_INFO_FD != 0;
+    case D6_CAN_MSG_FD_SAMPLE:
+      return D6DBC_FD_SAMPLE_FD != 0;
+    case D6_CAN_MSG_FD_RAW:
+      return D6DBC_FD_RAW_FD != 0;
+  }
+  return false;
 }
 
 uint32_t d6_can_id(d6_can_msg_type_t type, uint8_t node) {
@@ -163,64 +236,97 @@ static void head(d6_can_frame_t *frame, uint32_t id, uint8_t len, bool fd) {
   frame->brs = fd;
 }
 
-#if defined(__GNUC__)
-#define D6_CAN_INLINE static inline __attribute__((always_inline))
-#else
-#define D6_CAN_INLINE static inline
-#endif
-
-// Three values clipped to int16, as 16-bit two's complement words: w[0] =
-// v0 | v1 << 16, w[1] = v2. Returns bit i set when value i was clipped. One
-// unsigned compare in the usual case (all in range).
-D6_CAN_INLINE uint32_t clip3(const int32_t v[3], uint32_t w[2]) {
+// Three values clipped to int16, as 16-bit two's complement words u[0..2].
+// Returns bit i set when value i was clipped. One unsigned compare in the
+// usual case (all in range).
+D6_CAN_INLINE uint32_t clip3(const int32_t v[3], uint32_t u[3]) {
   const uint32_t off = 0x8000U;  // (uint32)v + 2^15 ≤ 0xFFFF  ⇔  v ∈ int16
   const uint32_t u0 = (uint32_t)v[0], u1 = (uint32_t)v[1], u2 = (uint32_t)v[2];
   if ((((u0 + off) | (u1 + off) | (u2 + off)) <= 0xFFFFU)) {
-    w[0] = (u0 & 0xFFFFU) | (u1 << 16);
-    w[1] = u2 & 0xFFFFU;
+    u[0] = u0 & 0xFFFFU;
+    u[1] = u1 & 0xFFFFU;
+    u[2] = u2 & 0xFFFFU;
     return 0U;
   }
   uint32_t sat = 0U;
-  uint32_t u[3];
   for (int i = 0; i < 3; ++i) {
     const int32_t x = v[i];
     const int32_t c = x < INT16_MIN ? INT16_MIN : x > INT16_MAX ? INT16_MAX : x;
     sat |= (uint32_t)(c != x) << i;
     u[i] = (uint32_t)c & 0xFFFFU;  // modulo 2^32, low 16 bits
   }
-  w[0] = u[0] | (u[1] << 16);
-  w[1] = u[2];
   return sat;
 }
 
-// Three values clipped to int16 into d[0..5] (little-endian). Returns the clip bits.
-D6_CAN_INLINE uint32_t put_clip3(uint8_t *d, const int32_t v[3]) {
-  uint32_t w[2];
-  const uint32_t sat = clip3(v, w);
-  put_u32(d, w[0]);
-  put_u16(&d[4], (uint16_t)w[1]);
-  return sat;
-}
-
-// Layout of FORCE/MOMENT/POSITION/ORIENTATION: three int16, seq, status (with
-// SATURATED set when a value was clipped). Returns the clip bits.
+// The vec3 frames (FORCE layout for all four: gen_dbc.py checks they agree):
+// three int16 clipped, seq, status (with SATURATED set when a value was
+// clipped). Returns the clip bits.
 D6_CAN_INLINE uint32_t put_vec3(uint8_t *d, const int32_t v[3], uint8_t seq, uint8_t status) {
-  uint32_t w[2];
-  const uint32_t sat = clip3(v, w);
-  const uint32_t st = (uint32_t)status | (sat != 0U ? D6_CAN_ST_SATURATED : 0U);
-  put_u32(d, w[0]);
-  put_u32(&d[4], w[1] | ((uint32_t)seq << 16) | (st << 24));
+  uint32_t u[3];
+  const uint32_t sat = clip3(v, u);
+  PUT(d, FORCE_FX, u[0]);
+  PUT(d, FORCE_FY, u[1]);
+  PUT(d, FORCE_FZ, u[2]);
+  PUT(d, FORCE_SEQ, seq);
+  PUT_ST(d, FORCE, (uint32_t)status | (sat != 0U ? D6_CAN_ST_SATURATED : 0U));
   return sat;
 }
 
-#define RAW_ERR_BIT 0x4000U
-#define RAW_RESERVED_BIT 0x8000U
-
-// n raw words (count | error bit) into d[0..2n−1].
-static void put_raw(uint8_t *d, const uint16_t *count, uint32_t err_mask, int n) {
-  for (int i = 0; i < n; ++i) {
-    put_u16(&d[2 * i], (uint16_t)(count[i] | (((err_mask >> i) & 1U) != 0U ? RAW_ERR_BIT : 0U)));
+// Wrench (i = 0) or pose (i = 1) half of FD_SAMPLE: six int16.
+D6_CAN_INLINE uint32_t put_fd_half(uint8_t *d, int half, const int32_t a[3], const int32_t b[3]) {
+  uint32_t u[3], w[3];
+  const uint32_t sat = clip3(a, u) | (clip3(b, w) << 3);
+  if (half == 0) {
+    PUT(d, FD_SAMPLE_FX, u[0]);
+    PUT(d, FD_SAMPLE_FY, u[1]);
+    PUT(d, FD_SAMPLE_FZ, u[2]);
+    PUT(d, FD_SAMPLE_MX, w[0]);
+    PUT(d, FD_SAMPLE_MY, w[1]);
+    PUT(d, FD_SAMPLE_MZ, w[2]);
+  } else {
+    PUT(d, FD_SAMPLE_X, u[0]);
+    PUT(d, FD_SAMPLE_Y, u[1]);
+    PUT(d, FD_SAMPLE_Z, u[2]);
+    PUT(d, FD_SAMPLE_ROLL, w[0]);
+    PUT(d, FD_SAMPLE_PITCH, w[1]);
+    PUT(d, FD_SAMPLE_YAW, w[2]);
   }
+  return sat;
+}
+
+#define RAW_ERR_BIT(M, E) (1U << D6DBC_##M##_##E##_COUNT_BITS)
+#define RAW_RESERVED_BIT(M, E) (2U << D6DBC_##M##_##E##_COUNT_BITS)
+#define RAW_COUNT_MASK(M, E) ((1U << D6DBC_##M##_##E##_COUNT_BITS) - 1U)
+// Encoder E of message M: count | error bit (bit i of err_mask), reserved 0.
+#define PUT_RAW(d, M, E, count, err_mask, i)                                                       \
+  put_bits((d), D6DBC_##M##_##E##_COUNT_START, D6DBC_##M##_##E##_COUNT_BITS + 2U,               \
+           (uint32_t)(count) | ((((uint32_t)(err_mask) >> (i)) & 1U) != 0U ? RAW_ERR_BIT(M, E) : 0U))
+// Reads encoder E into count[i] / bit i of *err; false when its reserved bit is set.
+#define GET_RAW(d, M, E, count, err, i)                                                             \
+  get_raw(get_bits((d), D6DBC_##M##_##E##_COUNT_START, D6DBC_##M##_##E##_COUNT_BITS + 2U),       \
+          D6DBC_##M##_##E##_COUNT_BITS, &(count)[i], (err), (i))
+
+static bool get_raw(uint32_t w, uint32_t count_bits, uint16_t *count, uint8_t *err, int i) {
+  if ((w & (2U << count_bits)) != 0U) return false;
+  *count = (uint16_t)(w & ((1U << count_bits) - 1U));
+  if ((w & (1U << count_bits)) != 0U) *err = (uint8_t)(*err | (1U << i));
+  return true;
+}
+
+// RAW_A (encoders 1..3; RAW_B has the same layout: gen_dbc.py checks).
+static void put_raw3(uint8_t *d, const uint16_t *count, uint32_t err_mask) {
+  PUT_RAW(d, RAW_A, ENC1, count[0], err_mask, 0);
+  PUT_RAW(d, RAW_A, ENC2, count[1], err_mask, 1);
+  PUT_RAW(d, RAW_A, ENC3, count[2], err_mask, 2);
+}
+
+static void put_raw6(uint8_t *d, const uint16_t *count, uint32_t err_mask) {
+  PUT_RAW(d, FD_RAW, ENC1, count[0], err_mask, 0);
+  PUT_RAW(d, FD_RAW, ENC2, count[1], err_mask, 1);
+  PUT_RAW(d, FD_RAW, ENC3, count[2], err_mask, 2);
+  PUT_RAW(d, FD_RAW, ENC4, count[3], err_mask, 3);
+  PUT_RAW(d, FD_RAW, ENC5, count[4], err_mask, 4);
+  PUT_RAW(d, FD_RAW, ENC6, count[5], err_mask, 5);
 }
 
 // ---------------------------------------------------------------------------
@@ -251,10 +357,14 @@ d6_can_err_t d6_can_unpack_vec3(const d6_can_frame_t *frame, d6_can_msg_type_t *
   const d6_can_err_t e = d6_can_classify(frame, &t, &n);
   if (e != D6_CAN_OK) return e;
   if (!is_vec3_type(t)) return D6_CAN_ERR_TYPE;
-  if ((frame->data[7] & D6_CAN_ST_RESERVED) != 0U) return D6_CAN_ERR_RESERVED;
-  for (int i = 0; i < 3; ++i) out->v[i] = get_i16(&frame->data[2 * i]);
-  out->seq = frame->data[6];
-  out->status = frame->data[7];
+  const uint8_t *d = frame->data;
+  const uint32_t st = GET_ST(d, FORCE);
+  if ((st & D6_CAN_ST_RESERVED) != 0U) return D6_CAN_ERR_RESERVED;
+  out->v[0] = (int16_t)GET_S(d, FORCE_FX);
+  out->v[1] = (int16_t)GET_S(d, FORCE_FY);
+  out->v[2] = (int16_t)GET_S(d, FORCE_FZ);
+  out->seq = (uint8_t)GET(d, FORCE_SEQ);
+  out->status = (uint8_t)st;
   *type = t;
   if (node != NULL) *node = n;
   return D6_CAN_OK;
@@ -271,9 +381,9 @@ d6_can_err_t d6_can_pack_raw3(d6_can_msg_type_t type, uint8_t node, const d6_can
   }
   const d6_can_err_t e = begin(type, node, frame);
   if (e != D6_CAN_OK) return e;
-  put_raw(frame->data, in->count, in->err_mask, 3);
-  frame->data[6] = in->seq;
-  frame->data[7] = in->status;
+  put_raw3(frame->data, in->count, in->err_mask);
+  PUT(frame->data, RAW_A_SEQ, in->seq);
+  PUT_ST(frame->data, RAW_A, in->status);
   return D6_CAN_OK;
 }
 
@@ -285,17 +395,17 @@ d6_can_err_t d6_can_unpack_raw3(const d6_can_frame_t *frame, d6_can_msg_type_t *
   const d6_can_err_t e = d6_can_classify(frame, &t, &n);
   if (e != D6_CAN_OK) return e;
   if (t != D6_CAN_MSG_RAW_A && t != D6_CAN_MSG_RAW_B) return D6_CAN_ERR_TYPE;
-  if ((frame->data[7] & D6_CAN_ST_RESERVED) != 0U) return D6_CAN_ERR_RESERVED;
+  const uint8_t *d = frame->data;
+  const uint32_t st = GET_ST(d, RAW_A);
+  if ((st & D6_CAN_ST_RESERVED) != 0U) return D6_CAN_ERR_RESERVED;
   d6_can_raw3_t r;
   r.err_mask = 0U;
-  for (int i = 0; i < 3; ++i) {
-    const uint16_t w = get_u16(&frame->data[2 * i]);
-    if ((w & RAW_RESERVED_BIT) != 0U) return D6_CAN_ERR_RESERVED;
-    r.count[i] = (uint16_t)(w & D6_CAN_RAW_COUNT_MAX);
-    if ((w & RAW_ERR_BIT) != 0U) r.err_mask = (uint8_t)(r.err_mask | (1U << i));
+  if (!GET_RAW(d, RAW_A, ENC1, r.count, &r.err_mask, 0) || !GET_RAW(d, RAW_A, ENC2, r.count, &r.err_mask, 1) ||
+      !GET_RAW(d, RAW_A, ENC3, r.count, &r.err_mask, 2)) {
+    return D6_CAN_ERR_RESERVED;
   }
-  r.seq = frame->data[6];
-  r.status = frame->data[7];
+  r.seq = (uint8_t)GET(d, RAW_A_SEQ);
+  r.status = (uint8_t)st;
   *out = r;
   *type = t;
   if (node != NULL) *node = n;
@@ -304,6 +414,18 @@ d6_can_err_t d6_can_unpack_raw3(const d6_can_frame_t *frame, d6_can_msg_type_t *
 
 #define FD_CONTENT_MASK (D6_CAN_CONTENT_WRENCH | D6_CAN_CONTENT_POSE)
 #define FD_SAT_MASK 0x0FFFU
+D6_CAN_CHECK(fd_sat_mask, D6DBC_FD_SAMPLE_SAT_MASK_MAX == (long)FD_SAT_MASK);
+
+// The wrench (FD_SAMPLE bits of Fx..Mz) and pose (X..Yaw) halves, for the
+// all-zero checks of a half the content does not select.
+static bool fd_half_zero(const uint8_t *d, int half) {
+  if (half == 0) {
+    return (GET(d, FD_SAMPLE_FX) | GET(d, FD_SAMPLE_FY) | GET(d, FD_SAMPLE_FZ) | GET(d, FD_SAMPLE_MX) |
+            GET(d, FD_SAMPLE_MY) | GET(d, FD_SAMPLE_MZ)) == 0U;
+  }
+  return (GET(d, FD_SAMPLE_X) | GET(d, FD_SAMPLE_Y) | GET(d, FD_SAMPLE_Z) | GET(d, FD_SAMPLE_ROLL) |
+          GET(d, FD_SAMPLE_PITCH) | GET(d, FD_SAMPLE_YAW)) == 0U;
+}
 
 d6_can_err_t d6_can_pack_fd_sample(uint8_t node, const d6_can_fd_sample_t *in,
                                    d6_can_frame_t *frame) {
@@ -319,14 +441,21 @@ d6_can_err_t d6_can_pack_fd_sample(uint8_t node, const d6_can_fd_sample_t *in,
   uint16_t sat = in->sat_mask;
   if (!w) sat &= (uint16_t)~0x003FU;
   if (!p) sat &= (uint16_t)~0x0FC0U;
-  for (int i = 0; i < 6; ++i) {
-    put_i16(&frame->data[2 * i], w ? in->wrench[i] : 0);
-    put_i16(&frame->data[12 + 2 * i], p ? in->pose[i] : 0);
+  uint8_t *d = frame->data;
+  if (w) {
+    const int32_t f[3] = {in->wrench[0], in->wrench[1], in->wrench[2]};
+    const int32_t m[3] = {in->wrench[3], in->wrench[4], in->wrench[5]};
+    (void)put_fd_half(d, 0, f, m);
   }
-  put_u32(&frame->data[24], in->seq);
-  frame->data[28] = in->status;
-  frame->data[29] = in->content;
-  put_u16(&frame->data[30], sat);
+  if (p) {
+    const int32_t x[3] = {in->pose[0], in->pose[1], in->pose[2]};
+    const int32_t r[3] = {in->pose[3], in->pose[4], in->pose[5]};
+    (void)put_fd_half(d, 1, x, r);
+  }
+  PUT(d, FD_SAMPLE_SEQ, in->seq);
+  PUT_ST(d, FD_SAMPLE, in->status);
+  PUT(d, FD_SAMPLE_CONTENT, in->content);
+  PUT(d, FD_SAMPLE_SAT_MASK, sat);
   return D6_CAN_OK;
 }
 
@@ -337,26 +466,33 @@ d6_can_err_t d6_can_unpack_fd_sample(const d6_can_frame_t *frame, uint8_t *node,
   const d6_can_err_t e = expect(frame, D6_CAN_MSG_FD_SAMPLE, &n);
   if (e != D6_CAN_OK) return e;
   const uint8_t *d = frame->data;
-  const uint8_t content = d[29];
-  const uint16_t sat = get_u16(&d[30]);
-  if ((d[28] & D6_CAN_ST_RESERVED) != 0U || (sat & ~FD_SAT_MASK) != 0U) {
-    return D6_CAN_ERR_RESERVED;
-  }
+  const uint32_t content = GET(d, FD_SAMPLE_CONTENT);
+  const uint32_t sat = GET(d, FD_SAMPLE_SAT_MASK);
+  const uint32_t st = GET_ST(d, FD_SAMPLE);
+  if ((st & D6_CAN_ST_RESERVED) != 0U || (sat & ~FD_SAT_MASK) != 0U) return D6_CAN_ERR_RESERVED;
   if (content == 0U || (content & ~FD_CONTENT_MASK) != 0U) return D6_CAN_ERR_VALUE;
-  if ((content & D6_CAN_CONTENT_WRENCH) == 0U && (!all_zero(&d[0], 12) || (sat & 0x003FU) != 0U)) {
+  if ((content & D6_CAN_CONTENT_WRENCH) == 0U && (!fd_half_zero(d, 0) || (sat & 0x003FU) != 0U)) {
     return D6_CAN_ERR_RESERVED;
   }
-  if ((content & D6_CAN_CONTENT_POSE) == 0U && (!all_zero(&d[12], 12) || (sat & 0x0FC0U) != 0U)) {
+  if ((content & D6_CAN_CONTENT_POSE) == 0U && (!fd_half_zero(d, 1) || (sat & 0x0FC0U) != 0U)) {
     return D6_CAN_ERR_RESERVED;
   }
-  for (int i = 0; i < 6; ++i) {
-    out->wrench[i] = get_i16(&d[2 * i]);
-    out->pose[i] = get_i16(&d[12 + 2 * i]);
-  }
-  out->seq = get_u32(&d[24]);
-  out->status = d[28];
-  out->content = content;
-  out->sat_mask = sat;
+  out->wrench[0] = (int16_t)GET_S(d, FD_SAMPLE_FX);
+  out->wrench[1] = (int16_t)GET_S(d, FD_SAMPLE_FY);
+  out->wrench[2] = (int16_t)GET_S(d, FD_SAMPLE_FZ);
+  out->wrench[3] = (int16_t)GET_S(d, FD_SAMPLE_MX);
+  out->wrench[4] = (int16_t)GET_S(d, FD_SAMPLE_MY);
+  out->wrench[5] = (int16_t)GET_S(d, FD_SAMPLE_MZ);
+  out->pose[0] = (int16_t)GET_S(d, FD_SAMPLE_X);
+  out->pose[1] = (int16_t)GET_S(d, FD_SAMPLE_Y);
+  out->pose[2] = (int16_t)GET_S(d, FD_SAMPLE_Z);
+  out->pose[3] = (int16_t)GET_S(d, FD_SAMPLE_ROLL);
+  out->pose[4] = (int16_t)GET_S(d, FD_SAMPLE_PITCH);
+  out->pose[5] = (int16_t)GET_S(d, FD_SAMPLE_YAW);
+  out->seq = GET(d, FD_SAMPLE_SEQ);
+  out->status = (uint8_t)st;
+  out->content = (uint8_t)content;
+  out->sat_mask = (uint16_t)sat;
   if (node != NULL) *node = n;
   return D6_CAN_OK;
 }
@@ -370,9 +506,9 @@ d6_can_err_t d6_can_pack_fd_raw(uint8_t node, const d6_can_fd_raw_t *in, d6_can_
   }
   const d6_can_err_t e = begin(D6_CAN_MSG_FD_RAW, node, frame);
   if (e != D6_CAN_OK) return e;
-  put_raw(frame->data, in->count, in->err_mask, 6);
-  put_u32(&frame->data[12], in->seq);
-  frame->data[16] = in->status;
+  put_raw6(frame->data, in->count, in->err_mask);
+  PUT(frame->data, FD_RAW_SEQ, in->seq);
+  PUT_ST(frame->data, FD_RAW, in->status);
   return D6_CAN_OK;
 }
 
@@ -383,17 +519,17 @@ d6_can_err_t d6_can_unpack_fd_raw(const d6_can_frame_t *frame, uint8_t *node,
   const d6_can_err_t e = expect(frame, D6_CAN_MSG_FD_RAW, &n);
   if (e != D6_CAN_OK) return e;
   const uint8_t *d = frame->data;
-  if ((d[16] & D6_CAN_ST_RESERVED) != 0U || !all_zero(&d[17], 3)) return D6_CAN_ERR_RESERVED;
+  const uint32_t st = GET_ST(d, FD_RAW);
+  if ((st & D6_CAN_ST_RESERVED) != 0U || GET(d, FD_RAW_FD_RAW_RESERVED) != 0U) return D6_CAN_ERR_RESERVED;
   d6_can_fd_raw_t r;
   r.err_mask = 0U;
-  for (int i = 0; i < 6; ++i) {
-    const uint16_t w = get_u16(&d[2 * i]);
-    if ((w & RAW_RESERVED_BIT) != 0U) return D6_CAN_ERR_RESERVED;
-    r.count[i] = (uint16_t)(w & D6_CAN_RAW_COUNT_MAX);
-    if ((w & RAW_ERR_BIT) != 0U) r.err_mask = (uint8_t)(r.err_mask | (1U << i));
+  if (!GET_RAW(d, FD_RAW, ENC1, r.count, &r.err_mask, 0) || !GET_RAW(d, FD_RAW, ENC2, r.count, &r.err_mask, 1) ||
+      !GET_RAW(d, FD_RAW, ENC3, r.count, &r.err_mask, 2) || !GET_RAW(d, FD_RAW, ENC4, r.count, &r.err_mask, 3) ||
+      !GET_RAW(d, FD_RAW, ENC5, r.count, &r.err_mask, 4) || !GET_RAW(d, FD_RAW, ENC6, r.count, &r.err_mask, 5)) {
+    return D6_CAN_ERR_RESERVED;
   }
-  r.seq = get_u32(&d[12]);
-  r.status = d[16];
+  r.seq = GET(d, FD_RAW_SEQ);
+  r.status = (uint8_t)st;
   *out = r;
   if (node != NULL) *node = n;
   return D6_CAN_OK;
@@ -402,11 +538,7 @@ d6_can_err_t d6_can_unpack_fd_raw(const d6_can_frame_t *frame, uint8_t *node,
 // ---------------------------------------------------------------------------
 // Heartbeat
 
-#define MODE_STREAMING 0x01U
-#define MODE_CONTENT_SHIFT 1U
-#define MODE_FD 0x10U
-#define MODE_RESERVED 0xE0U
-#define UPTIME_MAX_S 0xFFFFFFUL
+#define UPTIME_MAX_S ((1UL << D6DBC_STATUS_UPTIME_S_BITS) - 1UL)
 
 d6_can_err_t d6_can_pack_status(uint8_t node, const d6_can_status_t *in, d6_can_frame_t *frame) {
   if (in == NULL || (in->faults & D6_CAN_FAULT_RESERVED) != 0U ||
@@ -417,14 +549,12 @@ d6_can_err_t d6_can_pack_status(uint8_t node, const d6_can_status_t *in, d6_can_
   const d6_can_err_t e = begin(D6_CAN_MSG_STATUS, node, frame);
   if (e != D6_CAN_OK) return e;
   uint8_t *d = frame->data;
-  put_u16(&d[0], in->faults);
-  d[2] = (uint8_t)((in->streaming ? MODE_STREAMING : 0U) | (in->content << MODE_CONTENT_SHIFT) |
-                   (in->layout == D6_CAN_LAYOUT_FD ? MODE_FD : 0U));
-  put_u16(&d[3], in->rate_hz);
-  const uint32_t up = in->uptime_s > UPTIME_MAX_S ? (uint32_t)UPTIME_MAX_S : in->uptime_s;
-  d[5] = (uint8_t)(up & 0xFFU);
-  d[6] = (uint8_t)((up >> 8) & 0xFFU);
-  d[7] = (uint8_t)((up >> 16) & 0xFFU);
+  put_bits(d, D6DBC_STATUS_FAULT_ENCODER_START, 16U, in->faults);
+  PUT(d, STATUS_STREAMING, in->streaming ? 1U : 0U);
+  PUT(d, STATUS_CONTENT, in->content);
+  PUT(d, STATUS_LAYOUT_FD, in->layout == D6_CAN_LAYOUT_FD ? 1U : 0U);
+  PUT(d, STATUS_RATE_HZ, in->rate_hz);
+  PUT(d, STATUS_UPTIME_S, in->uptime_s > UPTIME_MAX_S ? (uint32_t)UPTIME_MAX_S : in->uptime_s);
   return D6_CAN_OK;
 }
 
@@ -435,16 +565,16 @@ d6_can_err_t d6_can_unpack_status(const d6_can_frame_t *frame, uint8_t *node,
   const d6_can_err_t e = expect(frame, D6_CAN_MSG_STATUS, &n);
   if (e != D6_CAN_OK) return e;
   const uint8_t *d = frame->data;
-  const uint16_t faults = get_u16(&d[0]);
-  if ((faults & D6_CAN_FAULT_RESERVED) != 0U || (d[2] & MODE_RESERVED) != 0U) {
+  const uint32_t faults = get_bits(d, D6DBC_STATUS_FAULT_ENCODER_START, 16U);
+  if ((faults & D6_CAN_FAULT_RESERVED) != 0U || GET(d, STATUS_MODE_RESERVED) != 0U) {
     return D6_CAN_ERR_RESERVED;
   }
-  out->faults = faults;
-  out->streaming = (d[2] & MODE_STREAMING) != 0U;
-  out->content = (uint8_t)((d[2] >> MODE_CONTENT_SHIFT) & D6_CAN_CONTENT_ALL);
-  out->layout = (d[2] & MODE_FD) != 0U ? D6_CAN_LAYOUT_FD : D6_CAN_LAYOUT_CLASSIC;
-  out->rate_hz = get_u16(&d[3]);
-  out->uptime_s = (uint32_t)d[5] | ((uint32_t)d[6] << 8) | ((uint32_t)d[7] << 16);
+  out->faults = (uint16_t)faults;
+  out->streaming = GET(d, STATUS_STREAMING) != 0U;
+  out->content = (uint8_t)GET(d, STATUS_CONTENT);
+  out->layout = GET(d, STATUS_LAYOUT_FD) != 0U ? D6_CAN_LAYOUT_FD : D6_CAN_LAYOUT_CLASSIC;
+  out->rate_hz = (uint16_t)GET(d, STATUS_RATE_HZ);
+  out->uptime_s = GET(d, STATUS_UPTIME_S);
   if (node != NULL) *node = n;
   return D6_CAN_OK;
 }
@@ -453,11 +583,12 @@ d6_can_err_t d6_can_pack_info(uint8_t node, const d6_can_info_t *in, d6_can_fram
   if (in == NULL) return D6_CAN_ERR_ARG;
   const d6_can_err_t e = begin(D6_CAN_MSG_INFO, node, frame);
   if (e != D6_CAN_OK) return e;
-  frame->data[0] = in->fw_major;
-  frame->data[1] = in->fw_minor;
-  frame->data[2] = in->fw_patch;
-  frame->data[3] = in->protocol;
-  put_u32(&frame->data[4], in->config_crc);
+  uint8_t *d = frame->data;
+  PUT(d, INFO_FW_MAJOR, in->fw_major);
+  PUT(d, INFO_FW_MINOR, in->fw_minor);
+  PUT(d, INFO_FW_PATCH, in->fw_patch);
+  PUT(d, INFO_PROTOCOL_VERSION, in->protocol);
+  PUT(d, INFO_CONFIG_CRC, in->config_crc);
   return D6_CAN_OK;
 }
 
@@ -466,11 +597,12 @@ d6_can_err_t d6_can_unpack_info(const d6_can_frame_t *frame, uint8_t *node, d6_c
   uint8_t n;
   const d6_can_err_t e = expect(frame, D6_CAN_MSG_INFO, &n);
   if (e != D6_CAN_OK) return e;
-  out->fw_major = frame->data[0];
-  out->fw_minor = frame->data[1];
-  out->fw_patch = frame->data[2];
-  out->protocol = frame->data[3];
-  out->config_crc = get_u32(&frame->data[4]);
+  const uint8_t *d = frame->data;
+  out->fw_major = (uint8_t)GET(d, INFO_FW_MAJOR);
+  out->fw_minor = (uint8_t)GET(d, INFO_FW_MINOR);
+  out->fw_patch = (uint8_t)GET(d, INFO_FW_PATCH);
+  out->protocol = (uint8_t)GET(d, INFO_PROTOCOL_VERSION);
+  out->config_crc = GET(d, INFO_CONFIG_CRC);
   if (node != NULL) *node = n;
   return D6_CAN_OK;
 }
@@ -478,13 +610,26 @@ d6_can_err_t d6_can_unpack_info(const d6_can_frame_t *frame, uint8_t *node, d6_c
 // ---------------------------------------------------------------------------
 // Commands
 
-static bool content_valid(uint8_t c) {
+static bool content_valid(uint32_t c) {
   return c != 0U && (c & ~D6_CAN_CONTENT_ALL) == 0U;
 }
 
-static bool opcode_known(uint8_t op) {
-  return op >= (uint8_t)D6_CAN_OP_TARE && op <= (uint8_t)D6_CAN_OP_SET_NODE_ID;
+static bool opcode_known(uint32_t op) {
+  return op < 32U && ((D6DBC_COMMAND_OPCODE_VALID_MASK >> op) & 1U) != 0U;
 }
+
+// The bits an opcode's arguments use (the DBC's multiplexer branches).
+static uint64_t command_used_bits(uint32_t op) {
+  switch (op) {
+    case D6_CAN_OP_SET_STREAM:
+      return D6DBC_COMMAND_MUX_4_USED;
+    case D6_CAN_OP_SET_NODE_ID:
+      return D6DBC_COMMAND_MUX_9_USED;
+    default:
+      return D6DBC_COMMAND_MUX_NONE_USED;
+  }
+}
+D6_CAN_CHECK(mux_set_stream, D6_CAN_OP_SET_STREAM == 4 && D6_CAN_OP_SET_NODE_ID == 9);
 
 d6_can_err_t d6_can_pack_command(uint8_t node, const d6_can_command_t *in, d6_can_frame_t *frame) {
   if (in == NULL || !opcode_known(in->opcode)) return D6_CAN_ERR_ARG;
@@ -503,14 +648,14 @@ d6_can_err_t d6_can_pack_command(uint8_t node, const d6_can_command_t *in, d6_ca
   const d6_can_err_t e = begin(D6_CAN_MSG_COMMAND, node, frame);
   if (e != D6_CAN_OK) return e;
   uint8_t *d = frame->data;
-  d[0] = in->opcode;
-  d[1] = in->token;
+  PUT(d, COMMAND_OPCODE, in->opcode);
+  PUT(d, COMMAND_TOKEN, in->token);
   if (stream) {
-    put_u16(&d[2], in->rate_hz);
-    d[4] = in->content;
-    d[5] = (uint8_t)in->layout;
+    PUT(d, COMMAND_RATE_HZ, in->rate_hz);
+    PUT(d, COMMAND_CONTENT, in->content);
+    PUT(d, COMMAND_LAYOUT, (uint32_t)in->layout);
   } else if (set_node) {
-    d[2] = in->node_id;
+    PUT(d, COMMAND_NEW_NODE_ID, in->node_id);
   }
   return D6_CAN_OK;
 }
@@ -527,30 +672,33 @@ d6_can_err_t d6_can_unpack_command(const d6_can_frame_t *frame, uint8_t *node,
   memset(out, 0, sizeof *out);
   const uint8_t len = frame->len <= 64U ? frame->len : 64U;
   const uint8_t *d = frame->data;
-  if (len >= 1U) out->opcode = d[0];
-  if (len >= 2U) out->token = d[1];
+  // Opcode and token from the bytes present, for the NACK of a short frame.
+  if (len * 8U >= D6DBC_COMMAND_OPCODE_START + D6DBC_COMMAND_OPCODE_BITS) out->opcode = (uint8_t)GET(d, COMMAND_OPCODE);
+  if (len * 8U >= D6DBC_COMMAND_TOKEN_START + D6DBC_COMMAND_TOKEN_BITS) out->token = (uint8_t)GET(d, COMMAND_TOKEN);
   if (frame->fd || frame->brs || frame->len != D6_CAN_CLASSIC_LEN) return D6_CAN_ERR_LENGTH;
-  if (!opcode_known(d[0])) return D6_CAN_ERR_OPCODE;
-  switch ((d6_can_opcode_t)d[0]) {
+  const uint32_t op = GET(d, COMMAND_OPCODE);
+  if (!opcode_known(op)) return D6_CAN_ERR_OPCODE;
+  if ((get_u64_le(d, D6_CAN_CLASSIC_LEN) & ~command_used_bits(op)) != 0U) return D6_CAN_ERR_RESERVED;
+  switch ((d6_can_opcode_t)op) {
     case D6_CAN_OP_SET_STREAM: {
-      if (!all_zero(&d[6], 2)) return D6_CAN_ERR_RESERVED;
-      const uint16_t rate = get_u16(&d[2]);
-      if (rate < D6_CAN_RATE_MIN_HZ || rate > D6_CAN_RATE_MAX_HZ || !content_valid(d[4]) ||
-          d[5] > (uint8_t)D6_CAN_LAYOUT_FD) {
+      const uint32_t rate = GET(d, COMMAND_RATE_HZ), content = GET(d, COMMAND_CONTENT);
+      const uint32_t layout = GET(d, COMMAND_LAYOUT);
+      if (rate < D6_CAN_RATE_MIN_HZ || rate > D6_CAN_RATE_MAX_HZ || !content_valid(content) ||
+          layout > (uint32_t)D6_CAN_LAYOUT_FD) {
         return D6_CAN_ERR_VALUE;
       }
-      out->rate_hz = rate;
-      out->content = d[4];
-      out->layout = (d6_can_layout_t)d[5];
+      out->rate_hz = (uint16_t)rate;
+      out->content = (uint8_t)content;
+      out->layout = (d6_can_layout_t)layout;
       break;
     }
-    case D6_CAN_OP_SET_NODE_ID:
-      if (!all_zero(&d[3], 5)) return D6_CAN_ERR_RESERVED;
-      if (d[2] > D6_CAN_NODE_MAX) return D6_CAN_ERR_VALUE;
-      out->node_id = d[2];
+    case D6_CAN_OP_SET_NODE_ID: {
+      const uint32_t id = GET(d, COMMAND_NEW_NODE_ID);
+      if (id > D6_CAN_NODE_MAX) return D6_CAN_ERR_VALUE;
+      out->node_id = (uint8_t)id;
       break;
+    }
     default:
-      if (!all_zero(&d[2], 6)) return D6_CAN_ERR_RESERVED;
       break;
   }
   return D6_CAN_OK;
@@ -574,10 +722,11 @@ d6_can_err_t d6_can_pack_ack(uint8_t node, const d6_can_ack_t *in, d6_can_frame_
   if (in == NULL) return D6_CAN_ERR_ARG;
   const d6_can_err_t e = begin(D6_CAN_MSG_ACK, node, frame);
   if (e != D6_CAN_OK) return e;
-  frame->data[0] = in->opcode;
-  frame->data[1] = in->token;
-  frame->data[2] = in->result;
-  put_u32(&frame->data[4], in->detail);
+  uint8_t *d = frame->data;
+  PUT(d, ACK_ACK_OPCODE, in->opcode);
+  PUT(d, ACK_ACK_TOKEN, in->token);
+  PUT(d, ACK_RESULT, in->result);
+  PUT(d, ACK_DETAIL, in->detail);
   return D6_CAN_OK;
 }
 
@@ -586,11 +735,12 @@ d6_can_err_t d6_can_unpack_ack(const d6_can_frame_t *frame, uint8_t *node, d6_ca
   uint8_t n;
   const d6_can_err_t e = expect(frame, D6_CAN_MSG_ACK, &n);
   if (e != D6_CAN_OK) return e;
-  if (frame->data[3] != 0U) return D6_CAN_ERR_RESERVED;
-  out->opcode = frame->data[0];
-  out->token = frame->data[1];
-  out->result = frame->data[2];
-  out->detail = get_u32(&frame->data[4]);
+  const uint8_t *d = frame->data;
+  if (GET(d, ACK_ACK_RESERVED) != 0U) return D6_CAN_ERR_RESERVED;
+  out->opcode = (uint8_t)GET(d, ACK_ACK_OPCODE);
+  out->token = (uint8_t)GET(d, ACK_ACK_TOKEN);
+  out->result = (uint8_t)GET(d, ACK_RESULT);
+  out->detail = GET(d, ACK_DETAIL);
   if (node != NULL) *node = n;
   return D6_CAN_OK;
 }
@@ -690,7 +840,7 @@ int16_t d6_can_sat16(int32_t v, bool *saturated) {
 
 // The sensor's per-sample path: validates once, then writes every byte of
 // each frame with the same field writers as the typed packers (put_vec3,
-// put_raw, put_u32), without clearing the 64-byte payload buffers or looking
+// put_fd_half, put_raw3/6, PUT at the DBC's positions), without clearing the 64-byte payload buffers or looking
 // ids up: the frames equal those of d6_can_pack_vec3/raw3/fd_sample/fd_raw
 // on data[0..len−1] (bytes beyond len are left as they were).
 size_t d6_can_pack_sample(uint8_t node, const d6_can_sample_t *sample, uint8_t content,
@@ -712,24 +862,25 @@ size_t d6_can_pack_sample(uint8_t node, const d6_can_sample_t *sample, uint8_t c
     if (max_frames < need) return 0U;
     const uint8_t seq = (uint8_t)(sample->seq & 0xFFU);
     if (want_w) {
-      head(&frames[k], ((uint32_t)D6_CAN_MSG_FORCE << 4) | node, 8U, false);
+      head(&frames[k], ((uint32_t)D6_CAN_MSG_FORCE << 4) | node, (uint8_t)D6DBC_FORCE_LEN, false);
       (void)put_vec3(frames[k++].data, sample->force, seq, base);
-      head(&frames[k], ((uint32_t)D6_CAN_MSG_MOMENT << 4) | node, 8U, false);
+      head(&frames[k], ((uint32_t)D6_CAN_MSG_MOMENT << 4) | node, (uint8_t)D6DBC_FORCE_LEN, false);
       (void)put_vec3(frames[k++].data, sample->moment, seq, base);
     }
     if (want_p) {
-      head(&frames[k], ((uint32_t)D6_CAN_MSG_POSITION << 4) | node, 8U, false);
+      head(&frames[k], ((uint32_t)D6_CAN_MSG_POSITION << 4) | node, (uint8_t)D6DBC_FORCE_LEN, false);
       (void)put_vec3(frames[k++].data, sample->position, seq, base);
-      head(&frames[k], ((uint32_t)D6_CAN_MSG_ORIENTATION << 4) | node, 8U, false);
+      head(&frames[k], ((uint32_t)D6_CAN_MSG_ORIENTATION << 4) | node, (uint8_t)D6DBC_FORCE_LEN, false);
       (void)put_vec3(frames[k++].data, sample->orientation, seq, base);
     }
     if (want_r) {
       for (int h = 0; h < 2; ++h) {
         d6_can_frame_t *f = &frames[k++];
-        head(f, ((uint32_t)(h == 0 ? D6_CAN_MSG_RAW_A : D6_CAN_MSG_RAW_B) << 4) | node, 8U, false);
-        put_raw(f->data, &sample->raw[3 * h], (uint32_t)sample->raw_err >> (3 * h), 3);
-        f->data[6] = seq;
-        f->data[7] = base;
+        head(f, ((uint32_t)(h == 0 ? D6_CAN_MSG_RAW_A : D6_CAN_MSG_RAW_B) << 4) | node, (uint8_t)D6DBC_RAW_A_LEN,
+             false);
+        put_raw3(f->data, &sample->raw[3 * h], (uint32_t)sample->raw_err >> (3 * h));
+        PUT(f->data, RAW_A_SEQ, seq);
+        PUT_ST(f->data, RAW_A, base);
       }
     }
     return k;
@@ -741,33 +892,24 @@ size_t d6_can_pack_sample(uint8_t node, const d6_can_sample_t *sample, uint8_t c
     d6_can_frame_t *f = &frames[k++];
     uint8_t *d = f->data;
     head(f, ((uint32_t)D6_CAN_MSG_FD_SAMPLE << 4) | node, (uint8_t)D6_CAN_FD_SAMPLE_LEN, true);
-    uint32_t sat = 0U;
-    if (want_w) {
-      sat |= put_clip3(&d[0], sample->force);
-      sat |= put_clip3(&d[6], sample->moment) << 3;
-    } else {
-      memset(&d[0], 0, 12U);
-    }
-    if (want_p) {
-      sat |= put_clip3(&d[12], sample->position) << 6;
-      sat |= put_clip3(&d[18], sample->orientation) << 9;
-    } else {
-      memset(&d[12], 0, 12U);
-    }
-    put_u32(&d[24], sample->seq);
-    d[28] = (uint8_t)(base | (sat != 0U ? D6_CAN_ST_SATURATED : 0U));
-    d[29] = (uint8_t)(content & FD_CONTENT_MASK);
-    put_u16(&d[30], (uint16_t)sat);
+    // Every bit of the frame is a signal: the unselected half is written as zero.
+    static const int32_t zero3[3] = {0, 0, 0};
+    const uint32_t sat = (want_w ? put_fd_half(d, 0, sample->force, sample->moment) : put_fd_half(d, 0, zero3, zero3)) |
+                         ((want_p ? put_fd_half(d, 1, sample->position, sample->orientation)
+                                  : put_fd_half(d, 1, zero3, zero3))
+                          << 6);
+    PUT(d, FD_SAMPLE_SEQ, sample->seq);
+    PUT_ST(d, FD_SAMPLE, base | (sat != 0U ? D6_CAN_ST_SATURATED : 0U));
+    PUT(d, FD_SAMPLE_CONTENT, content & FD_CONTENT_MASK);
+    PUT(d, FD_SAMPLE_SAT_MASK, sat);
   }
   if (want_r) {
     d6_can_frame_t *f = &frames[k++];
     head(f, ((uint32_t)D6_CAN_MSG_FD_RAW << 4) | node, (uint8_t)D6_CAN_FD_RAW_LEN, true);
-    put_raw(f->data, sample->raw, sample->raw_err, 6);
-    put_u32(&f->data[12], sample->seq);
-    f->data[16] = base;
-    f->data[17] = 0U;
-    f->data[18] = 0U;
-    f->data[19] = 0U;
+    put_raw6(f->data, sample->raw, sample->raw_err);
+    PUT(f->data, FD_RAW_SEQ, sample->seq);
+    PUT_ST(f->data, FD_RAW, base);
+    PUT(f->data, FD_RAW_FD_RAW_RESERVED, 0U);
   }
   return k;
 }

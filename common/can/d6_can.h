@@ -4,8 +4,11 @@
 /// The Delta6 sensor's CAN protocol: frame layout constants and the one codec
 /// that packs and unpacks every frame, in portable C99 (no heap, no globals,
 /// no floating point, no OS calls). Used by the sensor firmware, the POSIX
-/// virtual sensor and the host client. proto/delta6.dbc describes the same
-/// layout for third-party tools; common/can/README.md has the bit budget.
+/// virtual sensor and the host client. proto/delta6.dbc is the one
+/// definition of the layout: the build generates d6_can_dbc.h from it
+/// (common/can/gen_dbc.py: ids, lengths, every field's bit position and
+/// width, scales, ranges, value tables), and the constants below and the
+/// codec take theirs from there. common/can/README.md has the bit budget.
 ///
 /// Wire conventions
 /// - 11-bit identifiers: id = (message type << 4) | node id. Node ids 0..15
@@ -33,6 +36,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "can/d6_can_dbc.h"  // generated from proto/delta6.dbc at build time
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -42,10 +47,10 @@ extern "C" {
 
 /// Version of this frame layout, sent in the INFO frame (2: wire scales of
 /// 2 mN, 50 µN·m, 2 µm, 50 µrad; 1 had 1 mN, 25 µN·m, 1 µm, 25 µrad).
-#define D6_CAN_PROTOCOL_VERSION 2U
+#define D6_CAN_PROTOCOL_VERSION D6DBC_PROTOCOL_VERSION
 
 /// Node ids 0..D6_CAN_NODE_MAX (low 4 bits of the CAN id).
-#define D6_CAN_NODE_MAX 15U
+#define D6_CAN_NODE_MAX ((unsigned)D6DBC_COMMAND_NEW_NODE_ID_MAX)
 /// Node id of a sensor whose configuration does not say otherwise.
 #define D6_CAN_NODE_DEFAULT 0U
 /// Largest standard (11-bit) identifier.
@@ -61,34 +66,33 @@ extern "C" {
 #define D6_CAN_DEFAULT_RATE_HZ 1000U
 /// Stream rates accepted by SET_STREAM (the firmware may refuse rates its
 /// loop or the bus cannot sustain with D6_CAN_NACK_RATE).
-#define D6_CAN_RATE_MIN_HZ 1U
-#define D6_CAN_RATE_MAX_HZ 10000U
+#define D6_CAN_RATE_MIN_HZ ((unsigned)D6DBC_COMMAND_RATE_HZ_MIN)
+#define D6_CAN_RATE_MAX_HZ ((unsigned)D6DBC_COMMAND_RATE_HZ_MAX)
 /// Heartbeat period (STATUS and INFO frames), ms.
 #define D6_CAN_HEARTBEAT_PERIOD_MS 100U
 
-// Fixed wire scales (integers; the physical value is LSB × raw [+ offset]).
-// These constants are the one definition of the scales: d6fix_to_wire, the
-// physical-units layer (d6_can_phys.h) and the tests derive theirs from them;
-// proto/delta6.dbc repeats them as factors. Chosen so that the whole joint
+// Fixed wire scales (integers; the physical value is LSB × raw [+ offset]),
+// from the DBC's factors and offsets: d6fix_to_wire, the physical-units
+// layer (d6_can_phys.h) and the tests derive theirs from these. Chosen so that the whole joint
 // range (|θ_i| ≤ 0.6 rad, both spring variants) uses at most 2/3 of the int16
 // window while half an LSB stays ≤ 1/5 of the error budget (README.md).
 /// Force: 1 LSB = 2 mN = 2000 µN (int16: ±65.534 N).
-#define D6_CAN_FORCE_LSB_UN 2000
+#define D6_CAN_FORCE_LSB_UN ((int32_t)(D6DBC_FORCE_FX_FACTOR_E9 / 1000))
 /// Moment: 1 LSB = 50 µN·m = 50000 nN·m (int16: ±1.638 N·m).
-#define D6_CAN_MOMENT_LSB_NNM 50000
+#define D6_CAN_MOMENT_LSB_NNM ((int32_t)D6DBC_MOMENT_MX_FACTOR_E9)
 /// Position: 1 LSB = 2 µm = 2000 nm (int16: ±65.534 mm around the offset).
-#define D6_CAN_POSITION_LSB_NM 2000
+#define D6_CAN_POSITION_LSB_NM ((int32_t)D6DBC_POSITION_X_FACTOR_E9)
 /// Position z offset: wire z = (z − 0.167 m) / LSB; x and y have none.
-#define D6_CAN_POSITION_Z_OFFSET_UM 167000
+#define D6_CAN_POSITION_Z_OFFSET_UM ((int32_t)(D6DBC_POSITION_Z_OFFSET_E9 / 1000))
 /// Orientation (roll, pitch, yaw): 1 LSB = 50 µrad = 50000 nrad (±1.638 rad).
-#define D6_CAN_ORIENTATION_LSB_NRAD 50000
+#define D6_CAN_ORIENTATION_LSB_NRAD ((int32_t)D6DBC_ORIENTATION_ROLL_FACTOR_E9)
 /// Raw encoder counts: 14 bits, 0..16383 for one turn.
-#define D6_CAN_RAW_COUNT_MAX 16383U
+#define D6_CAN_RAW_COUNT_MAX ((unsigned)D6DBC_RAW_A_ENC1_COUNT_MAX)
 
 /// Lengths (bytes) of each frame kind.
 #define D6_CAN_CLASSIC_LEN 8U
-#define D6_CAN_FD_SAMPLE_LEN 32U
-#define D6_CAN_FD_RAW_LEN 20U
+#define D6_CAN_FD_SAMPLE_LEN D6DBC_FD_SAMPLE_LEN
+#define D6_CAN_FD_RAW_LEN D6DBC_FD_RAW_LEN
 /// Largest number of frames d6_can_pack_sample() writes for one sample.
 #define D6_CAN_MAX_FRAMES_PER_SAMPLE 6U
 
@@ -106,18 +110,18 @@ typedef struct {
 
 /// Message type: the high 7 bits of the id (id = type << 4 | node).
 typedef enum {
-  D6_CAN_MSG_COMMAND = 0x01,      ///< host → sensor, 8 bytes, classic
-  D6_CAN_MSG_ACK = 0x02,          ///< sensor → host, 8 bytes, classic
-  D6_CAN_MSG_FORCE = 0x10,        ///< Fx Fy Fz, seq, status; 8 bytes, classic
-  D6_CAN_MSG_MOMENT = 0x11,       ///< Mx My Mz, seq, status; 8 bytes, classic
-  D6_CAN_MSG_POSITION = 0x12,     ///< x y z−0.167 m, seq, status; 8 bytes, classic
-  D6_CAN_MSG_ORIENTATION = 0x13,  ///< roll pitch yaw, seq, status; 8 bytes, classic
-  D6_CAN_MSG_RAW_A = 0x14,        ///< encoders 1..3, seq, status; 8 bytes, classic
-  D6_CAN_MSG_RAW_B = 0x15,        ///< encoders 4..6, seq, status; 8 bytes, classic
-  D6_CAN_MSG_FD_SAMPLE = 0x18,    ///< wrench + pose, seq32, status; 32 bytes, FD
-  D6_CAN_MSG_FD_RAW = 0x19,       ///< six encoders, seq32, status; 20 bytes, FD
-  D6_CAN_MSG_STATUS = 0x70,       ///< heartbeat: faults, mode, rate, uptime; 8 bytes
-  D6_CAN_MSG_INFO = 0x71          ///< heartbeat: firmware version, config CRC; 8 bytes
+  D6_CAN_MSG_COMMAND = (D6DBC_COMMAND_ID >> 4),      ///< host → sensor, 8 bytes, classic
+  D6_CAN_MSG_ACK = (D6DBC_ACK_ID >> 4),          ///< sensor → host, 8 bytes, classic
+  D6_CAN_MSG_FORCE = (D6DBC_FORCE_ID >> 4),        ///< Fx Fy Fz, seq, status; 8 bytes, classic
+  D6_CAN_MSG_MOMENT = (D6DBC_MOMENT_ID >> 4),       ///< Mx My Mz, seq, status; 8 bytes, classic
+  D6_CAN_MSG_POSITION = (D6DBC_POSITION_ID >> 4),     ///< x y z−0.167 m, seq, status; 8 bytes, classic
+  D6_CAN_MSG_ORIENTATION = (D6DBC_ORIENTATION_ID >> 4),  ///< roll pitch yaw, seq, status; 8 bytes, classic
+  D6_CAN_MSG_RAW_A = (D6DBC_RAW_A_ID >> 4),        ///< encoders 1..3, seq, status; 8 bytes, classic
+  D6_CAN_MSG_RAW_B = (D6DBC_RAW_B_ID >> 4),        ///< encoders 4..6, seq, status; 8 bytes, classic
+  D6_CAN_MSG_FD_SAMPLE = (D6DBC_FD_SAMPLE_ID >> 4),    ///< wrench + pose, seq32, status; 32 bytes, FD
+  D6_CAN_MSG_FD_RAW = (D6DBC_FD_RAW_ID >> 4),       ///< six encoders, seq32, status; 20 bytes, FD
+  D6_CAN_MSG_STATUS = (D6DBC_STATUS_ID >> 4),       ///< heartbeat: faults, mode, rate, uptime; 8 bytes
+  D6_CAN_MSG_INFO = (D6DBC_INFO_ID >> 4)          ///< heartbeat: firmware version, config CRC; 8 bytes
 } d6_can_msg_type_t;
 
 /// Result of the codec functions.
@@ -152,25 +156,35 @@ bool d6_can_msg_is_fd(d6_can_msg_type_t type);
 // Status bits
 
 /// Status byte of every streamed frame (byte 7 of classic stream frames).
-#define D6_CAN_ST_SATURATED 0x01U   ///< a value of this frame was clipped at the int16 limit
-#define D6_CAN_ST_ENC_FAULT 0x02U   ///< an encoder reading is invalid; values are held
-#define D6_CAN_ST_KIN_FAULT 0x04U   ///< kinematics/wrench model failed; values are held
-#define D6_CAN_ST_TARED 0x08U       ///< wrench bias (tare) is applied
-#define D6_CAN_ST_NOT_ZEROED 0x10U  ///< no stored encoder zero offsets (factory state)
-#define D6_CAN_ST_RESERVED 0xE0U    ///< must be zero
+/// The bits Saturated..StatusReserved of the DBC, relative to Saturated
+/// (the codec moves the status as one byte; gen_dbc.py and d6_can.c check
+/// that it is one).
+#define D6_CAN_ST_BIT_(sig) (1U << (D6DBC_FORCE_##sig##_START - D6DBC_FORCE_SATURATED_START))
+#define D6_CAN_ST_SATURATED D6_CAN_ST_BIT_(SATURATED)    ///< a value of this frame was clipped at the int16 limit
+#define D6_CAN_ST_ENC_FAULT D6_CAN_ST_BIT_(ENC_FAULT)    ///< an encoder reading is invalid; values are held
+#define D6_CAN_ST_KIN_FAULT D6_CAN_ST_BIT_(KIN_FAULT)    ///< kinematics/wrench model failed; values are held
+#define D6_CAN_ST_TARED D6_CAN_ST_BIT_(TARED)            ///< wrench bias (tare) is applied
+#define D6_CAN_ST_NOT_ZEROED D6_CAN_ST_BIT_(NOT_ZEROED)  ///< no stored encoder zero offsets (factory state)
+#define D6_CAN_ST_RESERVED                                                                  \
+  ((((1U << D6DBC_FORCE_STATUS_RESERVED_BITS) - 1U) << (D6DBC_FORCE_STATUS_RESERVED_START - \
+                                                         D6DBC_FORCE_SATURATED_START)))  ///< must be zero
 
 /// Fault flags of the STATUS frame (uint16).
-#define D6_CAN_FAULT_ENCODER 0x0001U         ///< an encoder reading is invalid now
-#define D6_CAN_FAULT_MAGNET 0x0002U          ///< an encoder reports magnet too weak/strong
-#define D6_CAN_FAULT_KINEMATICS 0x0004U      ///< the model failed on the last sample
-#define D6_CAN_FAULT_SATURATED 0x0008U       ///< a value saturated since the last STATUS
-#define D6_CAN_FAULT_CONFIG_DEFAULT 0x0010U  ///< stored configuration invalid; defaults used
-#define D6_CAN_FAULT_NOT_ZEROED 0x0020U      ///< no encoder zero offsets stored
-#define D6_CAN_FAULT_TX_OVERRUN 0x0040U      ///< stream frames dropped (bus/tx queue full)
-#define D6_CAN_FAULT_DEADLINE 0x0080U        ///< the sample loop missed its period
-#define D6_CAN_FAULT_WATCHDOG 0x0100U        ///< last reset was by the watchdog
-#define D6_CAN_FAULT_BUS_ERROR 0x0200U       ///< CAN error passive or bus-off seen
-#define D6_CAN_FAULT_RESERVED 0xFC00U        ///< must be zero
+/// (bits FaultEncoder..FaultReserved of the DBC's D6_Status, relative to FaultEncoder)
+#define D6_CAN_FAULT_BIT_(sig) (1U << (D6DBC_STATUS_FAULT_##sig##_START - D6DBC_STATUS_FAULT_ENCODER_START))
+#define D6_CAN_FAULT_ENCODER D6_CAN_FAULT_BIT_(ENCODER)                ///< an encoder reading is invalid now
+#define D6_CAN_FAULT_MAGNET D6_CAN_FAULT_BIT_(MAGNET)                  ///< an encoder reports magnet too weak/strong
+#define D6_CAN_FAULT_KINEMATICS D6_CAN_FAULT_BIT_(KINEMATICS)          ///< the model failed on the last sample
+#define D6_CAN_FAULT_SATURATED D6_CAN_FAULT_BIT_(SATURATED)            ///< a value saturated since the last STATUS
+#define D6_CAN_FAULT_CONFIG_DEFAULT D6_CAN_FAULT_BIT_(CONFIG_DEFAULT)  ///< stored configuration invalid; defaults used
+#define D6_CAN_FAULT_NOT_ZEROED D6_CAN_FAULT_BIT_(NOT_ZEROED)          ///< no encoder zero offsets stored
+#define D6_CAN_FAULT_TX_OVERRUN D6_CAN_FAULT_BIT_(TX_OVERRUN)          ///< stream frames dropped (bus/tx queue full)
+#define D6_CAN_FAULT_DEADLINE D6_CAN_FAULT_BIT_(DEADLINE)              ///< the sample loop missed its period
+#define D6_CAN_FAULT_WATCHDOG D6_CAN_FAULT_BIT_(WATCHDOG)              ///< last reset was by the watchdog
+#define D6_CAN_FAULT_BUS_ERROR D6_CAN_FAULT_BIT_(BUS_ERROR)            ///< CAN error passive or bus-off seen
+#define D6_CAN_FAULT_RESERVED                                                                 \
+  ((((1U << D6DBC_STATUS_FAULT_RESERVED_BITS) - 1U) << (D6DBC_STATUS_FAULT_RESERVED_START - \
+                                                         D6DBC_STATUS_FAULT_ENCODER_START)))  ///< must be zero
 
 /// Stream content bits (SET_STREAM argument, STATUS mode, FD_SAMPLE content).
 #define D6_CAN_CONTENT_WRENCH 0x01U  ///< FORCE + MOMENT frames (FD: FD_SAMPLE)
@@ -181,8 +195,8 @@ bool d6_can_msg_is_fd(d6_can_msg_type_t type);
 
 /// Frame layout of the stream.
 typedef enum {
-  D6_CAN_LAYOUT_CLASSIC = 0,  ///< classic 8-byte frames (two per quantity)
-  D6_CAN_LAYOUT_FD = 1        ///< CAN FD frames with BRS (one per sample and kind)
+  D6_CAN_LAYOUT_CLASSIC = D6DBC_COMMAND_LAYOUT_V_CLASSIC,  ///< classic 8-byte frames (two per quantity)
+  D6_CAN_LAYOUT_FD = D6DBC_COMMAND_LAYOUT_V_FD        ///< CAN FD frames with BRS (one per sample and kind)
 } d6_can_layout_t;
 
 // ---------------------------------------------------------------------------
@@ -262,15 +276,15 @@ typedef struct {
 /// COMMAND id: byte 0 opcode; byte 1 token (chosen by the host, echoed in
 /// the ACK); bytes 2-7 arguments, reserved bytes zero.
 typedef enum {
-  D6_CAN_OP_TARE = 0x01,        ///< bias the wrench: following samples read zero here
-  D6_CAN_OP_CLEAR_TARE = 0x02,  ///< remove the bias
-  D6_CAN_OP_ZERO = 0x03,        ///< store the current encoder angles as the neutral pose
-  D6_CAN_OP_SET_STREAM = 0x04,  ///< bytes 2-3 rate Hz uint16, byte 4 content, byte 5 layout
-  D6_CAN_OP_START = 0x05,       ///< start streaming
-  D6_CAN_OP_STOP = 0x06,        ///< stop streaming (heartbeat continues)
-  D6_CAN_OP_REBOOT = 0x07,      ///< ACK first, then reset
-  D6_CAN_OP_QUERY = 0x08,       ///< ACK, then one STATUS and one INFO frame at once
-  D6_CAN_OP_SET_NODE_ID = 0x09  ///< byte 2 new node id (stored; used after reboot)
+  D6_CAN_OP_TARE = D6DBC_COMMAND_OPCODE_V_TARE,        ///< bias the wrench: following samples read zero here
+  D6_CAN_OP_CLEAR_TARE = D6DBC_COMMAND_OPCODE_V_CLEAR_TARE,  ///< remove the bias
+  D6_CAN_OP_ZERO = D6DBC_COMMAND_OPCODE_V_ZERO,        ///< store the current encoder angles as the neutral pose
+  D6_CAN_OP_SET_STREAM = D6DBC_COMMAND_OPCODE_V_SET_STREAM,  ///< bytes 2-3 rate Hz uint16, byte 4 content, byte 5 layout
+  D6_CAN_OP_START = D6DBC_COMMAND_OPCODE_V_START,       ///< start streaming
+  D6_CAN_OP_STOP = D6DBC_COMMAND_OPCODE_V_STOP,        ///< stop streaming (heartbeat continues)
+  D6_CAN_OP_REBOOT = D6DBC_COMMAND_OPCODE_V_REBOOT,      ///< ACK first, then reset
+  D6_CAN_OP_QUERY = D6DBC_COMMAND_OPCODE_V_QUERY,       ///< ACK, then one STATUS and one INFO frame at once
+  D6_CAN_OP_SET_NODE_ID = D6DBC_COMMAND_OPCODE_V_SET_NODE_ID  ///< byte 2 new node id (stored; used after reboot)
 } d6_can_opcode_t;
 
 /// A decoded command.
@@ -285,14 +299,14 @@ typedef struct {
 
 /// Result code of an ACK frame: 0 = done, otherwise a negative acknowledgement.
 typedef enum {
-  D6_CAN_ACK_OK = 0,
-  D6_CAN_NACK_OPCODE = 1,    ///< unknown opcode
-  D6_CAN_NACK_LENGTH = 2,    ///< command frame length is not 8 (or not classic)
-  D6_CAN_NACK_ARGUMENT = 3,  ///< argument out of range or reserved bytes not zero
-  D6_CAN_NACK_RATE = 4,      ///< stream rate/content/layout not sustainable here
-  D6_CAN_NACK_STATE = 5,     ///< not possible in the current state
-  D6_CAN_NACK_FAULT = 6,     ///< refused because of an active fault (e.g. encoder)
-  D6_CAN_NACK_STORAGE = 7    ///< writing the configuration failed
+  D6_CAN_ACK_OK = D6DBC_ACK_RESULT_V_OK,
+  D6_CAN_NACK_OPCODE = D6DBC_ACK_RESULT_V_NACK_OPCODE,    ///< unknown opcode
+  D6_CAN_NACK_LENGTH = D6DBC_ACK_RESULT_V_NACK_LENGTH,    ///< command frame length is not 8 (or not classic)
+  D6_CAN_NACK_ARGUMENT = D6DBC_ACK_RESULT_V_NACK_ARGUMENT,  ///< argument out of range or reserved bytes not zero
+  D6_CAN_NACK_RATE = D6DBC_ACK_RESULT_V_NACK_RATE,      ///< stream rate/content/layout not sustainable here
+  D6_CAN_NACK_STATE = D6DBC_ACK_RESULT_V_NACK_STATE,     ///< not possible in the current state
+  D6_CAN_NACK_FAULT = D6DBC_ACK_RESULT_V_NACK_FAULT,     ///< refused because of an active fault (e.g. encoder)
+  D6_CAN_NACK_STORAGE = D6DBC_ACK_RESULT_V_NACK_STORAGE    ///< writing the configuration failed
 } d6_can_ack_result_t;
 
 /// ACK (classic, 8 bytes): byte 0 opcode and byte 1 token of the command

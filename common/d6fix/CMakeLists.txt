@@ -6,6 +6,7 @@ set(D6FIX_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/d6fix.c ${D6FIX_TABLES_C}
 add_library(d6fix STATIC d6fix.c ${D6FIX_TABLES_C})
 target_include_directories(d6fix PUBLIC ${CMAKE_SOURCE_DIR}/common)
 target_include_directories(d6fix PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(d6fix PUBLIC d6_can_dbc)  # d6fix.h uses the wire scales of can/d6_can.h
 # No floating point may creep into the library: -Wdouble-promotion and
 # -Wfloat-equal catch literals and arithmetic, the FIL build uses soft-float
 # free targets, and tests/unit/d6fix checks the object for float symbols.

@@ -9,14 +9,16 @@ set(D6_BSP "${CMAKE_CURRENT_SOURCE_DIR}/bsp/stm32g431")
 # fixed-point pipeline (integer only), CAN codec. Host-only helpers of d6fix
 # (d6fix_params.c: conversions from the double model) are not part of the image.
 include(${D6_COMMON}/d6fix/tables.cmake)
+include(${D6_COMMON}/can/dbc.cmake)
 set(D6FIX_SOURCES ${D6_COMMON}/d6fix/d6fix.c ${D6FIX_TABLES_C})
 set(D6_PORTABLE_SOURCES
   ${D6_COMMON}/erck/d6_erck.c
   ${D6_COMMON}/d6cfg/d6cfg.c
   ${D6FIX_SOURCES}
-  ${D6_COMMON}/can/d6_can.c
+  ${D6_COMMON}/can/d6_can.c ${D6_CAN_DBC_H}
   ${CMAKE_CURRENT_SOURCE_DIR}/app/app.c)
-set(D6_FW_INCLUDES ${D6_COMMON} ${D6_COMMON}/d6fix ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/app)
+set(D6_FW_INCLUDES ${D6_COMMON} ${D6_COMMON}/d6fix ${D6_CAN_GENERATED_DIR} ${CMAKE_CURRENT_SOURCE_DIR}
+  ${CMAKE_CURRENT_SOURCE_DIR}/app)
 
 set(D6_FW_COMMON_FLAGS -mthumb -O2 -ffunction-sections -fdata-sections -fno-common -g)
 set(D6_FW_M4 -mcpu=cortex-m4 -mfloat-abi=hard -mfpu=fpv4-sp-d16)

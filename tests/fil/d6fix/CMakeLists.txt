@@ -23,21 +23,22 @@ if(D6_ARM_GCC)
   set(_fil_src ${CMAKE_CURRENT_SOURCE_DIR}/d6fix_fil.c ${CMAKE_CURRENT_SOURCE_DIR}/semihost.c
       ${CMAKE_CURRENT_SOURCE_DIR}/startup.c)
   set(_cflags -O2 -g -std=c99 -Wall -Wextra -Werror -Wdouble-promotion -ffunction-sections -fdata-sections
-      -I${CMAKE_SOURCE_DIR}/common -I${CMAKE_SOURCE_DIR}/common/d6fix -I${CMAKE_CURRENT_SOURCE_DIR})
+      -I${CMAKE_SOURCE_DIR}/common -I${CMAKE_SOURCE_DIR}/common/d6fix -I${D6_CAN_GENERATED_DIR}
+      -I${CMAKE_CURRENT_SOURCE_DIR})
   set(_ldflags -nostartfiles --specs=nano.specs -Wl,--gc-sections)
   set(_elf_m4 ${D6_FIL_DIR}/d6fix-fil-m4.elf)
   set(_elf_m0p ${D6_FIL_DIR}/d6fix-fil-m0p.elf)
   add_custom_command(OUTPUT ${_elf_m4}
     COMMAND ${D6_ARM_GCC} ${_cflags} -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
             ${_ldflags} -T ${CMAKE_CURRENT_SOURCE_DIR}/mps2-an386.ld ${_d6fix_src} ${_fil_src} -lgcc -o ${_elf_m4}
-    DEPENDS d6fix_tables_gen ${_d6fix_src} ${_fil_src} ${CMAKE_CURRENT_SOURCE_DIR}/mps2-an386.ld
+    DEPENDS d6fix_tables_gen d6_can_dbc_gen ${D6_CAN_DBC_H} ${_d6fix_src} ${_fil_src} ${CMAKE_CURRENT_SOURCE_DIR}/mps2-an386.ld
             ${CMAKE_SOURCE_DIR}/common/d6fix/d6fix.h ${CMAKE_SOURCE_DIR}/common/d6fix/d6fix_tables.h
             ${CMAKE_CURRENT_SOURCE_DIR}/fil_io.h ${CMAKE_CURRENT_SOURCE_DIR}/fil_format.h
     COMMENT "Cross-compiling d6fix FIL image for Cortex-M4 (mps2-an386)" VERBATIM)
   add_custom_command(OUTPUT ${_elf_m0p}
     COMMAND ${D6_ARM_GCC} ${_cflags} -mcpu=cortex-m0plus -mthumb
             ${_ldflags} -T ${CMAKE_CURRENT_SOURCE_DIR}/microbit.ld ${_d6fix_src} ${_fil_src} -lgcc -o ${_elf_m0p}
-    DEPENDS d6fix_tables_gen ${_d6fix_src} ${_fil_src} ${CMAKE_CURRENT_SOURCE_DIR}/microbit.ld
+    DEPENDS d6fix_tables_gen d6_can_dbc_gen ${D6_CAN_DBC_H} ${_d6fix_src} ${_fil_src} ${CMAKE_CURRENT_SOURCE_DIR}/microbit.ld
             ${CMAKE_SOURCE_DIR}/common/d6fix/d6fix.h ${CMAKE_SOURCE_DIR}/common/d6fix/d6fix_tables.h
             ${CMAKE_CURRENT_SOURCE_DIR}/fil_io.h ${CMAKE_CURRENT_SOURCE_DIR}/fil_format.h
     COMMENT "Cross-compiling d6fix FIL image for Cortex-M0+ (microbit)" VERBATIM)
