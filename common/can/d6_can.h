@@ -284,7 +284,8 @@ typedef enum {
   D6_CAN_OP_STOP = D6DBC_COMMAND_OPCODE_V_STOP,        ///< stop streaming (heartbeat continues)
   D6_CAN_OP_REBOOT = D6DBC_COMMAND_OPCODE_V_REBOOT,      ///< ACK first, then reset
   D6_CAN_OP_QUERY = D6DBC_COMMAND_OPCODE_V_QUERY,       ///< ACK, then one STATUS and one INFO frame at once
-  D6_CAN_OP_SET_NODE_ID = D6DBC_COMMAND_OPCODE_V_SET_NODE_ID  ///< byte 2 new node id (stored; used after reboot)
+  D6_CAN_OP_SET_NODE_ID = D6DBC_COMMAND_OPCODE_V_SET_NODE_ID,  ///< byte 2 new node id (stored; used after reboot)
+  D6_CAN_OP_SAVE = D6DBC_COMMAND_OPCODE_V_SAVE  ///< store the stream settings in effect (rate, content, layout) as the boot values
 } d6_can_opcode_t;
 
 /// A decoded command.
@@ -303,7 +304,7 @@ typedef enum {
   D6_CAN_NACK_OPCODE = D6DBC_ACK_RESULT_V_NACK_OPCODE,    ///< unknown opcode
   D6_CAN_NACK_LENGTH = D6DBC_ACK_RESULT_V_NACK_LENGTH,    ///< command frame length is not 8 (or not classic)
   D6_CAN_NACK_ARGUMENT = D6DBC_ACK_RESULT_V_NACK_ARGUMENT,  ///< argument out of range or reserved bytes not zero
-  D6_CAN_NACK_RATE = D6DBC_ACK_RESULT_V_NACK_RATE,      ///< stream rate/content/layout not sustainable here
+  D6_CAN_NACK_RATE = D6DBC_ACK_RESULT_V_NACK_RATE,  ///< rate not sustainable for that content/layout here; detail: the highest that is
   D6_CAN_NACK_STATE = D6DBC_ACK_RESULT_V_NACK_STATE,     ///< not possible in the current state
   D6_CAN_NACK_FAULT = D6DBC_ACK_RESULT_V_NACK_FAULT,     ///< refused because of an active fault (e.g. encoder)
   D6_CAN_NACK_STORAGE = D6DBC_ACK_RESULT_V_NACK_STORAGE    ///< writing the configuration failed
@@ -312,7 +313,9 @@ typedef enum {
 /// ACK (classic, 8 bytes): byte 0 opcode and byte 1 token of the command
 /// (0, 0 when the command frame was too short to hold them); byte 2 result
 /// (d6_can_ack_result_t); byte 3 reserved; bytes 4-7 detail uint32
-/// (SET_STREAM: the rate in effect, QUERY: the config CRC, else 0).
+/// (SET_STREAM: the rate in effect, or with NACK_RATE the highest rate
+/// accepted for the asked content and layout; QUERY and SAVE: the config
+/// CRC of the record in effect; else 0).
 typedef struct {
   uint8_t opcode;
   uint8_t token;

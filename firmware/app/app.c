@@ -134,6 +134,16 @@ static void prepare_store(d6_app_t *app, d6_app_reply_t *r, const d6cfg_t *befor
   apply_cfg(app);
 }
 
+/* One stream rate range: the config record's (delta6-cfg, boot) is the
+ * protocol's (SET_STREAM, d6cat; proto/delta6.dbc). C99: a negative array
+ * size is an error. */
+typedef char d6_app_rate_range_check[(D6CFG_RATE_MIN_HZ == D6_CAN_RATE_MIN_HZ && D6CFG_RATE_MAX_HZ == D6_CAN_RATE_MAX_HZ) ? 1 : -1];
+
+uint32_t d6_app_max_rate_hz(const d6_app_t *app, uint8_t content, d6_can_layout_t layout) {
+  const uint32_t bus = d6_can_max_rate_hz(content, layout, D6_APP_BUS_LOAD_MAX_PPM);
+  return bus < app->max_rate_hz ? bus : app->max_rate_hz;
+}
+
 void d6_app_command(d6_app_t *app, const d6_can_frame_t *frame, d6_app_reply_t *r) {
   const d6_app_reply_t none = {0};
   *r = none;
@@ -180,10 +190,11 @@ void d6_app_command(d6_app_t *app, const d6_can_frame_t *frame, d6_app_reply_t *
       break;
     case D6_CAN_OP_SET_STREAM: {
       const uint8_t content = c.content;
-      if (c.rate_hz > app->max_rate_hz ||
-          d6_can_bus_load_ppm(c.rate_hz, content, c.layout) > D6_APP_BUS_LOAD_MAX_PPM) {
+      const uint32_t max_hz = d6_app_max_rate_hz(app, content, c.layout);
+      if (c.rate_hz > max_hz) {
+        /* The stream stays as it was; the NACK names the limit. */
         r->ack.result = D6_CAN_NACK_RATE;
-        r->ack.detail = app->rate_hz;
+        r->ack.detail = max_hz;
         break;
       }
       if (c.rate_hz != app->rate_hz) r->effects |= D6_APP_FX_RATE;
@@ -205,6 +216,14 @@ void d6_app_command(d6_app_t *app, const d6_can_frame_t *frame, d6_app_reply_t *
       break;
     case D6_CAN_OP_QUERY:
       r->status_info = true;
+      r->ack.detail = app->cfg_crc;
+      break;
+    case D6_CAN_OP_SAVE:
+      /* The stream settings in effect become the boot values. */
+      app->cfg.rate_hz = app->rate_hz;
+      app->cfg.stream_mask = app->content;
+      app->cfg.can_fd = app->layout == D6_CAN_LAYOUT_FD ? 1u : 0u;
+      prepare_store(app, r, &before, node_before);
       r->ack.detail = app->cfg_crc;
       break;
     case D6_CAN_OP_SET_NODE_ID:

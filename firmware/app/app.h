@@ -121,6 +121,10 @@ size_t d6_app_update(d6_app_t *app, const uint8_t frames[D6_ERCK_ENCODERS][D6_ER
 /// Handles one received frame (COMMAND for our node; anything else is
 /// ignored: reply->respond false). Changes app state and fills reply.
 void d6_app_command(d6_app_t *app, const d6_can_frame_t *frame, d6_app_reply_t *reply);
+/// Highest stream rate SET_STREAM accepts for content and layout: the
+/// board's sampling limit (max_rate_hz) or the bus load limit
+/// (D6_APP_BUS_LOAD_MAX_PPM), whichever is lower; 0 for bad content/layout.
+uint32_t d6_app_max_rate_hz(const d6_app_t *app, uint8_t content, d6_can_layout_t layout);
 /// Call when D6_APP_FX_STORE failed: restores the previous configuration and
 /// turns the ACK into D6_CAN_NACK_STORAGE.
 void d6_app_store_failed(d6_app_t *app, d6_app_reply_t *reply);

@@ -402,6 +402,56 @@ int main() {
       CHECK(s->status == 0);
       CHECK(near(s->pose[2], 0.167301, 2e-6));
     }
+    // 6b. SAVE: the stream settings in effect become the stored boot values
+    //     (the flash file), and a restart streams with them.
+    auto with_tick = [&](auto fn) {  // the stdin sensor answers on its next tick
+      std::thread feeder([&] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(30));
+        vs.line(counts_line(zero));
+      });
+      const auto r = fn();
+      feeder.join();
+      return r;
+    };
+    const auto ss = with_tick([&] { return client.set_stream(300, D6_CAN_CONTENT_ALL, D6_CAN_LAYOUT_FD, 1000); });
+    CHECK(ss.ok());
+    d6_can_command_t save{};
+    save.opcode = D6_CAN_OP_SAVE;
+    const auto sv = with_tick([&] { return client.command(save, 1000); });
+    CHECK(sv.ok());
+    {
+      uint8_t img[D6CFG_IMAGE_BYTES];
+      FILE *fp = std::fopen(flash.c_str(), "rb");
+      CHECK(fp != nullptr);
+      d6cfg_t rec{};
+      if (fp) {
+        CHECK(std::fread(img, 1, sizeof img, fp) == sizeof img);
+        std::fclose(fp);
+        CHECK(d6cfg_decode(img, sizeof img, &rec) == D6CFG_OK);
+      }
+      CHECK(rec.rate_hz == 300 && rec.stream_mask == D6_CAN_CONTENT_ALL && rec.can_fd == 1 && rec.zeroed == 1);
+      CHECK(sv.detail == d6cfg_record_crc(&rec));  // SAVE's ACK names the stored record
+    }
+    CHECK(vs.finish() == 0);
+  }
+  // 6c. Restart after SAVE: the saved stream (FD, all content, 300 Hz) from the first sample.
+  {
+    last.reset();
+    VirtualSensor vs(bin, can, flash);
+    vs.line(counts_line(zero));
+    auto s = wait_any(client, last);
+    CHECK(s.has_value());
+    if (s) {
+      CHECK(s->layout == D6_CAN_LAYOUT_FD);
+      CHECK(s->parts == D6_CAN_CONTENT_ALL);
+    }
+    std::thread feeder([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(30));
+      vs.line(counts_line(zero));
+    });
+    const auto q = client.query(1000);
+    feeder.join();
+    CHECK(q.ok() && client.heartbeat().status.rate_hz == 300);
     CHECK(vs.finish() == 0);
   }
   // 7. Real time: counts as UDP datagrams, 200 Hz stream, 10 Hz heartbeat,

@@ -147,10 +147,10 @@ static void random_msg(d6_can_msg_type_t t, d6_can_msg_t *m) {
   m->node = (uint8_t)(rnd() % 16U);
   switch (t) {
     case D6_CAN_MSG_COMMAND:
-      m->u.command.opcode = (uint8_t)(1U + rnd() % 9U);
+      m->u.command.opcode = (uint8_t)(1U + rnd() % (unsigned)D6_CAN_OP_SAVE);
       m->u.command.token = (uint8_t)rnd();
       if (m->u.command.opcode == D6_CAN_OP_SET_STREAM) {
-        m->u.command.rate_hz = (uint16_t)(1U + rnd() % 10000U);
+        m->u.command.rate_hz = (uint16_t)(D6_CAN_RATE_MIN_HZ + rnd() % D6_CAN_RATE_MAX_HZ);
         m->u.command.content = (uint8_t)(1U + rnd() % 7U);
         m->u.command.layout = (d6_can_layout_t)(rnd() % 2U);
       } else if (m->u.command.opcode == D6_CAN_OP_SET_NODE_ID) {

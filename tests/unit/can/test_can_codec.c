@@ -633,7 +633,7 @@ static void test_command_validation(void **state) {
     uint8_t content, layout;
     d6_can_err_t want;
   } cases[] = {{1000, 3, 0, D6_CAN_OK},        {0, 3, 0, D6_CAN_ERR_VALUE},
-               {10000, 7, 1, D6_CAN_OK},       {10001, 3, 0, D6_CAN_ERR_VALUE},
+               {D6_CAN_RATE_MAX_HZ, 7, 1, D6_CAN_OK},       {D6_CAN_RATE_MAX_HZ + 1, 3, 0, D6_CAN_ERR_VALUE},
                {1000, 0, 0, D6_CAN_ERR_VALUE}, {1000, 8, 0, D6_CAN_ERR_VALUE},
                {1000, 1, 2, D6_CAN_ERR_VALUE}, {1, 4, 1, D6_CAN_OK}};
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
@@ -664,7 +664,7 @@ static void test_command_validation(void **state) {
   // Pack refuses what unpack would refuse.
   d6_can_command_t bad = {D6_CAN_OP_TARE, 1, 5, 0, D6_CAN_LAYOUT_CLASSIC, 0};
   assert_int_equal(d6_can_pack_command(0, &bad, &f), D6_CAN_ERR_ARG);
-  bad = (d6_can_command_t){0x0A, 1, 0, 0, D6_CAN_LAYOUT_CLASSIC, 0};
+  bad = (d6_can_command_t){0x0B, 1, 0, 0, D6_CAN_LAYOUT_CLASSIC, 0};
   assert_int_equal(d6_can_pack_command(0, &bad, &f), D6_CAN_ERR_ARG);
   bad = (d6_can_command_t){D6_CAN_OP_SET_STREAM, 1, 0, 1, D6_CAN_LAYOUT_CLASSIC, 0};
   assert_int_equal(d6_can_pack_command(0, &bad, &f), D6_CAN_ERR_ARG);

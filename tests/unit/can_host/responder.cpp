@@ -120,6 +120,7 @@ void Responder::on_frame(const d6_can_frame_t &f) {
       seq_ = 0;
       break;
     case D6_CAN_OP_SET_NODE_ID:
+    case D6_CAN_OP_SAVE:
       ack(c.opcode, c.token, D6_CAN_NACK_STORAGE, 0);  // this peer has no storage
       break;
   }

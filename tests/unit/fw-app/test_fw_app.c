@@ -413,7 +413,14 @@ static void test_commands_and_nacks(void **state) {
   assert_int_equal(d6_can_pack_command(0, &c, &f), D6_CAN_OK);
   d6_app_command(&app, &f, &r);
   assert_int_equal(r.ack.result, D6_CAN_NACK_RATE);
-  assert_int_equal(r.ack.detail, 1000);
+  /* The NACK names the limit for that content and layout; the stream stays as it was. */
+  assert_int_equal(r.ack.detail, d6_app_max_rate_hz(&app, D6_CAN_CONTENT_WRENCH, D6_CAN_LAYOUT_CLASSIC));
+  assert_int_equal(r.ack.detail, d6_can_max_rate_hz(D6_CAN_CONTENT_WRENCH, D6_CAN_LAYOUT_CLASSIC,
+                                                    D6_APP_BUS_LOAD_MAX_PPM));
+  assert_true(r.ack.detail < 5000 && r.ack.detail > 1000);
+  assert_int_equal(app.rate_hz, 1000);
+  assert_int_equal(app.content, D6_CAN_CONTENT_DEFAULT);
+  assert_int_equal(app.layout, D6_CAN_LAYOUT_CLASSIC);
   c.rate_hz = 2000;
   c.content = D6_CAN_CONTENT_ALL;
   assert_int_equal(d6_can_pack_command(0, &c, &f), D6_CAN_OK);
@@ -433,22 +440,70 @@ static void test_commands_and_nacks(void **state) {
     assert_int_equal(r.ack.detail, fd_rates[k]);
     assert_true(r.effects & D6_APP_FX_RATE);
   }
+  /* Above the protocol's range (the same as the record's: 1..5000): the
+   * codec does not pack it, and a frame that carries it is an argument error. */
   c.rate_hz = D6_APP_RATE_MAX_HZ + 1;
+  assert_int_equal(d6_can_pack_command(0, &c, &f), D6_CAN_ERR_ARG);
+  c.rate_hz = D6_APP_RATE_MAX_HZ;
   assert_int_equal(d6_can_pack_command(0, &c, &f), D6_CAN_OK);
+  f.data[2] = (uint8_t)((D6_APP_RATE_MAX_HZ + 1) & 0xFF);
+  f.data[3] = (uint8_t)((D6_APP_RATE_MAX_HZ + 1) >> 8);
   d6_app_command(&app, &f, &r);
-  assert_int_equal(r.ack.result, D6_CAN_NACK_RATE);
+  assert_int_equal(r.ack.result, D6_CAN_NACK_ARGUMENT);
   app.max_rate_hz = 2000; /* a board that samples at most 2 kHz (the STM32G431's SPI) */
   c.rate_hz = 4000;
   assert_int_equal(d6_can_pack_command(0, &c, &f), D6_CAN_OK);
   d6_app_command(&app, &f, &r);
   assert_int_equal(r.ack.result, D6_CAN_NACK_RATE);
-  assert_int_equal(r.ack.detail, D6_APP_RATE_MAX_HZ);
+  assert_int_equal(r.ack.detail, 2000); /* the board's limit, below the bus's */
+  assert_int_equal(app.rate_hz, D6_APP_RATE_MAX_HZ); /* unchanged */
   c.rate_hz = 1000;
   c.layout = D6_CAN_LAYOUT_CLASSIC;
   assert_int_equal(d6_can_pack_command(0, &c, &f), D6_CAN_OK);
   d6_app_command(&app, &f, &r);
   assert_int_equal(r.ack.result, D6_CAN_ACK_OK);
   app.max_rate_hz = D6_APP_RATE_MAX_HZ;
+  /* SAVE: the stream in effect becomes the stored boot values. */
+  c.rate_hz = 250;
+  c.content = D6_CAN_CONTENT_ALL;
+  c.layout = D6_CAN_LAYOUT_FD;
+  assert_int_equal(d6_can_pack_command(0, &c, &f), D6_CAN_OK);
+  d6_app_command(&app, &f, &r);
+  assert_int_equal(r.ack.result, D6_CAN_ACK_OK);
+  assert_true(app.cfg.rate_hz != 250);
+  f = command(0, D6_CAN_OP_SAVE, 8);
+  d6_app_command(&app, &f, &r);
+  assert_int_equal(r.ack.result, D6_CAN_ACK_OK);
+  assert_true(r.effects & D6_APP_FX_STORE);
+  assert_int_equal(app.cfg.rate_hz, 250);
+  assert_int_equal(app.cfg.stream_mask, D6_CAN_CONTENT_ALL);
+  assert_int_equal(app.cfg.can_fd, 1);
+  assert_int_equal(r.ack.detail, app.cfg_crc);
+  {
+    d6cfg_t back;
+    assert_int_equal(d6cfg_decode(app.image, sizeof app.image, &back), D6CFG_OK);
+    assert_int_equal(back.rate_hz, 250);
+    assert_int_equal(back.can_fd, 1);
+    assert_int_equal(d6cfg_record_crc(&back), app.cfg_crc);
+  }
+  /* A failed write restores the record in effect and NACKs. */
+  const uint32_t crc_saved = app.cfg_crc;
+  c.rate_hz = 500;
+  assert_int_equal(d6_can_pack_command(0, &c, &f), D6_CAN_OK);
+  d6_app_command(&app, &f, &r);
+  f = command(0, D6_CAN_OP_SAVE, 9);
+  d6_app_command(&app, &f, &r);
+  d6_app_store_failed(&app, &r);
+  assert_int_equal(r.ack.result, D6_CAN_NACK_STORAGE);
+  assert_int_equal(app.cfg.rate_hz, 250);
+  assert_int_equal(app.cfg_crc, crc_saved);
+  /* back to the stream the rest of this test expects */
+  c.rate_hz = 1000;
+  c.content = D6_CAN_CONTENT_DEFAULT;
+  c.layout = D6_CAN_LAYOUT_CLASSIC;
+  assert_int_equal(d6_can_pack_command(0, &c, &f), D6_CAN_OK);
+  d6_app_command(&app, &f, &r);
+  assert_int_equal(r.ack.result, D6_CAN_ACK_OK);
   /* Query: ACK with the config CRC, then STATUS + INFO. */
   f = command(0, D6_CAN_OP_QUERY, 6);
   d6_app_command(&app, &f, &r);
