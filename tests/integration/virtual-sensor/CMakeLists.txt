@@ -12,3 +12,7 @@ d6_add_script_test(NAME delta6-virtual-cli
 d6_add_script_test(NAME delta6-cfg-cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cfg_cli.sh $<TARGET_FILE:delta6-cfg>
   TIMEOUT 30 LABELS integration)
+# The README's two-terminal recipe with d6cat, and d6cat's user-facing fixes.
+d6_add_script_test(NAME d6cat-recipe
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/d6cat_recipe.sh $<TARGET_FILE:delta6-virtual> $<TARGET_FILE:d6cat>
+  TIMEOUT 90 LABELS integration)
