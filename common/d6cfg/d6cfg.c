@@ -72,8 +72,9 @@ d6cfg_status_t d6cfg_validate(const d6cfg_t *cfg) {
     if (cfg->joint_sign[i] != 1 && cfg->joint_sign[i] != -1) return D6CFG_ERR_VALUE;
   }
   if (cfg->variant > 1u) return D6CFG_ERR_VALUE;
-  if ((cfg->stream_mask &
-       ~(unsigned)(D6CFG_STREAM_WRENCH | D6CFG_STREAM_POSE | D6CFG_STREAM_RAW)) != 0u)
+  /* A stream carries something: an empty content is not a setting. */
+  if (cfg->stream_mask == 0u ||
+      (cfg->stream_mask & ~(unsigned)(D6CFG_STREAM_WRENCH | D6CFG_STREAM_POSE | D6CFG_STREAM_RAW)) != 0u)
     return D6CFG_ERR_VALUE;
   if (cfg->rate_hz < D6CFG_RATE_MIN_HZ || cfg->rate_hz > D6CFG_RATE_MAX_HZ) return D6CFG_ERR_VALUE;
   if (cfg->node_id > 15u) return D6CFG_ERR_VALUE;

@@ -40,7 +40,7 @@ typedef struct {
   uint16_t zero_counts[D6CFG_JOINTS];  ///< raw encoder angle at the neutral pose, 0..16383
   int8_t joint_sign[D6CFG_JOINTS];     ///< +1 or −1 per joint
   uint8_t variant;                     ///< d6_variant_t: 0 original, 1 double springs roll/pitch
-  uint8_t stream_mask;                 ///< D6CFG_STREAM_* bits
+  uint8_t stream_mask;                 ///< D6CFG_STREAM_* bits, a nonzero subset
   uint16_t rate_hz;                    ///< sampling/stream rate, D6CFG_RATE_MIN_HZ..MAX
   uint8_t node_id;                     ///< CAN node id, 0..15
   uint8_t can_fd;                      ///< 0 classic CAN, 1 CAN FD with bit-rate switching

@@ -6,6 +6,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "d6cfg/d6cfg.h"
 
@@ -36,16 +38,65 @@ static int fail(const char *msg, const char *arg) {
   return 2;
 }
 
+/* Reads a whole record image; a directory, a short (truncated) file or a
+ * read error is said as such (not as "erased" or "CRC mismatch"). */
 static int read_image(const char *path, uint8_t img[D6CFG_IMAGE_BYTES]) {
+  struct stat sb;
+  if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode)) {
+    fprintf(stderr, "delta6-cfg: %s: is a directory, not a record file\n", path);
+    return -1;
+  }
   FILE *f = fopen(path, "rb");
   if (f == NULL) {
     fprintf(stderr, "delta6-cfg: %s: %s\n", path, strerror(errno));
     return -1;
   }
   memset(img, 0xFF, D6CFG_IMAGE_BYTES);
-  (void)fread(img, 1, D6CFG_IMAGE_BYTES, f);
+  const size_t n = fread(img, 1, D6CFG_IMAGE_BYTES, f);
+  const int err = ferror(f) ? errno : 0;
   fclose(f);
+  if (err != 0) {
+    fprintf(stderr, "delta6-cfg: %s: %s\n", path, strerror(err));
+    return -1;
+  }
+  if (n < D6CFG_IMAGE_BYTES) {
+    fprintf(stderr, "delta6-cfg: %s: truncated: %zu of %u bytes\n", path, n, (unsigned)D6CFG_IMAGE_BYTES);
+    return -1;
+  }
   return 0;
+}
+
+/* Writes the image to path through a temporary file in the same folder,
+ * renamed over it: a failed or interrupted write leaves the old file. */
+static int write_image(const char *path, const uint8_t img[D6CFG_IMAGE_BYTES]) {
+  char tmp[4096];
+  const size_t n = strlen(path);
+  if (n + sizeof ".tmp-XXXXXX" > sizeof tmp) {
+    fprintf(stderr, "delta6-cfg: %s: path too long\n", path);
+    return -1;
+  }
+  memcpy(tmp, path, n);
+  memcpy(tmp + n, ".tmp-XXXXXX", sizeof ".tmp-XXXXXX");
+  const int fd = mkstemp(tmp);
+  if (fd < 0) {
+    fprintf(stderr, "delta6-cfg: %s: cannot create a temporary file next to it: %s\n", path, strerror(errno));
+    return -1;
+  }
+  int ok = write(fd, img, D6CFG_IMAGE_BYTES) == (ssize_t)D6CFG_IMAGE_BYTES && fsync(fd) == 0;
+  int err = ok ? 0 : errno;
+  if (close(fd) != 0 && ok) {
+    ok = 0;
+    err = errno;
+  }
+  if (ok && rename(tmp, path) != 0) {
+    ok = 0;
+    err = errno;
+  }
+  if (!ok) {
+    fprintf(stderr, "delta6-cfg: %s: %s\n", path, strerror(err));
+    (void)unlink(tmp);
+  }
+  return ok ? 0 : -1;
 }
 
 /* Six comma-separated integers in [lo, hi]. */
@@ -114,6 +165,8 @@ int main(int argc, char **argv) {
       return fail("unknown option (see --help)", a);
     }
   }
+  if (print != NULL && out != NULL) return fail("--print and --out exclude each other (see --help)", NULL);
+  if (print != NULL && from != NULL) return fail("--from goes with --out, not --print (see --help)", NULL);
   if (print != NULL) {
     uint8_t img[D6CFG_IMAGE_BYTES];
     if (read_image(print, img) != 0) return 1;
@@ -197,11 +250,7 @@ int main(int argc, char **argv) {
     fprintf(stderr, "delta6-cfg: %s\n", d6cfg_status_str(st));
     return 1;
   }
-  FILE *f = fopen(out, "wb");
-  if (f == NULL || fwrite(img, 1, sizeof img, f) != sizeof img || fclose(f) != 0) {
-    fprintf(stderr, "delta6-cfg: %s: %s\n", out, strerror(errno));
-    return 1;
-  }
+  if (write_image(out, img) != 0) return 1;
   print_cfg(&c, d6cfg_record_crc(&c));
   return 0;
 }

@@ -35,7 +35,7 @@ static void random_cfg(d6cfg_t *c) {
     c->joint_sign[i] = (rnd() & 1u) ? 1 : -1;
   }
   c->variant = (uint8_t)(rnd() & 1u);
-  c->stream_mask = (uint8_t)(rnd() & 7u);
+  c->stream_mask = (uint8_t)(1u + rnd() % 7u); /* nonzero subset */
   c->rate_hz = (uint16_t)(1u + rnd() % 2000u);
   c->node_id = (uint8_t)(rnd() & 15u);
   c->can_fd = (uint8_t)(rnd() & 1u);
@@ -203,6 +203,13 @@ static void test_out_of_range_values(void **state) {
   d6cfg_default(&c);
   c.variant = 2;
   assert_int_equal(d6cfg_validate(&c), D6CFG_ERR_VALUE);
+  d6cfg_default(&c);
+  c.stream_mask = 0; /* an empty stream content is not valid */
+  assert_int_equal(d6cfg_validate(&c), D6CFG_ERR_VALUE);
+  assert_int_equal(d6cfg_encode(&c, img, sizeof img), D6CFG_ERR_VALUE);
+  c.stream_mask = 8;
+  assert_int_equal(d6cfg_validate(&c), D6CFG_ERR_VALUE);
+  d6cfg_default(&c);
   assert_int_equal(d6cfg_encode(&c, img, sizeof img - 1), D6CFG_ERR_ARG);
   // A record sealed with a valid CRC but a bad value still loads as defaults.
   d6cfg_default(&c);
