@@ -26,12 +26,21 @@ def fmt(v, nd=2):
     return str(v)
 
 
+# Colours that read on white (dark, saturated; no yellow), one per run.
+COLOURS = ["#1f4e9c", "#c0392b", "#1e8449", "#7d3c98", "#b9770e", "#17202a"]
+
+
 def overlay(png, title, runs, ylabels=("gain (dB)", "phase (deg)")):
-    """Gain and phase of several runs' bode.csv in one figure."""
+    """Gain and phase of several runs' bode.csv in one figure: the legend
+    outside the data, a -3 dB guide under the gain, the x range fitted to the
+    swept frequencies."""
     script = os.path.join(SIM, png + ".gp")
     with open(script, "w") as g:
-        g.write("set terminal pngcairo size 900,640 noenhanced font 'sans,9'\n")
+        g.write("set terminal pngcairo size 1000,640 noenhanced font 'sans,9'\n")
         g.write(f"set output '{os.path.join(SIM, png)}'\nset datafile separator ','\nset grid\nset logscale x\n")
+        g.write("set key outside right top vertical box opaque\nset autoscale xfix\n")
+        for i, c in enumerate(COLOURS):
+            g.write(f"set linetype {i + 1} lc rgb '{c}' lw 1.5 pt {i + 4} ps 0.8\n")
         g.write(f"set multiplot layout 2,1 title '{title}'\n")
         for col, yl in ((2, ylabels[0]), (3, ylabels[1])):
             g.write(f"set ylabel '{yl}'\n")
@@ -39,6 +48,8 @@ def overlay(png, title, runs, ylabels=("gain (dB)", "phase (deg)")):
                 g.write("set xlabel 'frequency (Hz)'\n")
             parts = [f"'{os.path.join(SIM, r, 'bode.csv')}' every ::1 using 1:{col} with linespoints title '{t}'"
                      for r, t in runs]
+            if col == 2:  # the bandwidths are read where the gain is 3 dB below its low-frequency value
+                parts.append("-3 with lines dt 2 lw 1 lc rgb '#555555' title '-3 dB'")
             g.write("plot " + ", ".join(parts) + "\n")
         g.write("unset multiplot\n")
     try:
@@ -206,6 +217,13 @@ L.append(f"The Lite6-like leader servo's transport delay and bandwidth (damping 
          f"({'= the calibration result' if cal['params_match'] else '**differs from this calibration run**'}). "
          "Everything else, including every follower and bilateral number and every notch-on/network number, is a "
          "prediction. The follower (FR3-like) profile is set from specifications, not fitted.\n")
+L.append("## Symbols\n")
+L.append("- **W_err**: the follower's wrench error, the impedance reference minus the wrench the Delta6 measured "
+         "(W_d - W_meas, N and N·m, TCP frame); its PID turns it into the pose increments sent to the arm.\n"
+         "- **P_sum**: the power put into the teleoperation system at its two ends, the operator's hand on the leader "
+         "and the plate on the follower, P_sum = F_hand · v_L + F_env · v_F (W).\n"
+         "- **E_sum**: the energy put in so far, the integral of P_sum over time (J). E_sum >= 0 throughout means the "
+         "system as a whole never gave out more energy than it received (the passivity-style check of Fig. 16).\n")
 L.append("## Claims\n")
 L.append("| experiment | claim | paper | simulation | verdict | note |")
 L.append("|---|---|---|---|---|---|")
