@@ -152,9 +152,16 @@ void d6_board_reboot(d6_board_t *b) {
 int main(void) {
   d6_board_t board = {0};
   board.watchdog_reset = g4_reset_was_iwdg();
-  (void)g4_clock_init();
-  g4_tim2_init();
+  /* The watchdog first (it runs from LSI, whatever the clock does), then the
+   * bounded clock start-up. Without 170 MHz nothing timed can run (tick, SPI,
+   * CAN bit timing): wait for the watchdog, which resets and retries; the
+   * next good boot reports FAULT_WATCHDOG in every STATUS frame. */
   g4_iwdg_start(WATCHDOG_MS);
+  if (g4_clock_init() == G4_CLOCK_FAILED) {
+    for (;;) {
+    }
+  }
+  g4_tim2_init();
   g4_spi_init();
   board.period_us = 1000u;
   board.next_us = g4_tim2_us();

@@ -35,6 +35,9 @@ bool g4_fdcan_init(const g4_fdcan_config_t *cfg) {
   g4_bit_timing_t nt, dt;
   if (!g4_fdcan_timing(G4_SYSCLK_HZ, cfg->nominal_bps, 800u, false, &nt)) return false;
   if (cfg->fd && !g4_fdcan_timing(G4_SYSCLK_HZ, cfg->data_bps, 750u, true, &dt)) return false;
+  bool tdc = false;
+  uint32_t tdcr = 0u;
+  if (cfg->fd && !g4_fdcan_tdc(&dt, cfg->data_bps, &tdc, &tdcr)) return false; /* TDCO > 127 */
 
   RCC_AHB2ENR |= RCC_AHB2ENR_GPIOAEN;
   RCC_CCIPR = (RCC_CCIPR & ~RCC_CCIPR_FDCANSEL_MASK) | RCC_CCIPR_FDCANSEL_PCLK1;
@@ -53,16 +56,19 @@ bool g4_fdcan_init(const g4_fdcan_config_t *cfg) {
   uint32_t cccr = FDCAN_CCCR & ~(FDCAN_CCCR_FDOE | FDCAN_CCCR_BRSE | FDCAN_CCCR_TEST |
                                  FDCAN_CCCR_MON | FDCAN_CCCR_DAR);
   if (cfg->fd) cccr |= FDCAN_CCCR_FDOE | FDCAN_CCCR_BRSE;
-  if (cfg->loopback) cccr |= FDCAN_CCCR_TEST;
+  /* Internal loopback (RM0440 "loop back mode"): TEST + MON + TEST.LBCK, so
+   * the self-test neither drives the bus nor needs an acknowledging node. */
+  if (cfg->loopback) cccr |= FDCAN_CCCR_TEST | FDCAN_CCCR_MON;
   FDCAN_CCCR = cccr;
   if (cfg->loopback) FDCAN_TEST |= FDCAN_TEST_LBCK;
 
   FDCAN_NBTP = g4_fdcan_nbtp(&nt);
   if (cfg->fd) {
-    /* Transmitter delay compensation for the fast data phase: offset at the
-     * sample point (TDCO = DBRP·(1 + DTSEG1) clocks). */
-    FDCAN_DBTP = g4_fdcan_dbtp(&dt) | FDCAN_DBTP_TDC;
-    FDCAN_TDCR = ((uint32_t)dt.brp * (1u + dt.tseg1)) << 8;
+    /* Transmitter delay compensation where the data rate needs it, its
+     * offset at the sample point (g4_fdcan_tdc: TDCO = DBRP·(1 + DTSEG1)
+     * clocks, checked to fit). */
+    FDCAN_TDCR = tdcr;
+    FDCAN_DBTP = g4_fdcan_dbtp(&dt) | (tdc ? FDCAN_DBTP_TDC : 0u);
   }
 
   /* One standard filter: our COMMAND id → Rx FIFO 0; everything else,

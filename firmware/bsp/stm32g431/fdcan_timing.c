@@ -1,5 +1,7 @@
 #include "fdcan_timing.h"
 
+#include <stddef.h>
+
 bool g4_fdcan_timing(uint32_t clk_hz, uint32_t bps, uint16_t sample_permille, bool data_phase,
                      g4_bit_timing_t *out) {
   if (bps == 0u || clk_hz < bps || sample_permille < 500u || sample_permille > 950u) return false;
@@ -45,6 +47,20 @@ uint32_t g4_fdcan_nbtp(const g4_bit_timing_t *t) {
 uint32_t g4_fdcan_dbtp(const g4_bit_timing_t *t) {
   return ((uint32_t)(t->brp - 1u) << 16) | ((uint32_t)(t->tseg1 - 1u) << 8) |
          ((uint32_t)(t->tseg2 - 1u) << 4) | (uint32_t)(t->sjw - 1u);
+}
+
+bool g4_fdcan_tdc(const g4_bit_timing_t *data, uint32_t data_bps, bool *enable, uint32_t *tdcr) {
+  if (data == NULL || enable == NULL || tdcr == NULL) return false;
+  if (data_bps < G4_FDCAN_TDC_MIN_BPS) {
+    *enable = false;
+    *tdcr = 0u;
+    return true;
+  }
+  const uint32_t tdco = (uint32_t)data->brp * (1u + (uint32_t)data->tseg1);
+  if (tdco > G4_FDCAN_TDCO_MAX) return false;
+  *enable = true;
+  *tdcr = tdco << 8; /* TDCO[14:8]; TDCF[6:0] = 0 (no filter window) */
+  return true;
 }
 
 static const uint8_t dlc_len[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24, 32, 48, 64};

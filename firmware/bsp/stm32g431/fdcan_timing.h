@@ -29,6 +29,16 @@ bool g4_fdcan_timing(uint32_t clk_hz, uint32_t bps, uint16_t sample_permille, bo
 uint32_t g4_fdcan_nbtp(const g4_bit_timing_t *t);
 /// DBTP register value: DBRP[20:16] DTSEG1[12:8] DTSEG2[7:4] DSJW[3:0] (TDC off).
 uint32_t g4_fdcan_dbtp(const g4_bit_timing_t *t);
+/// Transmitter delay compensation (TDC) of the data phase. It is needed
+/// when the data bit is short against the transceiver loop delay: above
+/// G4_FDCAN_TDC_MIN_BPS (at 1 Mbit/s and below the bit is long enough without
+/// it). Its offset TDCO is the data sample point in kernel clocks,
+/// brp·(1 + tseg1), and must fit the 7-bit TDCR.TDCO field (0..127).
+/// Writes *enable and *tdcr (the TDCR value, TDCF = 0; 0 when off).
+/// false (outputs untouched) when TDC is needed but TDCO does not fit.
+#define G4_FDCAN_TDC_MIN_BPS 1000001u
+#define G4_FDCAN_TDCO_MAX 127u
+bool g4_fdcan_tdc(const g4_bit_timing_t *data, uint32_t data_bps, bool *enable, uint32_t *tdcr);
 /// Data length code ↔ bytes (classic 0..8; FD 9..15 = 12,16,20,24,32,48,64).
 uint8_t g4_fdcan_dlc_to_len(uint8_t dlc);
 /// DLC for an exact length; 0xFF if len is not a DLC length.

@@ -42,8 +42,15 @@
 /// Clock tree to 170 MHz: range 1 boost mode, 4 flash wait states, prefetch
 /// and caches, PLL from HSE (G4_HSE_HZ) or HSI16 (if the HSE does not start
 /// within ~10 ms) to VCO 340 MHz, R /2; the AHB /2 step while switching.
-/// Returns the PLL input used: true HSE, false HSI16.
-bool g4_clock_init(void);
+/// Every wait is bounded (~25 ms at the reset clock); a flag that never comes
+/// (PLL that does not lock, switch that does not happen) returns
+/// G4_CLOCK_FAILED, the core still on a 16 MHz clock.
+typedef enum {
+  G4_CLOCK_HSE = 0,    ///< 170 MHz from the crystal
+  G4_CLOCK_HSI = 1,    ///< 170 MHz from HSI16 (the crystal did not start)
+  G4_CLOCK_FAILED = 2  ///< no 170 MHz: the start-up must not go on
+} g4_clock_t;
+g4_clock_t g4_clock_init(void);
 
 /// TIM2 as a free-running 1 MHz 32-bit counter (time base and sampling tick).
 void g4_tim2_init(void);

@@ -124,6 +124,10 @@
 #define TIM2_ARR D6_REG(TIM2_BASE + 0x2Cu)
 #define TIM2_CCR1 D6_REG(TIM2_BASE + 0x34u)
 
+/* ---- DBGMCU (0xE004 2000): peripherals frozen while the core is halted -- */
+#define DBGMCU_APB1FZR1 D6_REG(0xE0042000u + 0x08u)
+#define DBGMCU_APB1FZR1_DBG_IWDG_STOP (1u << 12)
+
 /* ---- IWDG (0x4000 3000), clocked by LSI 32 kHz -------------------------- */
 #define IWDG_BASE 0x40003000u
 #define IWDG_KR D6_REG(IWDG_BASE + 0x00u)

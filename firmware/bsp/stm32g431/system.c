@@ -22,6 +22,9 @@ void g4_iwdg_start(uint32_t timeout_ms) {
   /* LSI 32 kHz / 32 (PR = 3) = 1 kHz: RLR = timeout in ms (≤ 4095). */
   if (timeout_ms > 4000u) timeout_ms = 4000u;
   if (timeout_ms < 2u) timeout_ms = 2u;
+  /* A debugger halting the core freezes the watchdog too (else every
+   * breakpoint longer than the timeout resets the board). */
+  DBGMCU_APB1FZR1 |= DBGMCU_APB1FZR1_DBG_IWDG_STOP;
   IWDG_KR = IWDG_KEY_START;
   IWDG_KR = IWDG_KEY_UNLOCK;
   IWDG_PR = 3u;

@@ -53,6 +53,45 @@ static void test_impossible_rates(void **state) {
   check_exact(170000000u, 10000u, 800u, false);
 }
 
+// Transmitter delay compensation: on only above 1 Mbit/s, TDCO at the data
+// sample point in clocks, refused (not wrapped into TDCR) when it exceeds the
+// 7-bit field. Every data rate that divides 170 MHz, 0.5..10 Mbit/s.
+static void test_tdc(void **state) {
+  (void)state;
+  g4_bit_timing_t t;
+  bool on = true;
+  uint32_t tdcr = 0xDEADu;
+  assert_true(g4_fdcan_timing(170000000u, 5000000u, 750u, true, &t));
+  assert_true(g4_fdcan_tdc(&t, 5000000u, &on, &tdcr));
+  assert_true(on);
+  assert_int_equal(tdcr, (uint32_t)t.brp * (1u + t.tseg1) << 8);
+  assert_true((tdcr >> 8) <= G4_FDCAN_TDCO_MAX && (tdcr & 0x7Fu) == 0u);
+  // 1 Mbit/s data phase: 170 clocks per bit, the sample point at ~128 clocks
+  // would overflow TDCO; no TDC is needed there, so none is set.
+  assert_true(g4_fdcan_timing(170000000u, 1000000u, 750u, true, &t));
+  assert_true((uint32_t)t.brp * (1u + t.tseg1) > G4_FDCAN_TDCO_MAX);
+  assert_true(g4_fdcan_tdc(&t, 1000000u, &on, &tdcr));
+  assert_false(on);
+  assert_int_equal(tdcr, 0u);
+  // Needed but does not fit: refused, outputs untouched.
+  const g4_bit_timing_t slow = {5, 30, 3, 3};  // TDCO 155
+  on = false;
+  tdcr = 0x1234u;
+  assert_false(g4_fdcan_tdc(&slow, 2000000u, &on, &tdcr));
+  assert_false(on);
+  assert_int_equal(tdcr, 0x1234u);
+  assert_false(g4_fdcan_tdc(NULL, 5000000u, &on, &tdcr));
+  for (uint32_t bps = 500000u; bps <= 10000000u; bps += 50000u) {
+    if (!g4_fdcan_timing(170000000u, bps, 750u, true, &t)) continue;
+    if (g4_fdcan_tdc(&t, bps, &on, &tdcr)) {
+      assert_true(on == (bps > 1000000u));
+      if (on) assert_true((tdcr >> 8) <= 127u && (tdcr >> 8) == (uint32_t)t.brp * (1u + t.tseg1));
+    } else {
+      assert_true(bps > 1000000u && (uint32_t)t.brp * (1u + t.tseg1) > 127u);
+    }
+  }
+}
+
 static void test_register_encoding(void **state) {
   (void)state;
   const g4_bit_timing_t n = {1, 135, 34, 34};
@@ -78,6 +117,7 @@ int main(void) {
       cmocka_unit_test(test_protocol_rates_at_170mhz),
       cmocka_unit_test(test_impossible_rates),
       cmocka_unit_test(test_register_encoding),
+      cmocka_unit_test(test_tdc),
       cmocka_unit_test(test_dlc),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
