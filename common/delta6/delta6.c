@@ -759,159 +759,170 @@ static void d6_residual(const double W[6], const double target[6], const d6_solv
   *within_tol = ok;
 }
 
-d6_status_t d6_inverse_wrench(const d6_params_t *p, const double wrench_tcp[6],
-                              const double theta_guess_or_null[D6_JOINTS],
-                              const d6_solver_opts_t *opts_or_null,
-                              double theta_rad[D6_JOINTS], double pose_or_null[6],
-                              d6_solver_info_t *info_or_null) {
+/// The Newton step for the residual r at the wrench Jacobian Jw: solves
+/// Jw·step = −r (the one linear solve of the inverse map); 0 when singular.
+static int d6_newton_step(const double Jw[6][6], const double r[6], double step[6]) {
+  double A[6][6], rhs[6];
+  for (int i = 0; i < 6; ++i) {
+    rhs[i] = -r[i];
+    for (int j = 0; j < 6; ++j) {
+      A[i][j] = Jw[i][j];
+    }
+  }
+  return d6_solve6(A, rhs, step);
+}
+
+/// The state of the inverse-map iteration at the current θ.
+typedef struct {
+  double th[D6_JOINTS], W[6], Jw[6][6], pose[6], r[6];
+  double inf, merit;
+  int conv;
+} d6_newton_t;
+
+/// Evaluates the model at th (Jacobian when want_jacobian) and the residual
+/// against target into *s; D6_OK or the model's status.
+static d6_status_t d6_newton_eval(const d6_params_t *p, const d6_geo_t *g, const double th[D6_JOINTS],
+                                  const double target[6], const d6_solver_opts_t *o, int want_jacobian,
+                                  d6_newton_t *s) {
+  const d6_status_t e = d6_wrench_eval(p, g, th, s->W, want_jacobian ? s->Jw : NULL, s->pose);
+  if (e != D6_OK) return e;
+  for (int i = 0; i < D6_JOINTS; ++i) {
+    s->th[i] = th[i];
+  }
+  d6_residual(s->W, target, o, s->r, &s->inf, &s->merit, &s->conv);
+  return D6_OK;
+}
+
+/// One damped Newton iteration from *s: the step limited to
+/// D6_NEWTON_MAX_STEP_RAD per joint (keeps a cold start from a corner wrench
+/// from jumping to a far branch of the model), then backtracking (full step
+/// unless it leaves the model's domain or raises the merit; halved at most 12
+/// times). 1 when a step was taken, 0 when none lowers the merit, −1 singular.
+static int d6_newton_iterate(const d6_params_t *p, const d6_geo_t *g, const double target[6],
+                             const d6_solver_opts_t *o, d6_newton_t *s) {
+  double step[6];
+  if (!d6_newton_step(s->Jw, s->r, step)) return -1;
+  double smax = 0.0;
+  for (int i = 0; i < D6_JOINTS; ++i) {
+    smax = fmax(smax, fabs(step[i]));
+  }
+  if (smax > D6_NEWTON_MAX_STEP_RAD) {
+    const double sc = D6_NEWTON_MAX_STEP_RAD / smax;
+    for (int i = 0; i < D6_JOINTS; ++i) {
+      step[i] *= sc;
+    }
+  }
+  double alpha = 1.0;
+  for (int ls = 0; ls < 13; ++ls) {
+    double tt[D6_JOINTS];
+    for (int i = 0; i < D6_JOINTS; ++i) {
+      tt[i] = s->th[i] + alpha * step[i];
+    }
+    d6_newton_t t;
+    if (d6_newton_eval(p, g, tt, target, o, 1, &t) == D6_OK && (t.merit < s->merit || t.conv)) {
+      *s = t;
+      return 1;
+    }
+    alpha *= 0.5;
+  }
+  return 0;
+}
+
+/// After convergence: one more full Newton step, kept if it lowers the
+/// residual, so the solution is exact to rounding rather than to the tolerance.
+static void d6_newton_polish(const d6_params_t *p, const d6_geo_t *g, const double target[6],
+                             const d6_solver_opts_t *o, d6_newton_t *s) {
+  double step[6];
+  if (!d6_newton_step(s->Jw, s->r, step)) return;
+  double tt[D6_JOINTS];
+  for (int i = 0; i < D6_JOINTS; ++i) {
+    tt[i] = s->th[i] + step[i];
+  }
+  d6_newton_t t;
+  if (d6_newton_eval(p, g, tt, target, o, 0, &t) == D6_OK && t.merit < s->merit && t.conv) {
+    for (int i = 0; i < D6_JOINTS; ++i) {
+      s->th[i] = t.th[i];
+    }
+    for (int i = 0; i < 6; ++i) {
+      s->pose[i] = t.pose[i];
+    }
+    s->inf = t.inf;
+  }
+}
+
+/// Checks the arguments and options of d6_inverse_wrench into *o.
+static d6_status_t d6_inverse_args(const d6_params_t *p, const double wrench_tcp[6],
+                                   const double theta_guess_or_null[D6_JOINTS],
+                                   const d6_solver_opts_t *opts_or_null, const double *theta_rad,
+                                   d6_solver_opts_t *o) {
   if (d6_params_validate(p) != D6_OK || wrench_tcp == NULL || theta_rad == NULL) {
     return D6_ERR_PARAM;
   }
-  d6_solver_opts_t o;
   if (opts_or_null != NULL) {
-    o = *opts_or_null;
+    *o = *opts_or_null;
   } else {
-    d6_solver_opts_default(&o);
+    d6_solver_opts_default(o);
   }
-  if (o.max_iterations < 0 || !(o.tol_force_n > 0.0) || !(o.tol_moment_nm > 0.0) ||
-      !isfinite(o.tol_force_n) || !isfinite(o.tol_moment_nm)) {
+  if (o->max_iterations < 0 || !(o->tol_force_n > 0.0) || !(o->tol_moment_nm > 0.0) ||
+      !isfinite(o->tol_force_n) || !isfinite(o->tol_moment_nm)) {
     return D6_ERR_PARAM;
   }
   if (!d6_finite(wrench_tcp, 6) ||
       (theta_guess_or_null != NULL && !d6_finite(theta_guess_or_null, D6_JOINTS))) {
     return D6_ERR_NONFINITE;
   }
+  return D6_OK;
+}
+
+d6_status_t d6_inverse_wrench(const d6_params_t *p, const double wrench_tcp[6],
+                              const double theta_guess_or_null[D6_JOINTS],
+                              const d6_solver_opts_t *opts_or_null,
+                              double theta_rad[D6_JOINTS], double pose_or_null[6],
+                              d6_solver_info_t *info_or_null) {
+  d6_solver_opts_t o;
+  const d6_status_t bad = d6_inverse_args(p, wrench_tcp, theta_guess_or_null, opts_or_null, theta_rad, &o);
+  if (bad != D6_OK) return bad;
   d6_geo_t g;
   d6_geo(p, &g);
-  double th[D6_JOINTS] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  double W[6], Jw[6][6], pose[6], r[6];
-  double inf = 0.0, merit = 0.0;
-  int conv = 0;
+  // Warm start from the guess; an unusable guess falls back to a cold start (θ = 0).
+  static const double zero[D6_JOINTS] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  d6_newton_t s;
+  if (theta_guess_or_null == NULL || d6_newton_eval(p, &g, theta_guess_or_null, wrench_tcp, &o, 1, &s) != D6_OK) {
+    if (d6_newton_eval(p, &g, zero, wrench_tcp, &o, 1, &s) != D6_OK) {
+      return D6_ERR_PARAM; // the neutral pose itself is not a valid configuration
+    }
+  }
   d6_status_t st = D6_ERR_NOT_CONVERGED;
-  if (theta_guess_or_null != NULL) {
-    for (int i = 0; i < D6_JOINTS; ++i) {
-      th[i] = theta_guess_or_null[i];
-    }
-    if (d6_wrench_eval(p, &g, th, W, Jw, pose) != D6_OK) {
-      for (int i = 0; i < D6_JOINTS; ++i) { // unusable guess: fall back to a cold start
-        th[i] = 0.0;
-      }
-      theta_guess_or_null = NULL;
-    }
-  }
-  if (theta_guess_or_null == NULL && d6_wrench_eval(p, &g, th, W, Jw, pose) != D6_OK) {
-    return D6_ERR_PARAM; // the neutral pose itself is not a valid configuration
-  }
-  d6_residual(W, wrench_tcp, &o, r, &inf, &merit, &conv);
   int it = 0;
-  while (!conv && it < o.max_iterations) {
-    double A[6][6], rhs[6], step[6];
-    for (int i = 0; i < 6; ++i) {
-      rhs[i] = -r[i];
-      for (int j = 0; j < 6; ++j) {
-        A[i][j] = Jw[i][j];
-      }
-    }
-    if (!d6_solve6(A, rhs, step)) {
+  while (!s.conv && it < o.max_iterations) {
+    const int k = d6_newton_iterate(p, &g, wrench_tcp, &o, &s);
+    if (k < 0) {
       st = D6_ERR_SINGULAR;
       break;
     }
     ++it;
-    // Trust region: scale the step so no joint moves more than
-    // D6_NEWTON_MAX_STEP_RAD (keeps a cold start from a corner wrench from
-    // jumping to a far branch of the model).
-    double smax = 0.0;
-    for (int i = 0; i < D6_JOINTS; ++i) {
-      smax = fmax(smax, fabs(step[i]));
-    }
-    if (smax > D6_NEWTON_MAX_STEP_RAD) {
-      const double sc = D6_NEWTON_MAX_STEP_RAD / smax;
-      for (int i = 0; i < D6_JOINTS; ++i) {
-        step[i] *= sc;
-      }
-    }
-    // Backtracking: take the full Newton step unless it leaves the model's
-    // domain or increases the merit; halve it at most 12 times.
-    double alpha = 1.0;
-    int accepted = 0;
-    for (int ls = 0; ls < 13; ++ls) {
-      double tt[D6_JOINTS], Wt[6], Jt[6][6], pt[6], rt[6], inft, meritt;
-      int convt;
-      for (int i = 0; i < D6_JOINTS; ++i) {
-        tt[i] = th[i] + alpha * step[i];
-      }
-      if (d6_wrench_eval(p, &g, tt, Wt, Jt, pt) == D6_OK) {
-        d6_residual(Wt, wrench_tcp, &o, rt, &inft, &meritt, &convt);
-        if (meritt < merit || convt) {
-          for (int i = 0; i < 6; ++i) {
-            th[i] = tt[i];
-            W[i] = Wt[i];
-            pose[i] = pt[i];
-            r[i] = rt[i];
-            for (int j = 0; j < 6; ++j) {
-              Jw[i][j] = Jt[i][j];
-            }
-          }
-          inf = inft;
-          merit = meritt;
-          conv = convt;
-          accepted = 1;
-          break;
-        }
-      }
-      alpha *= 0.5;
-    }
-    if (!accepted) {
-      break; // no descent: stalled (reported as not converged)
-    }
+    if (k == 0) break; // no descent: stalled (reported as not converged)
   }
-  if (conv && merit > 0.0) {
-    // Polish: one more full Newton step (kept if it lowers the residual), so
-    // the solution is exact to rounding rather than to the tolerance.
-    double A[6][6], rhs[6], step[6];
-    for (int i = 0; i < 6; ++i) {
-      rhs[i] = -r[i];
-      for (int j = 0; j < 6; ++j) {
-        A[i][j] = Jw[i][j];
-      }
-    }
-    if (d6_solve6(A, rhs, step)) {
-      double tt[D6_JOINTS], Wt[6], pt[6], rt[6], inft, meritt;
-      int convt;
-      for (int i = 0; i < D6_JOINTS; ++i) {
-        tt[i] = th[i] + step[i];
-      }
-      if (d6_wrench_eval(p, &g, tt, Wt, NULL, pt) == D6_OK) {
-        d6_residual(Wt, wrench_tcp, &o, rt, &inft, &meritt, &convt);
-        if (meritt < merit && convt) {
-          for (int i = 0; i < 6; ++i) {
-            th[i] = tt[i];
-            pose[i] = pt[i];
-          }
-          inf = inft;
-        }
-      }
-    }
-  }
+  if (s.conv && s.merit > 0.0) d6_newton_polish(p, &g, wrench_tcp, &o, &s);
   for (int i = 0; i < D6_JOINTS; ++i) {
-    theta_rad[i] = th[i];
+    theta_rad[i] = s.th[i];
   }
   if (pose_or_null != NULL) {
     for (int i = 0; i < 6; ++i) {
-      pose_or_null[i] = pose[i];
+      pose_or_null[i] = s.pose[i];
     }
   }
   if (info_or_null != NULL) {
     info_or_null->iterations = it;
-    info_or_null->residual_norm = inf;
+    info_or_null->residual_norm = s.inf;
   }
-  if (conv) {
+  if (s.conv) {
     // The solution is accurate to ~1e-11 rad, so a wrench produced exactly at
     // the range boundary must not flip to out-of-range: allow D6_RANGE_SLACK_RAD.
     st = D6_OK;
     for (int i = 0; i < D6_JOINTS; ++i) {
-      if (th[i] < p->theta_min_rad[i] - D6_RANGE_SLACK_RAD ||
-          th[i] > p->theta_max_rad[i] + D6_RANGE_SLACK_RAD) {
+      if (s.th[i] < p->theta_min_rad[i] - D6_RANGE_SLACK_RAD ||
+          s.th[i] > p->theta_max_rad[i] + D6_RANGE_SLACK_RAD) {
         st = D6_ERR_OUT_OF_RANGE;
       }
     }
