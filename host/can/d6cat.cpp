@@ -523,8 +523,8 @@ void install_signals() {
 int main(int argc, char **argv) {
   // One line at a time into a pipe, not when the buffer fills or d6cat exits.
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  install_signals();  // first: a SIGINT during start-up ends the run cleanly too
   const Options o = parse_options(argc, argv);
-  install_signals();
   std::unique_ptr<d6::can::Port> port;
   try {
     port = d6::can::open_port(o.uri);
