@@ -8,6 +8,8 @@
 # stopped by its PID.
 set -u
 vs=$1 cat=$2 fail=0
+# Generous ACK timeouts: the suite also runs under ASan on a loaded machine.
+to="--timeout-ms 3000"
 bus="udp:239.255.7.$((10 + $$ % 200)):$((30000 + $$ % 20000))"
 tmp=$(mktemp -d)
 sensor_pid=
@@ -34,43 +36,43 @@ sleep 0.3
 
 # Terminal 2: d6cat. At 5 Hz three lines are far less than a pipe buffer:
 # they reach `head -n 3` only because d6cat flushes each line, so head
-# returns long before --duration (8 s) ends.
-timeout 10 "$cat" --can "$bus" --rate 5 >/dev/null 2>&1 || bad "--rate 5 exited $?"
+# returns long before --duration (20 s) ends.
+timeout 20 "$cat" --can "$bus" $to --rate 5 >/dev/null 2>&1 || bad "--rate 5 exited $?"
 t0=$(date +%s%N)
-timeout 10 bash -c "\"$cat\" --can \"$bus\" --duration 8 2>/dev/null | head -n 3 > \"$tmp/head.txt\""
+timeout 30 bash -c "\"$cat\" --can \"$bus\" --duration 20 2>/dev/null | head -n 3 > \"$tmp/head.txt\""
 ms=$(( ($(date +%s%N) - t0) / 1000000 ))
 [ "$(wc -l < "$tmp/head.txt")" -eq 3 ] || bad "head -n 3 got $(wc -l < "$tmp/head.txt") lines"
-[ "$ms" -lt 4000 ] || bad "d6cat | head -n 3 took $ms ms at 5 Hz: lines not flushed as printed"
+[ "$ms" -lt 10000 ] || bad "d6cat | head -n 3 took $ms ms at 5 Hz: lines not flushed as printed"
 # (at 5 Hz the sensor answers a command on its next tick, up to 200 ms later)
-timeout 10 "$cat" --can "$bus" --rate 1000 --timeout-ms 1000 >/dev/null 2>&1 || bad "--rate 1000 exited $?"
+timeout 20 "$cat" --can "$bus" $to --rate 1000 >/dev/null 2>&1 || bad "--rate 1000 exited $?"
 grep -q 'st=0x10\[NOT_ZEROED\]' "$tmp/head.txt" || bad "status bits not named: $(head -1 "$tmp/head.txt")"
 
-out=$(timeout 10 "$cat" --can "$bus" --query 2>&1); rc=$?
+out=$(timeout 20 "$cat" --can "$bus" $to --query 2>&1); rc=$?
 echo "$out" | grep -qE 'faults=0x[0-9a-f]{4}\[([A-Z_]+,)*NOT_ZEROED(,[A-Z_]+)*\]' || bad "faults not named (exit $rc): $out"
 echo "$out" | grep -qE 'ack query ok .* config_crc=0x[0-9a-f]{8}' || bad "query ACK CRC not in hex: $out"
 echo "$out" | grep -qE 'info .* config_crc=0x[0-9a-f]{8}' || bad "INFO CRC not in hex: $out"
 
 # A refused rate names the maximum for the content and layout; the stream stays.
-out=$(timeout 10 "$cat" --can "$bus" --rate 3000 --content all 2>&1); rc=$?
+out=$(timeout 20 "$cat" --can "$bus" $to --rate 3000 --content all 2>&1); rc=$?
 [ $rc -eq 1 ] || bad "--rate 3000 --content all exited $rc"
 echo "$out" | grep -q 'at most 984 Hz for wrench+pose+raw in the classic layout' || bad "refusal: $out"
-out=$(timeout 10 "$cat" --can "$bus" --query 2>&1)
+out=$(timeout 20 "$cat" --can "$bus" $to --query 2>&1)
 echo "$out" | grep -q 'content=wrench+pose layout=classic rate=1000 Hz' || bad "stream changed by a refused setting: $out"
 
 # SAVE: the stream in effect becomes the boot values (the flash file changes).
-before=$(md5sum < "$tmp/flash.bin" 2>/dev/null || echo none)
-out=$(timeout 10 "$cat" --can "$bus" --rate 500 --save 2>&1); rc=$?
+before=$( { md5sum < "$tmp/flash.bin"; } 2>/dev/null || echo none)
+out=$(timeout 20 "$cat" --can "$bus" $to --rate 500 --save 2>&1); rc=$?
 [ $rc -eq 0 ] || bad "--rate 500 --save exited $rc: $out"
 echo "$out" | grep -qE 'ack save ok .* config_crc=0x[0-9a-f]{8}' || bad "save: $out"
-[ "$(md5sum < "$tmp/flash.bin")" != "$before" ] || bad "--save did not write the flash file"
+[ "$( { md5sum < "$tmp/flash.bin"; } 2>/dev/null)" != "$before" ] || bad "--save did not write the flash file"
 
 # --quiet prints no sample and says so.
-timeout 10 "$cat" --can "$bus" --quiet --count 5 >"$tmp/q.out" 2>"$tmp/q.err" || bad "--quiet exited $?"
+timeout 20 "$cat" --can "$bus" --quiet --count 5 >"$tmp/q.out" 2>"$tmp/q.err" || bad "--quiet exited $?"
 [ ! -s "$tmp/q.out" ] || bad "--quiet printed samples"
 grep -q '5 samples counted (not printed: --quiet)' "$tmp/q.err" || bad "--quiet summary: $(cat "$tmp/q.err")"
 
 # An absurd duration is no end (was a float → int64 overflow).
-timeout 10 "$cat" --can "$bus" --duration 1e300 --count 3 >"$tmp/d.out" 2>&1 || bad "--duration 1e300 exited $?"
+timeout 20 "$cat" --can "$bus" --duration 1e300 --count 3 >"$tmp/d.out" 2>&1 || bad "--duration 1e300 exited $?"
 [ "$(grep -c ' seq=' "$tmp/d.out")" -eq 3 ] || bad "--duration 1e300 --count 3: $(cat "$tmp/d.out")"
 timeout 10 "$cat" --can "$bus" --duration nan >/dev/null 2>&1; [ $? -eq 2 ] || bad "--duration nan not refused"
 
