@@ -1,6 +1,7 @@
 /// d6cat: prints the decoded live stream of a Delta6 sensor on a CAN port
 /// (like candump, decoded) and sends it commands. See --help.
 #include <signal.h>
+#include <time.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -59,6 +60,8 @@ const char kUsage[] =
     "\n"
     "Status bits (st=) and STATUS faults are printed as hex and by name.\n"
     "Exit status 0 on success or SIGINT, 1 with a one-line reason on error, 2 on bad usage.\n"
+    "While listening, a port error that leaves the port open (a SocketCAN interface\n"
+    "going down) is reported on stderr and listening goes on until frames return.\n"
     "A sensor whose INFO names another CAN protocol version is an error (its values\n"
     "would be decoded on the wrong scales); --frames only warns.\n";
 
@@ -477,6 +480,10 @@ int Session::listen() {
   const double max_s = static_cast<double>(std::numeric_limits<int64_t>::max() - t0) * 1e-9;
   const int64_t end_ns = o_.duration_s > 0 && o_.duration_s < max_s ? t0 + static_cast<int64_t>(o_.duration_s * 1e9) : -1;
   bool warned_protocol = false;
+  // A port error while the port stays open (e.g. SocketCAN: the interface
+  // went down) is reported once; d6cat keeps listening and says when frames
+  // arrive again. A closed port ends it.
+  int64_t port_lost_ns = -1;
   while (want_more()) {
     int slice = 100;
     if (end_ns >= 0) {
@@ -484,8 +491,22 @@ int Session::listen() {
       if (left <= 0) break;
       slice = static_cast<int>(std::min<int64_t>(100, left / 1000000 + 1));
     }
-    if (client_.poll(slice) < 0) {
-      die("port " + o_.uri + ": " + (port_.is_open() ? port_.last_error() : std::string("closed")));
+    const int got = client_.poll(slice);
+    if (got < 0) {
+      if (!port_.is_open()) die("port " + o_.uri + ": closed");
+      if (port_lost_ns < 0) {
+        port_lost_ns = d6::can::monotonic_ns();
+        std::fprintf(stderr, "d6cat: port %s: %s; waiting for frames again\n", o_.uri.c_str(),
+                     port_.last_error().c_str());
+      }
+      struct timespec pause {0, 20 * 1000000L};  // a port that keeps failing does not spin
+      nanosleep(&pause, nullptr);
+      continue;
+    }
+    if (got > 0 && port_lost_ns >= 0) {
+      std::fprintf(stderr, "d6cat: port %s: receiving again after %.3f s\n", o_.uri.c_str(),
+                   static_cast<double>(d6::can::monotonic_ns() - port_lost_ns) * 1e-9);
+      port_lost_ns = -1;
     }
     // Samples of a sensor on other wire scales are withheld by the client:
     // say so instead of printing nothing (--frames still shows its frames).
