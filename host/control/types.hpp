@@ -5,7 +5,7 @@
 /// ⊕ / ⊖ operators of common/se3 (se3.h). The pose-only helpers and the
 /// vector types come from host/geometry (geometry/pose.hpp), re-exported here.
 ///
-/// Conventions (shared/docs/architecture.md, paper Sec. IV):
+/// Conventions (README.md at the top, "Architecture"; paper Sec. IV):
 /// - pose X = [x y z φ ϑ ψ] (m, rad), intrinsic XYZ Euler angles;
 /// - wrench W = [Fx Fy Fz Mx My Mz] (N, N·m), expressed in the TCP frame {T}
 ///   unless a name says otherwise; the Delta6 reports the *external* wrench

@@ -137,7 +137,7 @@ SweepResult run_sweep(const Params &p, const RunOptions &o, const std::string &p
       if (i == k15 && (s.world().t_ns() % 5000000) == 0) tr.row(pr.trace_row(t));
     }
     const auto H = first_harmonic(tt, meas, f) / first_harmonic(tt, ref, f);
-    r.bode.push_back({f, 20 * std::log10(std::abs(H)), std::arg(H) * 180 / M_PI});
+    r.bode.push_back(bode_point(f, H));
     if (i == k15) tr.write(path(o, "time_1p5hz.csv"));
     r.lost += s.packets_lost();
     r.sent += s.packets_sent();
@@ -155,7 +155,7 @@ void bode_sweep_metrics(Metrics &m, const RunOptions &o, const SweepResult &r) {
   bode_metrics(m, bode);
   m.num("gain_db_at_1p5hz", interp_gain_db(bode, 1.5));
   m.num("phase_deg_at_1p5hz", interp_phase_deg(bode, 1.5));
-  m.num("delay_ms_at_1p5hz", -interp_phase_deg(bode, 1.5) / (360.0 * 1.5) * 1e3);
+  m.num("delay_ms_at_1p5hz", delay_s_from_phase(bode, 1.5) * 1e3);
   m.num("bandwidth_3db_hz", bandwidth_3db_hz(bode));
   m.num("time_trace_freq_hz", r.trace_freq_hz);
   m.num("packets_sent", static_cast<double>(r.sent));
@@ -326,6 +326,14 @@ Metrics run_collision(const Params &p, const RunOptions &o) {
   const double tc = t_contact > 0 ? t_contact : tc_nominal;
   // Pre-contact plateau: the second half of the free descent.
   const double pa = t0 + 0.5 * (tc - t0), pb = tc - 0.05;
+  // When the Delta6 feels the plate: the first sample after the start of the
+  // plateau (past the start-up transient) with 0.25 N of measured push; -1 if none.
+  double t_contact_measured = -1;
+  for (size_t i = 0; i < T.size(); ++i)
+    if (T[i] >= pa && fmeas[i] > 0.25) {
+      t_contact_measured = T[i];
+      break;
+    }
   const double pre_ref = mean_over(fref, pa, pb);
   const double pre_zerr = mean_over(zerr_m, pa, pb);
   const double steady_f = mean_over(fmeas, t_end - 1.0, t_end);
@@ -346,6 +354,7 @@ Metrics run_collision(const Params &p, const RunOptions &o) {
   common_metrics(m, "collision", p, o);
   m.num("velocity_mps", v);
   m.num("contact_time_s", t_contact);
+  m.num("contact_time_measured_s", t_contact_measured);
   m.num("precontact_force_n", pre_ref);
   m.num("precontact_z_err_m", pre_zerr);
   m.num("precontact_z_err_true_m", mean_over(zerr, pa, pb));

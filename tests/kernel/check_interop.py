@@ -28,7 +28,7 @@ FIELDS = ("Fx", "Fy", "Fz", "Mx", "My", "Mz", "X", "Y", "Z", "Roll", "Pitch", "Y
 TOL = (5e-4,) * 3 + (5e-7,) * 9
 
 LINE = re.compile(r"^\(\S+\) (\S+) ([0-9A-F]{3})#(#?)\S* :: (\w+)\((.*)\)$")
-D6CAT = re.compile(r"seq=(\d+) st=0x([0-9a-f]+) F=\[([^\]]*)\] N M=\[([^\]]*)\] N\.m "
+D6CAT = re.compile(r"seq=(\d+) st=0x([0-9a-f]+)(?:\[[A-Z_,]*\])? F=\[([^\]]*)\] N M=\[([^\]]*)\] N\.m "
                    r"X=\[([^\]]*)\] m R=\[([^\]]*)\] rad")
 
 

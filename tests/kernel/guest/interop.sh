@@ -101,7 +101,7 @@ ack_for() {  # ack_for FRAME EXPECTED_ACK_PREFIX
 ack_for 010#01AA000000000000 020#01AA00
 d6 --count 3 >/tmp/tared.txt 2>/dev/null
 # D6_CAN_ST_TARED is 0x08: the low hex digit of st= is 8..f.
-[ "$(grep -cE 'st=0x.[89a-f] ' /tmp/tared.txt)" -eq 3 ] || fail "samples after the cansend tare are not flagged tared"
+[ "$(grep -cE 'st=0x.[89a-f](\[[A-Z_,]*TARED[A-Z_,]*\])? ' /tmp/tared.txt)" -eq 3 ] || fail "samples after the cansend tare are not flagged tared"
 ack_for 010#01BB 020#01BB02
 ack_for 010#01CC0000000000FF 020#01CC03
 ack_for 010#EEDD000000000000 020#EEDD01
