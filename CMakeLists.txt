@@ -15,6 +15,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(D6_WERROR "Treat warnings as errors" OFF)
 option(D6_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(D6_FUZZ "Fuzz build: libFuzzer + ASan + UBSan with clang (make fuzz)" OFF)
 set(D6_BIN_DIR "${CMAKE_BINARY_DIR}/bin" CACHE PATH "Where host executables go")
 set(D6_PYTHON "${CMAKE_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH "Python with the pinned test peers")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${D6_BIN_DIR}")

@@ -1,8 +1,8 @@
 # Test and benchmark trees. Each folder under tests/unit, tests/integration,
-# tests/peer, tests/fil and tests/bench owns a CMakeLists.txt.
+# tests/peer, tests/fil, tests/fuzz and tests/bench owns a CMakeLists.txt.
 # Header-only helpers every test, benchmark and generator may include (util/).
 include_directories(${CMAKE_CURRENT_SOURCE_DIR}/util)
 add_subdirectory(bench)
-foreach(_kind unit integration peer fil)
+foreach(_kind unit integration peer fil fuzz)
   d6_add_subdirectories(${_kind})
 endforeach()

@@ -23,7 +23,6 @@
 #include "counts_line.h"
 #include "d6cfg/d6cfg.h"
 
-#define LINE_MAX_BYTES 512
 #define RX_QUEUE 32
 
 struct d6_board {
@@ -41,8 +40,10 @@ struct d6_board {
   int in_fd;
   bool in_udp;
   bool in_eof;
-  char buf[LINE_MAX_BYTES * 4];
-  size_t buf_len;
+  int in_saved_flags; /* stdin's file status flags before O_NONBLOCK (-1: not changed) */
+  char buf[D6V_LINE_MAX_BYTES + 1u];
+  size_t buf_pos, buf_len;
+  d6v_framer_t framer;
   uint8_t frames[D6_ERCK_ENCODERS][D6_ERCK_FRAME_BYTES];
   uint8_t bus[D6_ERCK_ENCODERS];
   bool have_input;
@@ -116,37 +117,45 @@ static bool take_text(d6_board_t *b, const char *line) {
   }
 }
 
-/* stdin: one complete line from the buffer, reading more when needed (non-
- * blocking). Returns true when a sample was taken. */
+/* A line the framer or the datagram size refused: one error for the line. */
+static void line_error(d6_board_t *b, const char *why) {
+  ++b->input_errors;
+  fprintf(stderr, "delta6-virtual: ignoring counts line: %s\n", why);
+}
+
+/* What one framed line gives; true when a sample was taken. */
+static bool take_framed(d6_board_t *b, d6v_frame_status_t st) {
+  switch (st) {
+    case D6V_FRAME_LINE:
+      return take_text(b, b->framer.line);
+    case D6V_FRAME_TOO_LONG:
+      line_error(b, "longer than 511 bytes");
+      return false;
+    case D6V_FRAME_NUL:
+      line_error(b, "holds a NUL byte");
+      return false;
+    case D6V_FRAME_MORE:
+    default:
+      return false;
+  }
+}
+
+/* stdin: one complete line, reading more when needed (non-blocking). Returns
+ * true when a sample was taken. */
 static bool take_line(d6_board_t *b) {
   for (;;) {
-    char *nl = memchr(b->buf, '\n', b->buf_len);
-    if (nl != NULL) {
-      const size_t used = (size_t)(nl - b->buf) + 1u;
-      char line[LINE_MAX_BYTES];
-      const size_t len = used - 1u < sizeof line - 1u ? used - 1u : sizeof line - 1u;
-      memcpy(line, b->buf, len);
-      line[len] = '\0';
-      memmove(b->buf, b->buf + used, b->buf_len - used);
-      b->buf_len -= used;
-      if (take_text(b, line)) return true;
-      continue;
+    while (b->buf_pos < b->buf_len) {
+      size_t used = 0;
+      const d6v_frame_status_t st =
+          d6v_framer_push(&b->framer, b->buf + b->buf_pos, b->buf_len - b->buf_pos, &used);
+      b->buf_pos += used;
+      if (take_framed(b, st)) return true;
     }
-    if (b->in_eof) {
-      if (b->buf_len > 0u) { /* last line without newline */
-        b->buf[b->buf_len < sizeof b->buf ? b->buf_len : sizeof b->buf - 1] = '\0';
-        b->buf_len = 0;
-        if (take_text(b, b->buf)) return true;
-      }
-      return false;
-    }
-    if (b->buf_len >= sizeof b->buf - 1u) { /* overlong line: drop it */
-      b->buf_len = 0;
-      ++b->input_errors;
-    }
-    const ssize_t r = read(b->in_fd, b->buf + b->buf_len, sizeof b->buf - 1u - b->buf_len);
+    b->buf_pos = b->buf_len = 0;
+    if (b->in_eof) return take_framed(b, d6v_framer_finish(&b->framer));
+    const ssize_t r = read(b->in_fd, b->buf, sizeof b->buf);
     if (r > 0) {
-      b->buf_len += (size_t)r;
+      b->buf_len = (size_t)r;
     } else if (r == 0) {
       b->in_eof = true;
     } else {
@@ -160,10 +169,20 @@ static bool take_line(d6_board_t *b) {
 static bool take_datagram(d6_board_t *b, bool latest) {
   bool got = false;
   for (;;) {
-    char line[LINE_MAX_BYTES];
-    const ssize_t r = recv(b->in_fd, line, sizeof line - 1u, 0);
+    char line[D6V_LINE_MAX_BYTES + 2u];
+    const ssize_t r = recv(b->in_fd, line, sizeof line - 1u, MSG_TRUNC);
     if (r < 0) return got;
-    line[r] = '\0';
+    size_t len = (size_t)r;
+    if (len > 0 && len <= D6V_LINE_MAX_BYTES + 1u && line[len - 1] == '\n') --len;
+    if (len > D6V_LINE_MAX_BYTES) {
+      line_error(b, "datagram longer than 511 bytes");
+      continue;
+    }
+    if (memchr(line, '\0', len) != NULL) {
+      line_error(b, "datagram holds a NUL byte");
+      continue;
+    }
+    line[len] = '\0';
     if (take_text(b, line)) {
       got = true;
       if (!latest) return true;
@@ -358,7 +377,9 @@ d6_board_t *d6_posix_board_open(const d6_posix_options_t *opt, char *err, size_t
   b->opt = *opt;
   b->t0_ns = mono_ns();
   b->in_fd = -1;
+  b->in_saved_flags = -1;
   b->sig_fd = -1;
+  d6v_framer_init(&b->framer);
   memset(b->page, 0xFF, sizeof b->page); /* erased flash */
   if (opt->flash_path != NULL) {
     FILE *f = fopen(opt->flash_path, "rb");
@@ -375,7 +396,9 @@ d6_board_t *d6_posix_board_open(const d6_posix_options_t *opt, char *err, size_t
   if (strcmp(src, "-") == 0 || strcmp(src, "stdin") == 0) {
     b->in_fd = STDIN_FILENO;
     const int fl = fcntl(b->in_fd, F_GETFL);
-    if (fl >= 0) (void)fcntl(b->in_fd, F_SETFL, fl | O_NONBLOCK);
+    if (fl >= 0 && (fl & O_NONBLOCK) == 0 && fcntl(b->in_fd, F_SETFL, fl | O_NONBLOCK) == 0) {
+      b->in_saved_flags = fl; /* restored at close: stdin may be shared with other processes */
+    }
   } else if (strncmp(src, "udp:", 4) == 0) {
     b->in_fd = open_udp_bind(src + 4, err, n);
     b->in_udp = true;
@@ -412,6 +435,9 @@ void d6_posix_board_close(d6_board_t *b) {
   if (b == NULL) return;
   if (b->can != NULL) d6v_can_close(b->can);
   if (b->in_fd >= 0 && b->in_udp) close(b->in_fd);
+  if (b->in_fd >= 0 && !b->in_udp && b->in_saved_flags >= 0) {
+    (void)fcntl(b->in_fd, F_SETFL, b->in_saved_flags);
+  }
   if (b->sig_fd >= 0) close(b->sig_fd);
   free(b);
 }

@@ -77,3 +77,45 @@ d6v_line_status_t d6v_parse_counts_line(const char *line,
   p = skip_ws(p);
   return (*p == '\0' || *p == '#') ? D6V_LINE_SAMPLE : D6V_LINE_ERROR;
 }
+
+void d6v_framer_init(d6v_framer_t *f) {
+  f->len = 0;
+  f->too_long = false;
+  f->nul = false;
+  f->line[0] = '\0';
+}
+
+static d6v_frame_status_t end_line(d6v_framer_t *f) {
+  const d6v_frame_status_t st =
+      f->too_long ? D6V_FRAME_TOO_LONG : (f->nul ? D6V_FRAME_NUL : D6V_FRAME_LINE);
+  f->line[f->len] = '\0';
+  f->len = 0;
+  f->too_long = false;
+  f->nul = false;
+  return st;
+}
+
+d6v_frame_status_t d6v_framer_push(d6v_framer_t *f, const char *data, size_t n, size_t *used) {
+  const char *nl = memchr(data, '\n', n);
+  const size_t take = nl != NULL ? (size_t)(nl - data) : n;
+  if (memchr(data, '\0', take) != NULL) f->nul = true;
+  if (!f->too_long) {
+    if (take > D6V_LINE_MAX_BYTES - f->len) {
+      f->too_long = true;
+    } else {
+      memcpy(f->line + f->len, data, take);
+      f->len += take;
+    }
+  }
+  if (nl == NULL) {
+    *used = n;
+    return D6V_FRAME_MORE;
+  }
+  *used = take + 1u;
+  return end_line(f);
+}
+
+d6v_frame_status_t d6v_framer_finish(d6v_framer_t *f) {
+  if (f->len == 0 && !f->too_long && !f->nul) return D6V_FRAME_MORE;
+  return end_line(f);
+}

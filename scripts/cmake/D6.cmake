@@ -13,6 +13,17 @@ if(D6_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The fuzz build (`make fuzz`, clang): everything instrumented for libFuzzer
+# and ASan + UBSan; only the fuzz targets (target fuzz_all) are built there.
+if(D6_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "D6_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # d6_add_subdirectories([FOLDER])
 # Subdirectories (of FOLDER, default the current folder) with their own
 # CMakeLists.txt, added in name order, so each component owns its build file
@@ -75,4 +86,34 @@ function(d6_add_bench)
   add_executable(${B_NAME} ${B_SOURCES})
   target_link_libraries(${B_NAME} PRIVATE ${B_LIBS} d6_bench_util)
   set_target_properties(${B_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+endfunction()
+
+# d6_add_fuzz_target(NAME n SOURCES s... [LIBS l...])
+# A fuzz target fuzz_<n> (tests/fuzz/README.md): SOURCES define
+# LLVMFuzzerTestOneInput and d6_fuzz_seeds (tests/fuzz/fuzz.h). In the fuzz
+# build (D6_FUZZ, clang) it links libFuzzer; in every other build it links the
+# replay driver and CTest replays its corpus tests/fuzz/corpus/<n>/ (plus
+# fixed-seed mutations of each file) as the test fuzz_replay_<n>.
+set(D6_FUZZ_DIR "${CMAKE_CURRENT_LIST_DIR}/../../tests/fuzz")
+get_filename_component(D6_FUZZ_DIR "${D6_FUZZ_DIR}" ABSOLUTE)
+function(d6_add_fuzz_target)
+  cmake_parse_arguments(F "" "NAME" "SOURCES;LIBS" ${ARGN})
+  set(_t fuzz_${F_NAME})
+  if(D6_FUZZ)
+    add_executable(${_t} ${F_SOURCES} ${D6_FUZZ_DIR}/libfuzzer_support.c)
+    target_link_options(${_t} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(${_t} ${F_SOURCES} ${D6_FUZZ_DIR}/replay_main.c)
+  endif()
+  target_include_directories(${_t} PRIVATE ${D6_FUZZ_DIR} ${CMAKE_SOURCE_DIR}/tests/util)
+  target_link_libraries(${_t} PRIVATE ${F_LIBS})
+  set_target_properties(${_t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/fuzz")
+  if(NOT TARGET fuzz_all)
+    add_custom_target(fuzz_all)
+  endif()
+  add_dependencies(fuzz_all ${_t})
+  if(NOT D6_FUZZ)
+    add_test(NAME fuzz_replay_${F_NAME} COMMAND ${_t} ${D6_FUZZ_DIR}/corpus/${F_NAME})
+    _d6_test_properties(fuzz_replay_${F_NAME} "" "fuzz" "")
+  endif()
 endfunction()
