@@ -25,6 +25,16 @@ d6v_can_t *d6v_can_open(const char *url, char *err, size_t err_len) {
   }
 }
 
+bool d6v_can_url_ok(const char *url, char *err, size_t err_len) {
+  try {
+    d6::can::check_uri(url);
+    return true;
+  } catch (const std::exception &e) {
+    std::snprintf(err, err_len, "%s", e.what());
+    return false;
+  }
+}
+
 void d6v_can_close(d6v_can_t *c) {
   if (c == nullptr) return;
   c->port->close();

@@ -18,6 +18,8 @@ typedef struct d6v_can d6v_can_t;
 /// Opens `udp:...` / `socketcan:...` (host/can URL syntax). NULL and a
 /// one-line reason on failure.
 d6v_can_t *d6v_can_open(const char *url, char *err, size_t err_len);
+/// False (reason in err) when the URL is malformed: a usage error.
+bool d6v_can_url_ok(const char *url, char *err, size_t err_len);
 void d6v_can_close(d6v_can_t *c);
 /// Sends one frame without blocking; false if it could not be sent.
 bool d6v_can_send(d6v_can_t *c, const d6_can_frame_t *f);

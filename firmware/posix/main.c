@@ -7,6 +7,7 @@
 
 #include "app/app.h"
 #include "board_posix.h"
+#include "can_port_posix.h"
 
 static void usage(FILE *f) {
   fputs(
@@ -83,6 +84,10 @@ int main(int argc, char **argv) {
     return 2;
   }
   char err[256] = "";
+  if (!d6v_can_url_ok(opt.can_url, err, sizeof err)) {
+    fprintf(stderr, "delta6-virtual: --can: %s\n", err);
+    return 2;
+  }
   d6_board_t *b = d6_posix_board_open(&opt, err, sizeof err);
   if (b == NULL) {
     fprintf(stderr, "delta6-virtual: %s\n", err);

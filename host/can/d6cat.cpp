@@ -304,7 +304,7 @@ int main(int argc, char **argv) {
   try {
     port = d6::can::open_port(uri);
   } catch (const d6::can::PortError &e) {
-    die(e.what());
+    die(e.what(), e.bad_uri() ? 2 : 1);
   }
   d6::can::SensorClient client(*port, static_cast<uint8_t>(node));
   const int64_t t0 = d6::can::monotonic_ns();
@@ -424,8 +424,8 @@ int main(int argc, char **argv) {
   std::fprintf(stderr,
                "d6cat: printed %ld; received %" PRIu64 " samples (%" PRIu64
                " incomplete), lost %" PRIu64 " samples / %" PRIu64 " frames, %" PRIu64
-               " malformed, %" PRIu64 " heartbeats\n",
+               " malformed, %" PRIu64 " heartbeats, %" PRIu64 " dropped at the port\n",
                printed, st.samples, st.incomplete_samples, st.lost_samples, st.lost_frames,
-               st.malformed, st.heartbeats);
+               st.malformed, st.heartbeats, port->stats().rx_overflow);
   return 0;
 }

@@ -43,16 +43,49 @@ bool filters_accept(const std::vector<Filter> &filters, uint32_t id) {
   return false;
 }
 
-std::unique_ptr<Port> open_port(const std::string &uri) {
+namespace {
+/// The URI split and checked (syntax only): scheme "socketcan" or "udp".
+struct ParsedUri {
+  std::string scheme;
+  std::string ifname;
+  UdpBusPort::Address udp;
+};
+
+ParsedUri parse_uri(const std::string &uri) {
   const auto colon = uri.find(':');
-  const std::string scheme = uri.substr(0, colon);
+  ParsedUri p;
+  p.scheme = uri.substr(0, colon);
   const std::string rest = colon == std::string::npos ? std::string() : uri.substr(colon + 1);
-  if (scheme == "socketcan") {
-    if (rest.empty()) throw PortError("bad CAN URI '" + uri + "': expected socketcan:IFNAME", 0);
-    return std::make_unique<SocketCanPort>(rest);
+  if (p.scheme == "socketcan" && colon != std::string::npos) {
+    // An interface name: 1..15 bytes (IFNAMSIZ - 1), no '/', ':' or white space.
+    if (rest.empty() || rest.size() > 15 ||
+        rest.find_first_of("/: \t\n") != std::string::npos) {
+      throw PortError("bad CAN URI '" + uri + "': expected socketcan:IFNAME", 0, true);
+    }
+    p.ifname = rest;
+    return p;
   }
-  if (scheme == "udp") return std::make_unique<UdpBusPort>(UdpBusPort::parse_address(rest));
-  throw PortError("bad CAN URI '" + uri + "': expected socketcan:IFNAME or udp:[GROUP][:PORT]", 0);
+  if (p.scheme == "udp") {
+    try {
+      p.udp = UdpBusPort::parse_address(rest);
+    } catch (const PortError &e) {
+      throw PortError("bad CAN URI '" + uri + "': " + e.what(), 0, true);
+    }
+    return p;
+  }
+  throw PortError("bad CAN URI '" + uri + "': expected socketcan:IFNAME or udp:[GROUP][:PORT]", 0,
+                  true);
+}
+}  // namespace
+
+void check_uri(const std::string &uri) {
+  (void)parse_uri(uri);
+}
+
+std::unique_ptr<Port> open_port(const std::string &uri) {
+  const ParsedUri p = parse_uri(uri);
+  if (p.scheme == "socketcan") return std::make_unique<SocketCanPort>(p.ifname);
+  return std::make_unique<UdpBusPort>(p.udp);
 }
 
 }  // namespace d6::can
@@ -73,6 +106,34 @@ bool wait_writable(int fd, int64_t deadline_ns) {
   pollfd p{fd, POLLOUT, 0};
   ::poll(&p, 1, static_cast<int>(left_ms));  // errors and EINTR: the caller retries the send
   return true;
+}
+
+bool enable_rx_meta(int fd) {
+  const int one = 1;
+  return setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one) == 0 &&
+         setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof one) == 0;
+}
+
+RxMeta rx_meta(msghdr &msg, int64_t mono_now) {
+  RxMeta m;
+  m.t_ns = mono_now;
+  for (cmsghdr *c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level != SOL_SOCKET) continue;
+    if (c->cmsg_type == SCM_TIMESTAMPNS && c->cmsg_len >= CMSG_LEN(sizeof(timespec))) {
+      timespec ts{}, now{};
+      std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
+      clock_gettime(CLOCK_REALTIME, &now);
+      // The kernel stamps with CLOCK_REALTIME: take the age and subtract it
+      // from the monotonic now (a realtime step is at most one wrong age).
+      const int64_t age = (static_cast<int64_t>(now.tv_sec) - ts.tv_sec) * 1000000000LL +
+                          (now.tv_nsec - ts.tv_nsec);
+      if (age >= 0 && age < 100000000000LL) m.t_ns = mono_now - age;
+    } else if (c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(uint32_t))) {
+      std::memcpy(&m.drops, CMSG_DATA(c), sizeof m.drops);
+      m.have_drops = true;
+    }
+  }
+  return m;
 }
 
 IoResult wait_readable(int err, const char *call, int fd, int wake_fd, int64_t deadline_ns,

@@ -22,10 +22,11 @@ namespace d6::can {
 /// Monotonic clock (CLOCK_MONOTONIC), ns.
 int64_t monotonic_ns();
 
-/// A received frame and its receive time (monotonic ns).
+/// A received frame, its arrival time and its sender where the bus says.
 struct TimedFrame {
   d6_can_frame_t frame{};
-  int64_t t_ns = 0;
+  int64_t t_ns = 0;     ///< arrival time (monotonic ns; the kernel's where it records one)
+  uint32_t source = 0;  ///< udp: the sending port's id; socketcan: 0 (the bus names no sender)
 };
 
 /// Outcome of send() / receive().
@@ -53,17 +54,25 @@ struct PortStats {
   uint64_t rx_malformed = 0;  ///< datagrams / frames that are not valid CAN frames
   uint64_t rx_own = 0;        ///< udp: own frames looped back and dropped
   uint64_t rx_gaps = 0;       ///< udp: datagrams missing in a sender's sequence
+  /// Datagrams / frames the kernel dropped at this port because its receive
+  /// buffer was full (SO_RXQ_OVFL): lost before the reader saw them. The
+  /// kernel reports the count with the next frame queued after the drops.
+  uint64_t rx_overflow = 0;
 };
 
 /// Error of open_port() and of the backends' constructors.
 class PortError : public std::runtime_error {
  public:
-  PortError(const std::string &what, int err) : std::runtime_error(what), errno_(err) {}
+  PortError(const std::string &what, int err, bool bad_uri = false)
+      : std::runtime_error(what), errno_(err), bad_uri_(bad_uri) {}
   /// errno of the failing call (0 for a bad URI).
   int error_number() const { return errno_; }
+  /// The URI itself is malformed (a usage error: tools exit 2), not the open.
+  bool bad_uri() const { return bad_uri_; }
 
  private:
   int errno_;
+  bool bad_uri_;
 };
 
 class Port {
@@ -88,9 +97,13 @@ class Port {
 };
 
 /// Opens a port from a URI (see the file comment). Throws PortError with a
-/// one-line reason (bad URI, no AF_CAN in this kernel, no such interface,
-/// no multicast route, ...).
+/// one-line reason (bad URI — PortError::bad_uri() —, no AF_CAN in this
+/// kernel, no such interface, no multicast route, ...).
 std::unique_ptr<Port> open_port(const std::string &uri);
+
+/// Checks a URI's syntax without opening anything; throws PortError with
+/// bad_uri() set when it is malformed.
+void check_uri(const std::string &uri);
 
 /// True if a frame passes a filter list (empty list: true).
 bool filters_accept(const std::vector<Filter> &filters, uint32_t id);

@@ -2,6 +2,8 @@
 /// @file port_io.hpp
 /// Internal to the port backends (socketcan.cpp, udp_bus.cpp): the waits of
 /// a non-blocking socket, written once. Not part of the port API.
+#include <sys/socket.h>
+
 #include <cstdint>
 #include <string>
 
@@ -30,5 +32,27 @@ bool wait_writable(int fd, int64_t deadline_ns);
 /// says why.
 IoResult wait_readable(int err, const char *call, int fd, int wake_fd, int64_t deadline_ns,
                        std::string &error);
+
+/// Asks the kernel to attach, to every received datagram or frame, its
+/// arrival time (SO_TIMESTAMPNS) and the socket's count of datagrams dropped
+/// for a full receive buffer (SO_RXQ_OVFL). False (errno set) if refused.
+bool enable_rx_meta(int fd);
+
+/// Control buffer for recvmsg() large enough for both.
+struct RxControl {
+  alignas(cmsghdr) char buf[128];
+};
+
+/// What the kernel attached to one recvmsg() (see enable_rx_meta).
+struct RxMeta {
+  /// Arrival time on the monotonic clock: the kernel's receive time, so a
+  /// reader that was paused still sees when each frame arrived; `mono_now`
+  /// when the kernel gave none (or an implausible one).
+  int64_t t_ns = 0;
+  bool have_drops = false;  ///< SO_RXQ_OVFL present
+  uint32_t drops = 0;       ///< datagrams the kernel dropped since the socket opened
+};
+/// Reads the metadata of `msg` (after recvmsg); mono_now = monotonic_ns() taken after it.
+RxMeta rx_meta(msghdr &msg, int64_t mono_now);
 
 }  // namespace d6::can::detail

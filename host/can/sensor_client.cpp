@@ -1,5 +1,6 @@
 #include "can/sensor_client.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "can/d6_can_phys.h"
@@ -22,6 +23,30 @@ uint8_t frames_for_content(uint8_t content, d6_can_layout_t layout) {
     if (content & D6_CAN_CONTENT_RAW) f |= kFrFdRaw;
   }
   return f;
+}
+
+/// The frame bit of a stream message type (0 for others).
+uint8_t frame_bit(d6_can_msg_type_t type) {
+  switch (type) {
+    case D6_CAN_MSG_FORCE:
+      return kFrForce;
+    case D6_CAN_MSG_MOMENT:
+      return kFrMoment;
+    case D6_CAN_MSG_POSITION:
+      return kFrPosition;
+    case D6_CAN_MSG_ORIENTATION:
+      return kFrOrientation;
+    case D6_CAN_MSG_RAW_A:
+      return kFrRawA;
+    case D6_CAN_MSG_RAW_B:
+      return kFrRawB;
+    case D6_CAN_MSG_FD_SAMPLE:
+      return kFrFdSample;
+    case D6_CAN_MSG_FD_RAW:
+      return kFrFdRaw;
+    default:
+      return 0;
+  }
 }
 
 int popcount8(uint8_t v) {
@@ -130,6 +155,7 @@ void SensorClient::handle(const TimedFrame &tf) {
     case D6_CAN_MSG_STATUS: {
       if (hb_.status_t_ns != 0 && m.u.status.uptime_s + 1U < hb_.status.uptime_s) {
         ++stats_.reboots;
+        deliver();
         have_last_ = false;  // the counter restarts; not a loss
       }
       hb_.status = m.u.status;
@@ -153,45 +179,91 @@ void SensorClient::handle(const TimedFrame &tf) {
     case D6_CAN_MSG_COMMAND:
       break;  // another host talking to our sensor
     default:
-      handle_stream(m, tf.t_ns);
+      handle_stream(m, tf.t_ns, tf.source);
       break;
   }
 }
 
-void SensorClient::begin_sample(d6_can_layout_t layout, uint32_t wire, int64_t t_ns) {
+uint32_t SensorClient::stream_rate_hz() const {
+  const uint32_t status_rate = hb_.status_t_ns != 0 ? hb_.status.rate_hz : 0U;
+  return status_rate > commanded_rate_hz_ ? status_rate : commanded_rate_hz_;
+}
+
+bool SensorClient::place(d6_can_layout_t layout, uint32_t wire, int64_t t_ns, uint32_t source,
+                         uint64_t &step) {
+  step = 0;
+  const bool have_ref = pending_ || have_last_;
+  const uint32_t ref_source = pending_ ? cur_source_ : last_source_;
+  if (have_ref && source != ref_source) {
+    // Another sender (a restarted sensor process on the udp bus): its counter
+    // starts afresh; no loss, no late frames against the old one's.
+    old_run_ = 0;
+    ++stats_.seq_restarts;
+    return true;
+  }
+  const uint32_t ref_wire = pending_ ? cur_.wire_seq : last_wire_;
+  const d6_can_layout_t ref_layout = pending_ ? cur_.layout : last_layout_;
+  const int64_t ref_t = pending_ ? cur_.t_ns : last_t_ns_;
+  if (!have_ref || layout != ref_layout) {
+    old_run_ = 0;
+    return true;
+  }
+  const bool classic = layout == D6_CAN_LAYOUT_CLASSIC;
+  const uint64_t modulo = classic ? 256U : (1ULL << 32);
+  const uint64_t d = (static_cast<uint64_t>(wire) + modulo - ref_wire) % modulo;
+  const uint32_t rate = stream_rate_hz();
+  const double elapsed_s = static_cast<double>(t_ns > ref_t ? t_ns - ref_t : 0) * 1e-9;
+  uint64_t n = d;
+  bool wraps_from_time = false;
+  if (classic && rate != 0) {
+    // An 8-bit counter aliases after 256 samples: the elapsed time and the
+    // rate pick the number of wraps.
+    const double expected = elapsed_s * rate;
+    const double k = std::floor((expected - static_cast<double>(d)) / 256.0 + 0.5);
+    if (k > 0) n = d + static_cast<uint64_t>(std::min(k, 1e12)) * 256U;
+    wraps_from_time = true;
+  }
+  const double bound_rate = rate != 0 ? rate : static_cast<double>(D6_CAN_RATE_MAX_HZ);
+  const double allowed = (elapsed_s + static_cast<double>(kJitterNs) * 1e-9) * bound_rate * 1.1 + 2.0;
+  const bool behind = n == 0 || static_cast<double>(n) > allowed ||
+                      (!wraps_from_time && d > modulo / 2);
+  if (!behind) {
+    old_run_ = 0;
+    step = n;
+    return true;
+  }
+  // A frame of an earlier sample, unless a run of them says the counter restarted.
+  if (old_run_ > 0 && (wire == old_wire_ || wire == (old_wire_ + 1) % modulo)) {
+    if (wire != old_wire_) ++old_run_;
+  } else {
+    old_run_ = 1;
+  }
+  old_wire_ = wire;
+  if (old_run_ >= kRestartRun) {
+    old_run_ = 0;
+    ++stats_.seq_restarts;
+    return true;  // step 0: continues the unwrapped counter by one
+  }
+  ++stats_.late_frames;
+  return false;
+}
+
+void SensorClient::begin_sample(d6_can_layout_t layout, uint32_t wire, int64_t t_ns,
+                                uint32_t source, uint64_t step) {
   cur_ = Sample{};
+  cur_source_ = source;
   cur_.node = node_;
   cur_.layout = layout;
   cur_.wire_seq = wire;
   cur_.t_ns = t_ns;
   pending_ = true;
-  if (!have_last_ || layout != last_layout_) {
+  if (step == 0) {
     cur_.seq = have_last_ ? last_seq_ + 1 : wire;
     return;
   }
-  const bool classic = layout == D6_CAN_LAYOUT_CLASSIC;
-  const uint64_t modulo = classic ? 256U : (1ULL << 32);
-  uint64_t d = (static_cast<uint64_t>(wire) + modulo - last_wire_) % modulo;
-  // An 8-bit counter aliases after 256 samples: the time since the last
-  // sample and the stream rate pick the number of wraps.
-  const uint16_t rate = hb_.status_t_ns != 0 ? hb_.status.rate_hz : 0;
-  bool timed = false;
-  if (classic && rate != 0) {
-    const double expected = static_cast<double>(t_ns - last_t_ns_) * 1e-9 * rate;
-    if (expected > 64.0) {
-      const double wraps = std::floor((expected - static_cast<double>(d)) / 256.0 + 0.5);
-      if (wraps > 0) d += static_cast<uint64_t>(wraps) * 256U;
-      timed = true;
-    }
-  }
-  if (d == 0 || (!timed && d > modulo / 2)) {
-    ++stats_.seq_restarts;
-    cur_.seq = last_seq_ + 1;
-    return;
-  }
-  stats_.lost_samples += d - 1;
-  stats_.lost_frames += (d - 1) * frames_per_sample(expected_content(), layout);
-  cur_.seq = last_seq_ + d;
+  stats_.lost_samples += step - 1;
+  stats_.lost_frames += (step - 1) * frames_per_sample(expected_content(), layout);
+  cur_.seq = last_seq_ + step;
 }
 
 void SensorClient::deliver() {
@@ -221,6 +293,7 @@ void SensorClient::deliver() {
   last_seq_ = cur_.seq;
   last_t_ns_ = cur_.t_ns;
   last_layout_ = cur_.layout;
+  last_source_ = cur_source_;
   if (protocol_mismatch()) {
     ++stats_.protocol_mismatch_samples;  // scales differ: values would be wrong
     return;
@@ -233,7 +306,7 @@ void SensorClient::flush() {
   deliver();
 }
 
-void SensorClient::handle_stream(const d6_can_msg_t &m, int64_t t_ns) {
+void SensorClient::handle_stream(const d6_can_msg_t &m, int64_t t_ns, uint32_t source) {
   const bool fd = m.type == D6_CAN_MSG_FD_SAMPLE || m.type == D6_CAN_MSG_FD_RAW;
   const d6_can_layout_t layout = fd ? D6_CAN_LAYOUT_FD : D6_CAN_LAYOUT_CLASSIC;
   uint32_t wire = 0;
@@ -252,19 +325,14 @@ void SensorClient::handle_stream(const d6_can_msg_t &m, int64_t t_ns) {
       wire = m.u.vec3.seq;
       break;
   }
-  if (!(pending_ && layout == cur_.layout && wire == cur_.wire_seq)) {
-    if (!pending_ && have_last_ && layout == last_layout_ && wire == last_wire_) {
-      // Same counter as the last delivered sample: a late frame of it, unless
-      // so much time passed that the 8-bit counter went round (256·k lost).
-      const uint16_t rate = hb_.status_t_ns != 0 ? hb_.status.rate_hz : 0;
-      const double periods = static_cast<double>(t_ns - last_t_ns_) * 1e-9 * rate;
-      if (layout != D6_CAN_LAYOUT_CLASSIC || periods <= 64.0) {
-        ++stats_.late_frames;
-        return;
-      }
-    }
+  if (!(pending_ && layout == cur_.layout && wire == cur_.wire_seq && source == cur_source_)) {
+    uint64_t step = 0;
+    if (!place(layout, wire, t_ns, source, step)) return;  // an earlier sample's frame: counted
     deliver();
-    begin_sample(layout, wire, t_ns);
+    begin_sample(layout, wire, t_ns, source, step);
+  } else if ((cur_.parts & frame_bit(m.type)) != 0) {
+    ++stats_.duplicate_frames;  // this part arrived already: keep the first copy
+    return;
   }
   cur_.t_ns = t_ns;
   uint8_t bit = 0;
@@ -404,7 +472,12 @@ CommandResult SensorClient::command(d6_can_command_t cmd, int timeout_ms) {
     return r;
   }
   CommandResult r = send_and_wait_ack(f, cmd.opcode, cmd.token, timeout_ms);
-  if (r.ok() && cmd.opcode == D6_CAN_OP_SET_STREAM) commanded_content_ = cmd.content;
+  if (r.ok() && cmd.opcode == D6_CAN_OP_SET_STREAM) {
+    commanded_content_ = cmd.content;
+    commanded_rate_hz_ = static_cast<uint16_t>(r.detail != 0 && r.detail <= D6_CAN_RATE_MAX_HZ
+                                                   ? r.detail
+                                                   : cmd.rate_hz);
+  }
   return r;
 }
 

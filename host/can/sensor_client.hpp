@@ -2,12 +2,31 @@
 /// @file sensor_client.hpp
 /// Client of one Delta6 sensor (one node id) on a CAN port: assembles the
 /// stream frames of each sample into a time-stamped Sample in SI units,
-/// counts lost samples and frames by sequence number (with wrap-around),
+/// counts lost samples and frames by sequence number (with wrap-around,
+/// see "Sequence" below),
 /// tracks the heartbeat (STATUS + INFO), and sends commands and waits for
 /// their acknowledgement with a timeout.
 ///
 /// Single-threaded: the thread that calls poll()/command() owns the client
 /// and the port. Frames can also be fed from another loop with handle().
+///
+/// Sequence. Each frame's counter (classic: 8 bits, FD: 32 bits) is placed
+/// relative to the newest sample seen, using the frames' arrival times (the
+/// kernel's, from the port, so a reader that paused does not change them)
+/// and the stream rate (STATUS, or the rate a SET_STREAM was acknowledged
+/// with; unknown: D6_CAN_RATE_MAX_HZ bounds it):
+///  - the number of samples since the newest one is the forward distance
+///    plus the 256-wraps the elapsed time says (classic), and it may not
+///    exceed what the elapsed time allows: (elapsed + 20 ms) × rate × 1.1 + 2.
+///    Lost samples are that number − 1, so loss is bounded by elapsed time.
+///  - anything else is a frame of an earlier sample (reordered, replayed,
+///    duplicated): counted in late_frames and never delivered; a second copy
+///    of a part of the sample being assembled is counted in duplicate_frames
+///    and ignored. Delivered samples' seq therefore only grows.
+///  - a frame from another source (TimedFrame::source: a restarted sensor
+///    process on the udp bus) starts the counter afresh (seq_restarts);
+///  - kRestartRun consecutive samples that all look earlier but follow each
+///    other are a stream that restarted its counter (seq_restarts).
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -59,7 +78,8 @@ struct ClientStats {
   uint64_t incomplete_samples = 0;  ///< delivered with a part missing
   uint64_t lost_samples = 0;        ///< gaps in the sample counter
   uint64_t lost_frames = 0;         ///< frames of lost samples + missing parts
-  uint64_t late_frames = 0;         ///< frames of an already delivered sample
+  uint64_t late_frames = 0;         ///< frames of an already delivered or earlier sample (not delivered)
+  uint64_t duplicate_frames = 0;    ///< second copies of a part of the sample being assembled
   uint64_t seq_restarts = 0;        ///< counter jumped backwards (sensor restarted the stream)
   uint64_t heartbeats = 0;          ///< STATUS frames
   uint64_t reboots = 0;             ///< uptime went backwards
@@ -92,6 +112,10 @@ struct CommandResult {
 class SensorClient {
  public:
   static constexpr int kDefaultTimeoutMs = 200;
+  /// Consecutive samples behind the newest one that make a restart (see Sequence).
+  static constexpr int kRestartRun = 8;
+  /// Time-stamp jitter the loss bound tolerates, ns (see Sequence).
+  static constexpr int64_t kJitterNs = 20000000;
 
   /// port must outlive the client. Sets the port's filter to this node's ids.
   SensorClient(Port &port, uint8_t node);
@@ -150,8 +174,11 @@ class SensorClient {
   std::string protocol_error() const;
 
  private:
-  void handle_stream(const d6_can_msg_t &m, int64_t t_ns);
-  void begin_sample(d6_can_layout_t layout, uint32_t wire_seq, int64_t t_ns);
+  void handle_stream(const d6_can_msg_t &m, int64_t t_ns, uint32_t source);
+  bool place(d6_can_layout_t layout, uint32_t wire, int64_t t_ns, uint32_t source, uint64_t &step);
+  void begin_sample(d6_can_layout_t layout, uint32_t wire_seq, int64_t t_ns, uint32_t source,
+                    uint64_t step);
+  uint32_t stream_rate_hz() const;
   void deliver();
   uint32_t frames_per_sample(uint8_t parts, d6_can_layout_t layout) const;
 
@@ -174,6 +201,11 @@ class SensorClient {
   uint8_t learned_content_ = 0;
   uint8_t fd_content_ = 0;
   uint8_t commanded_content_ = 0;
+  uint16_t commanded_rate_hz_ = 0;  // rate in effect of the last acknowledged SET_STREAM
+  // Frames behind the newest sample (restart detection).
+  int old_run_ = 0;
+  uint32_t cur_source_ = 0, last_source_ = 0;  // TimedFrame::source of the samples
+  uint32_t old_wire_ = 0;
   // Ack matching.
   bool waiting_ = false;
   uint8_t wait_opcode_ = 0, wait_token_ = 0;

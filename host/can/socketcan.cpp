@@ -21,12 +21,6 @@ using detail::errno_text;
 
 constexpr int kSendTimeoutMs = 10;
 
-int64_t realtime_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
-
 }  // namespace
 
 SocketCanPort::SocketCanPort(const std::string &ifname) : ifname_(ifname) {
@@ -59,8 +53,7 @@ SocketCanPort::SocketCanPort(const std::string &ifname) : ifname_(ifname) {
     }
     fd_capable_ = true;
   }
-  const int one = 1;
-  if (setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one) < 0) fail("SO_TIMESTAMPNS");
+  if (!detail::enable_rx_meta(fd_)) fail("SO_TIMESTAMPNS / SO_RXQ_OVFL");
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = ifindex;
@@ -141,25 +134,17 @@ IoResult SocketCanPort::receive(TimedFrame &out, int timeout_ms) {
     if (closed_.load()) return IoResult::Closed;
     canfd_frame cf{};
     iovec iov{&cf, sizeof cf};
-    alignas(cmsghdr) char ctrl[CMSG_SPACE(sizeof(timespec))];
+    detail::RxControl ctrl;
     msghdr msg{};
     msg.msg_iov = &iov;
     msg.msg_iovlen = 1;
-    msg.msg_control = ctrl;
-    msg.msg_controllen = sizeof ctrl;
+    msg.msg_control = ctrl.buf;
+    msg.msg_controllen = sizeof ctrl.buf;
     const ssize_t n = ::recvmsg(fd_, &msg, 0);
     if (n >= 0) {
-      const int64_t mono = monotonic_ns();
-      int64_t t = mono;
-      for (cmsghdr *c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-        if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
-          timespec ts{};
-          std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
-          const int64_t age =
-              realtime_ns() - (static_cast<int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec);
-          if (age >= 0 && age < 10000000000LL) t = mono - age;  // kernel time, monotonic scale
-        }
-      }
+      const detail::RxMeta meta = detail::rx_meta(msg, monotonic_ns());
+      const int64_t t = meta.t_ns;
+      if (meta.have_drops) stats_.rx_overflow = meta.drops;
       const bool is_fd = n == static_cast<ssize_t>(CANFD_MTU);
       if (!is_fd && n != static_cast<ssize_t>(CAN_MTU)) {
         ++stats_.rx_malformed;

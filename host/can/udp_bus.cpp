@@ -114,6 +114,7 @@ UdpBusPort::UdpBusPort(const Address &addr) : addr_(addr), sender_id_(random_sen
   }
   if (setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl) < 0)
     fail("udp bus: IP_MULTICAST_TTL");
+  if (!detail::enable_rx_meta(fd_)) fail("udp bus: SO_TIMESTAMPNS / SO_RXQ_OVFL");
   const int rcvbuf = 1 << 20;  // 1 MiB: a 1 kHz stream tolerates a long stall of the reader
   setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
   wake_fd_ = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
@@ -216,14 +217,42 @@ IoResult UdpBusPort::send(const d6_can_frame_t &frame) {
   return IoResult::Ok;
 }
 
+void UdpBusPort::track_sender(uint32_t sender, uint32_t seq) {
+  ++rx_clock_;
+  auto it = rx_seq_.find(sender);
+  if (it != rx_seq_.end()) {
+    const uint32_t gap = seq - it->second.next;
+    if (gap != 0 && gap < 0x80000000U) stats_.rx_gaps += gap;
+    it->second = SenderState{seq + 1, rx_clock_};
+    return;
+  }
+  if (rx_seq_.size() >= kMaxSenders) {
+    // Forget the sender heard from least recently (a port that left the bus).
+    auto oldest = rx_seq_.begin();
+    for (auto i = rx_seq_.begin(); i != rx_seq_.end(); ++i) {
+      if (i->second.last_heard < oldest->second.last_heard) oldest = i;
+    }
+    rx_seq_.erase(oldest);
+  }
+  rx_seq_.emplace(sender, SenderState{seq + 1, rx_clock_});
+}
+
 IoResult UdpBusPort::receive(TimedFrame &out, int timeout_ms) {
   const int64_t deadline = timeout_ms < 0 ? -1 : monotonic_ns() + timeout_ms * 1000000LL;
   uint8_t buf[256];
   for (;;) {
     if (closed_.load()) return IoResult::Closed;
-    const ssize_t n = ::recv(fd_, buf, sizeof buf, MSG_TRUNC);
+    iovec iov{buf, sizeof buf};
+    detail::RxControl ctrl;
+    msghdr msg{};
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = ctrl.buf;
+    msg.msg_controllen = sizeof ctrl.buf;
+    const ssize_t n = ::recvmsg(fd_, &msg, MSG_TRUNC);
     if (n >= 0) {
-      const int64_t t = monotonic_ns();
+      const detail::RxMeta meta = detail::rx_meta(msg, monotonic_ns());
+      if (meta.have_drops) stats_.rx_overflow = meta.drops;
       d6_can_frame_t f;
       uint32_t sender = 0, seq = 0;
       if (static_cast<size_t>(n) > sizeof buf ||
@@ -235,25 +264,19 @@ IoResult UdpBusPort::receive(TimedFrame &out, int timeout_ms) {
         ++stats_.rx_own;
         continue;
       }
-      auto it = rx_seq_.find(sender);
-      if (it != rx_seq_.end()) {
-        const uint32_t gap = seq - it->second;
-        if (gap != 0 && gap < 0x80000000U) stats_.rx_gaps += gap;
-        it->second = seq + 1;
-      } else {
-        rx_seq_.emplace(sender, seq + 1);
-      }
+      track_sender(sender, seq);
       if (!filters_accept(filters_, f.id)) {
         ++stats_.rx_filtered;
         continue;
       }
       out.frame = f;
-      out.t_ns = t;
+      out.t_ns = meta.t_ns;
+      out.source = sender;
       ++stats_.rx_frames;
       return IoResult::Ok;
     }
     const IoResult w =
-        detail::wait_readable(errno, "udp bus: recv", fd_, wake_fd_, deadline, last_error_);
+        detail::wait_readable(errno, "udp bus: recvmsg", fd_, wake_fd_, deadline, last_error_);
     if (w != IoResult::Ok) return w;
   }
 }

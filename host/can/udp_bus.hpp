@@ -13,7 +13,8 @@
 ///   6     len: data bytes (classic 0..8, FD 0..8,12,16,20,24,32,48,64)
 ///   7     reserved, zero
 ///   8-11  sender id
-///   12-15 sender sequence number (+1 per datagram; gaps are counted)
+///   12-15 sender sequence number (+1 per datagram; gaps are counted, per
+///         sender, for the kMaxSenders senders heard from most recently)
 ///   16-19 CAN id (11-bit, ≤ 0x7FF)
 ///   20-   data
 /// Anything else (short, long, bad magic/version/flags/len/id) is dropped and
@@ -55,6 +56,11 @@ class UdpBusPort final : public Port {
   uint32_t sender_id() const { return sender_id_; }
 
   static constexpr size_t kHeaderBytes = 20;
+  /// Senders whose sequence is tracked (PortStats::rx_gaps); beyond that the
+  /// one heard from least recently is forgotten, so the table stays bounded
+  /// whatever sender ids arrive.
+  static constexpr size_t kMaxSenders = 64;
+  size_t tracked_senders() const { return rx_seq_.size(); }
   /// Encodes a frame as a datagram; returns its size (0 for an invalid frame).
   static size_t encode(const d6_can_frame_t &frame, uint32_t sender, uint32_t seq, uint8_t *buf,
                        size_t cap);
@@ -70,7 +76,13 @@ class UdpBusPort final : public Port {
   uint32_t sender_id_ = 0;
   uint32_t tx_seq_ = 0;
   std::vector<Filter> filters_;
-  std::unordered_map<uint32_t, uint32_t> rx_seq_;  // sender → next expected sequence
+  struct SenderState {
+    uint32_t next;        // next expected sequence
+    uint64_t last_heard;  // rx_clock_ when last heard
+  };
+  void track_sender(uint32_t sender, uint32_t seq);
+  std::unordered_map<uint32_t, SenderState> rx_seq_;  // at most kMaxSenders
+  uint64_t rx_clock_ = 0;
   PortStats stats_;
   std::string last_error_;
   std::vector<uint8_t> dest_;  // sockaddr_in of the group

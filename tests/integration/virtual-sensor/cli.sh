@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# delta6-virtual's command line: --help, bad usage (exit 2), ports that do not
-# open (exit 1 with a one-line reason).
+# delta6-virtual's command line: --help, bad usage (exit 2, a malformed --can
+# URI included), ports that do not open (exit 1 with a one-line reason).
 set -u
 bin=$1 fail=0
 expect() { # expect CODE ARGS...
@@ -16,7 +16,10 @@ expect 2 --bogus
 expect 2
 expect 2 --can udp: --rate 0
 expect 2 --can udp: --rate 9999
-expect 1 --can nonsense:x
+expect 2 --can nonsense:x
+expect 2 --can udp:239.1.2.3:99999
+expect 2 --can socketcan:
+expect 1 --can socketcan:d6nosuchif0
 expect 1 --can udp: --counts udp:nohost
 expect 1 --can udp: --counts file.txt
 [ $fail -eq 0 ] && echo "ok: delta6-virtual command line"

@@ -81,7 +81,7 @@ class VirtualSensor {
       std::exit(1);
     }
     posix_spawn_file_actions_destroy(&fa);
-    close(fds[0]);
+    rd_ = fds[0];  // kept: the child's stdin shares its file status flags
     in_ = fds[1];
   }
   ~VirtualSensor() {
@@ -89,12 +89,15 @@ class VirtualSensor {
       kill(pid_, SIGTERM);
       (void)finish();
     }
+    if (rd_ >= 0) close(rd_);
   }
   /// Sends SIGTERM and returns the exit status.
   int terminate() {
     kill(pid_, SIGTERM);
     return finish();
   }
+  /// True if the child's stdin (the pipe's read end) is set O_NONBLOCK now.
+  bool stdin_nonblocking() const { return (fcntl(rd_, F_GETFL) & O_NONBLOCK) != 0; }
   void line(const std::string &l) {
     const std::string s = l + "\n";
     if (write(in_, s.data(), s.size()) != static_cast<ssize_t>(s.size())) std::perror("write");
@@ -114,6 +117,7 @@ class VirtualSensor {
  private:
   pid_t pid_ = -1;
   int in_ = -1;
+  int rd_ = -1;
 };
 
 std::string counts_line(const std::array<uint16_t, 6> &raw) {
@@ -446,6 +450,30 @@ int main() {
     CHECK(vs.terminate() == 0);
     CHECK(std::chrono::steady_clock::now() - tk < std::chrono::seconds(1));
     std::remove(flash2.c_str());
+  }
+  // 8. Line framing: a line over 511 bytes whose tail is a sample, and a
+  //    sample followed by a NUL byte, are one input error each, whole; the
+  //    next line is the first sample. At exit stdin's O_NONBLOCK is undone.
+  {
+    last.reset();
+    VirtualSensor vs(bin, can, flash);
+    std::array<uint16_t, 6> moved = zero;
+    moved[0] = static_cast<uint16_t>((zero[0] + 300) % 16384);
+    vs.line(std::string(3000, ' ') + counts_line(moved));
+    vs.line(std::string(600, ' ') + counts_line(moved));
+    std::string with_nul = counts_line(moved);
+    with_nul += '\0';
+    with_nul += " 1";
+    vs.line(with_nul);
+    vs.line(counts_line(zero));
+    const auto s = wait_any(client, last);
+    CHECK(s.has_value());
+    if (s) {
+      CHECK(s->valid);
+      for (int i = 0; i < 6; ++i) CHECK(std::fabs(s->wrench[i]) < 1e-3);  // the zero line, not `moved`
+    }
+    CHECK(vs.finish() == 0);
+    CHECK(!vs.stdin_nonblocking());
   }
   std::remove(flash.c_str());
   rmdir(dir_tmpl);

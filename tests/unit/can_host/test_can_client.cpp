@@ -11,7 +11,9 @@ extern "C" {
 }
 
 #include <atomic>
+#include <chrono>
 #include <cstring>
+#include <thread>
 #include <memory>
 #include <vector>
 
@@ -477,8 +479,135 @@ static void test_invalid_samples_flagged(void **) {
   assert_int_equal(f.c->stats().lost_samples, 0);
 }
 
+// A reader that stops reading for ~300 sample periods (a full stdout pipe, a
+// stopped process) loses nothing: the frames wait in the socket, and their
+// arrival times are the kernel's, so the 8-bit counter's wraps are not
+// inferred from the time the reader took them (that gave 256 false losses).
+static void test_reader_pause_no_false_loss(void **) {
+  d6test::ResponderConfig cfg;
+  cfg.node = 3;
+  Rig rig(8, cfg);
+  rig.run_ms(150);
+  const size_t before = rig.samples.size();
+  assert_true(before > 50);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  rig.run_ms(150);
+  rig.responder->stop();
+  rig.run_ms(20);
+  rig.client->flush();
+  const auto &st = rig.client->stats();
+  assert_int_equal(rig.port->stats().rx_overflow, 0);
+  assert_int_equal(rig.port->stats().rx_gaps, 0);
+  assert_true(rig.samples.size() > before + 300);
+  assert_int_equal(st.lost_samples, 0);
+  assert_int_equal(st.seq_restarts, 0);
+  const uint64_t span = rig.samples.back().seq - rig.samples.front().seq + 1;
+  assert_int_equal(span, rig.samples.size());
+  for (size_t k = 1; k < rig.samples.size(); ++k) {
+    assert_int_equal(rig.samples[k].seq, rig.samples[k - 1].seq + 1);
+    assert_true(rig.samples[k].t_ns >= rig.samples[k - 1].t_ns);
+  }
+}
+
+// Duplicated, reordered and replayed frames are counted as such and never
+// delivered; the sequence never jumps; loss never exceeds what the elapsed
+// time at the stream rate allows; a run of earlier-looking consecutive samples
+// is a restarted counter.
+static void test_late_duplicate_reordered_frames(void **) {
+  Feeder f(9);
+  f.status(10);  // rate 1000 Hz, wrench
+  auto frames = [](uint32_t seq, d6_can_frame_t fr[6]) {
+    d6_can_sample_t s = d6test::expected_sample(seq);
+    assert_int_equal(
+        d6_can_pack_sample(6, &s, D6_CAN_CONTENT_WRENCH, D6_CAN_LAYOUT_CLASSIC, fr, 6), 2);
+  };
+  d6_can_frame_t fr[6];
+  for (uint32_t k = 0; k < 10; ++k) f.sample(k);
+  assert_int_equal(f.got.size(), 10);
+  const auto &st = f.c->stats();
+  // Replayed: sample 5's frames again, 1 ms after sample 9.
+  frames(5, fr);
+  f.t += 1000000;
+  f.feed(fr[0]);
+  f.feed(fr[1]);
+  assert_int_equal(f.got.size(), 10);
+  assert_int_equal(st.late_frames, 2);
+  // A part twice while assembling: the first copy counts, the second is a duplicate.
+  frames(10, fr);
+  f.t += 1000000;
+  f.feed(fr[0]);
+  f.feed(fr[0]);
+  f.feed(fr[1]);
+  assert_int_equal(st.duplicate_frames, 1);
+  assert_int_equal(f.got.size(), 11);
+  assert_int_equal(f.got.back().seq, 10);
+  // Reordered: 12 before 11. 11 arrives late: counted, not delivered, no jump.
+  d6_can_frame_t f11[6], f12[6];
+  frames(11, f11);
+  frames(12, f12);
+  f.t += 2000000;
+  f.feed(f12[0]);
+  f.feed(f12[1]);
+  f.feed(f11[0]);
+  f.feed(f11[1]);
+  assert_int_equal(f.got.size(), 12);
+  assert_int_equal(f.got.back().seq, 12);
+  assert_int_equal(st.late_frames, 4);
+  assert_int_equal(st.lost_samples, 1);  // 11 was not delivered
+  f.sample(13);
+  assert_int_equal(f.got.back().seq, 13);
+  assert_int_equal(st.seq_restarts, 0);
+  // A counter 100 ahead only 1 ms later is more than 1000 Hz can send: late.
+  frames(113, fr);
+  f.t += 1000000;
+  f.feed(fr[0]);
+  assert_int_equal(st.late_frames, 5);
+  assert_int_equal(st.lost_samples, 1);
+  // The same 100 ahead 100 ms later is 99 lost samples.
+  f.t += 100000000;
+  f.feed(fr[0]);
+  f.feed(fr[1]);
+  assert_int_equal(f.got.back().seq, 113);
+  assert_int_equal(st.lost_samples, 100);
+  // Random frames and times: loss never exceeds (elapsed + jitter) × rate × 1.1 + 2 per step.
+  uint64_t x = 0x1234;
+  uint32_t wire = 114;
+  int64_t t_ref = f.t;  // arrival of the newest sample's latest accepted frame
+  for (int i = 0; i < 20000; ++i) {
+    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+    const uint32_t r = static_cast<uint32_t>(x >> 33);
+    const uint64_t lost0 = st.lost_samples, late0 = st.late_frames, dup0 = st.duplicate_frames;
+    const size_t got0 = f.got.size();
+    const int64_t dt = static_cast<int64_t>(r % 5000000U);
+    f.t += dt;
+    wire += (r >> 23) % 8U == 0 ? (r >> 8) % 300U : 1U;
+    frames(wire, fr);
+    f.feed(fr[(r >> 20) & 1U]);
+    const double bound =
+        (static_cast<double>(f.t - t_ref) * 1e-9 + 0.02) * 1000.0 * 1.1 + 2.0;
+    assert_true(static_cast<double>(st.lost_samples - lost0) <= bound);
+    if (st.late_frames == late0 && st.duplicate_frames == dup0) t_ref = f.t;
+    if (f.got.size() > got0 && got0 > 0) assert_true(f.got.back().seq > f.got[got0 - 1].seq);
+  }
+  // A restarted counter (no reboot seen): after kRestartRun samples it is followed.
+  const size_t before = f.got.size();
+  const uint64_t restarts = st.seq_restarts;
+  const uint32_t base = wire - 50;
+  for (uint32_t k = 0; k < 20; ++k) {
+    frames(base + k, fr);
+    f.t += 1000000;
+    f.feed(fr[0]);
+    f.feed(fr[1]);
+  }
+  assert_int_equal(st.seq_restarts, restarts + 1);
+  assert_true(f.got.size() >= before + 20 - SensorClient::kRestartRun);
+  for (size_t k = before + 1; k < f.got.size(); ++k) assert_true(f.got[k].seq > f.got[k - 1].seq);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_reader_pause_no_false_loss),
+      cmocka_unit_test(test_late_duplicate_reordered_frames),
       cmocka_unit_test(test_stream_values_classic), cmocka_unit_test(test_loss_counting_wraparound),
       cmocka_unit_test(test_commands_ack_nack),     cmocka_unit_test(test_timeout_no_sensor),
       cmocka_unit_test(test_two_sensors_one_bus),   cmocka_unit_test(test_assembly_by_hand),

@@ -13,6 +13,7 @@ extern "C" {
 #include <cmocka.h>
 }
 
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <memory>
@@ -227,6 +228,10 @@ static void test_timeout_and_uris(void **) {
                        "udp:x",
                        "tcp:1",
                        "socketcan:",
+                       "socketcan:a/b",
+                       "socketcan:an-interface-name-too-long",
+                       "socketcan",
+                       "udp:239.1.2.3:12x",
                        ""};
   for (const char *u : bad) {
     bool threw = false;
@@ -235,14 +240,81 @@ static void test_timeout_and_uris(void **) {
     } catch (const d6::can::PortError &e) {
       threw = true;
       assert_true(std::strlen(e.what()) > 0);
+      assert_true(e.bad_uri());  // a usage error, not a failed open
+    }
+    assert_true(threw);
+    threw = false;
+    try {
+      d6::can::check_uri(u);
+    } catch (const d6::can::PortError &e) {
+      threw = e.bad_uri();
     }
     assert_true(threw);
   }
+  d6::can::check_uri("udp:239.1.2.3:7001");
+  d6::can::check_uri("socketcan:vcan0");
   assert_string_equal(to_string(IoResult::WouldBlock), "would block");
+}
+
+// A reader that does not read: the kernel drops datagrams at the port once
+// its receive buffer is full, and the port's stats say how many (SO_RXQ_OVFL).
+static void test_rx_overflow_counted(void **) {
+  const std::string uri = d6test::private_bus(5);
+  auto rx = d6::can::open_port(uri);
+  auto tx = d6::can::open_port(uri);
+  const d6_can_frame_t f = frame_of(0x101, 8, 1);
+  int sent = 0;
+  for (int i = 0; i < 40000; ++i) sent += tx->send(f) == IoResult::Ok;
+  TimedFrame tf;
+  uint64_t got = 0;
+  while (rx->receive(tf, 50) == IoResult::Ok) ++got;
+  // The kernel tells the count with the next datagram queued after the drops.
+  sent += tx->send(f) == IoResult::Ok;
+  if (rx->receive(tf, 1000) == IoResult::Ok) ++got;
+  const auto st = rx->stats();
+  std::printf("sent %d, received %llu, dropped at the port %llu\n", sent,
+              static_cast<unsigned long long>(got), static_cast<unsigned long long>(st.rx_overflow));
+  assert_true(st.rx_overflow > 0);
+  assert_int_equal(got + st.rx_overflow, static_cast<uint64_t>(sent));
+}
+
+// Datagrams from ever new sender ids: the port tracks at most kMaxSenders.
+static void test_sender_table_bounded(void **) {
+  const std::string uri = d6test::private_bus(6);
+  auto p = d6::can::open_port(uri);
+  auto *rx = dynamic_cast<d6::can::UdpBusPort *>(p.get());
+  assert_non_null(rx);
+  const auto addr = d6::can::UdpBusPort::parse_address(uri.substr(4));
+  const int s = socket(AF_INET, SOCK_DGRAM, 0);
+  assert_true(s >= 0);
+  const unsigned char ttl = 0;
+  setsockopt(s, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl);
+  in_addr lo{};
+  lo.s_addr = htonl(INADDR_LOOPBACK);
+  setsockopt(s, IPPROTO_IP, IP_MULTICAST_IF, &lo, sizeof lo);
+  sockaddr_in g{};
+  g.sin_family = AF_INET;
+  g.sin_port = htons(addr.port);
+  inet_pton(AF_INET, addr.group.c_str(), &g.sin_addr);
+  const d6_can_frame_t f = frame_of(0x102, 2, 3);
+  TimedFrame tf;
+  for (uint32_t id = 1; id <= 1000; ++id) {
+    uint8_t buf[64];
+    const size_t n = d6::can::UdpBusPort::encode(f, 0x10000000U + id, 0, buf, sizeof buf);
+    assert_true(sendto(s, buf, n, 0, reinterpret_cast<sockaddr *>(&g), sizeof g) ==
+                static_cast<ssize_t>(n));
+    assert_int_equal(p->receive(tf, 1000), IoResult::Ok);
+    assert_int_equal(tf.source, 0x10000000U + id);
+    assert_true(rx->tracked_senders() <= d6::can::UdpBusPort::kMaxSenders);
+  }
+  close(s);
+  assert_int_equal(rx->tracked_senders(), d6::can::UdpBusPort::kMaxSenders);
+  assert_int_equal(p->stats().rx_gaps, 0);
 }
 
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_rx_overflow_counted), cmocka_unit_test(test_sender_table_bounded),
       cmocka_unit_test(test_fan_out_three_nodes),
       cmocka_unit_test(test_malformed_datagrams),
       cmocka_unit_test(test_sender_gaps_filters_invalid),

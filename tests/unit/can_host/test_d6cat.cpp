@@ -106,6 +106,7 @@ static void test_commands_and_samples(void **) {
   assert_true(r.out.find("F=[") != std::string::npos);
   assert_true(r.out.find("X=[") != std::string::npos);
   assert_true(r.err.find("d6cat: printed 25;") != std::string::npos);
+  assert_true(r.err.find(", 0 dropped at the port") != std::string::npos);
 
   r = run({"--can", uri, "--node", "4", "--rate", "500", "--content", "raw", "--layout", "fd",
            "--listen", "--count", "10"});
@@ -131,7 +132,7 @@ static void test_errors(void **) {
   assert_int_equal(count_lines(r.err, "\n"), 1);
   assert_true(r.err.find("d6cat: stop: timeout") != std::string::npos);
   r = run({"--can", "bogus:0"});
-  assert_int_equal(r.status, 1);
+  assert_int_equal(r.status, 2);  // a malformed URI is a usage error
   assert_int_equal(count_lines(r.err, "\n"), 1);
   r = run({"--can", uri, "--rate", "0"});
   assert_int_equal(r.status, 2);
