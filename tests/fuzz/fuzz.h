@@ -19,7 +19,7 @@ extern "C" {
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 /// Writes one seed input (the corpus generator, `fuzz_X --seeds DIR`).
-typedef struct d6_fuzz_seeds d6_fuzz_seeds_t;
+typedef struct d6_fuzz_seed_dir d6_fuzz_seeds_t;
 void d6_fuzz_emit(d6_fuzz_seeds_t *s, const void *data, size_t n);
 /// Every target defines this: emits a small corpus of meaningful inputs.
 void d6_fuzz_seeds(d6_fuzz_seeds_t *s);

@@ -21,7 +21,7 @@
 #define MAX_INPUT (1u << 20)
 #define MUTATIONS 64
 
-struct d6_fuzz_seeds {
+struct d6_fuzz_seed_dir {
   const char *dir;
   unsigned count;
   int failed;
