@@ -15,8 +15,8 @@
 
 #include "d6fix/d6fix_params.h"
 #include "delta6/delta6.h"
+#include "line.h"
 
-#define D6CLI_MAX_LINE 4096
 #define D6CLI_MAX_IN 6
 #define D6CLI_MAX_OUT 12
 
@@ -193,91 +193,51 @@ static void usage(FILE *f) {
           "Lines: a line with exactly 6 finite numbers is a sample. A blank line (only\n"
           "spaces/tabs) gives a blank output line, not an error. Any other line gives\n"
           "the output line `error REASON`, REASON one of: malformed (not a number),\n"
-          "count (not 6 numbers), too-long (over %d bytes), non-finite (nan/inf, or a\n"
+          "count (not 6 numbers), too-long (over %d bytes), nul (a NUL byte), non-finite (nan/inf, or a\n"
           "result that overflows), unreachable, out-of-range, not-converged, singular;\n"
           "plus a message with the line number on stderr. Output lines stay aligned\n"
           "with input lines.\n"
           "\n"
           "Exit status: 0 all lines computed, 1 at least one error line, 2 bad usage.\n",
-          D6_THETA_LIMIT_RAD, D6CLI_MAX_LINE - 2);
-}
-
-/// Parses up to max numbers. Returns the count, -1 if a token is not a number.
-/// Sets *nonfinite when a number is nan or inf.
-static int parse_numbers(char *line, double *v, int max, int *nonfinite) {
-  int n = 0;
-  char *s = line;
-  *nonfinite = 0;
-  for (;;) {
-    while (*s == ' ' || *s == '\t' || *s == '\r' || *s == '\n' || *s == '\v' || *s == '\f') {
-      ++s;
-    }
-    if (*s == '\0') {
-      return n;
-    }
-    char *end = NULL;
-    errno = 0;
-    const double x = strtod(s, &end);
-    if (end == s || (*end != '\0' && *end != ' ' && *end != '\t' && *end != '\r' &&
-                     *end != '\n' && *end != '\v' && *end != '\f')) {
-      return -1;
-    }
-    if (!isfinite(x)) {
-      *nonfinite = 1;
-    }
-    if (n < max) {
-      v[n] = x;
-    }
-    ++n;
-    s = end;
-  }
-}
-
-static int is_blank(const char *s) {
-  for (; *s != '\0'; ++s) {
-    if (*s != ' ' && *s != '\t' && *s != '\r' && *s != '\n') {
-      return 0;
-    }
-  }
-  return 1;
+          D6_THETA_LIMIT_RAD, D6CLI_LINE_MAX);
 }
 
 static int run(d6cli_ctx_t *ctx, const d6cli_backend_t *be, d6cli_mode_t mode) {
   const d6cli_mode_info_t *mi = &d6cli_modes[mode];
-  char line[D6CLI_MAX_LINE];
+  char line[D6CLI_LINE_MAX + 1];
   long lineno = 0;
   int failed = 0;
-  while (fgets(line, sizeof line, stdin) != NULL) {
+  size_t len = 0;
+  int too_long = 0;
+  while (d6cli_read_line(stdin, line, sizeof line, &len, &too_long)) {
     ++lineno;
-    const size_t len = strlen(line);
-    if (len == sizeof line - 1 && line[len - 1] != '\n') {
-      int c;
-      while ((c = getchar()) != EOF && c != '\n') {
-      }
+    if (too_long) {
       printf("error too-long\n");
-      fprintf(stderr, "delta6-model: line %ld: longer than %d bytes\n", lineno,
-              D6CLI_MAX_LINE - 2);
+      fprintf(stderr, "delta6-model: line %ld: longer than %d bytes\n", lineno, D6CLI_LINE_MAX);
       failed = 1;
       ctx->have_prev = 0;
       continue;
     }
-    if (is_blank(line)) {
+    double in[D6CLI_MAX_IN], out[D6CLI_MAX_OUT];
+    int n = 0;
+    const d6cli_line_kind_t kind = d6cli_parse_line(line, len, in, D6CLI_MAX_IN, &n);
+    if (kind == D6CLI_LINE_BLANK) {
       printf("\n");
       continue;
     }
-    double in[D6CLI_MAX_IN], out[D6CLI_MAX_OUT];
-    int nonfinite = 0;
-    const int n = parse_numbers(line, in, D6CLI_MAX_IN, &nonfinite);
     const char *reason = NULL;
     char detail[128];
     detail[0] = '\0';
-    if (n < 0) {
+    if (kind == D6CLI_LINE_NUL) {
+      reason = "nul";
+      snprintf(detail, sizeof detail, "a NUL byte in the line");
+    } else if (kind == D6CLI_LINE_MALFORMED) {
       reason = "malformed";
       snprintf(detail, sizeof detail, "not a number");
     } else if (n != mi->n_in) {
       reason = "count";
       snprintf(detail, sizeof detail, "expected %d numbers, got %d", mi->n_in, n);
-    } else if (nonfinite) {
+    } else if (kind == D6CLI_LINE_NONFINITE) {
       reason = "non-finite";
       snprintf(detail, sizeof detail, "nan or inf in input");
     } else {

@@ -101,6 +101,15 @@ check "after too-long" test "$(wc -l <"$tmp/l")" -eq 2
 check "empty input no output" test ! -s "$tmp/e"
 printf '0 0 0 0 0 0' | "$bin" wrench >"$tmp/n"; check "no trailing newline" test "$(wc -l <"$tmp/n")" -eq 1
 
+# A NUL byte: an error for that line (not a hidden tail or a split line), output stays aligned.
+printf '0 0 0 0 0 0\0 junk\n0 0 0\0 0 0 0\n0 0 0 0 0 0\n' | "$bin" fk >"$tmp/z" 2>"$tmp/z.err"; rc=$?
+check "NUL exit 1" test "$rc" -eq 1
+check "NUL lines aligned" test "$(wc -l <"$tmp/z")" -eq 3
+check "NUL line 1 error" test "$(sed -n 1p "$tmp/z")" = "error nul"
+check "NUL line 2 error" test "$(sed -n 2p "$tmp/z")" = "error nul"
+check "after NUL computed" test "$(sed -n 3p "$tmp/z" | wc -w)" -eq 6
+check "NUL named on stderr" grep -q 'line 2: a NUL byte' "$tmp/z.err"
+
 # --warm gives the same solutions.
 "$bin" wrench <"$tmp/th" | "$bin" inverse-wrench --warm >"$tmp/iw2"
 check "--warm same" awk 'NR == FNR { for (i = 1; i <= 12; i++) a[FNR, i] = $i; next }
