@@ -1,8 +1,12 @@
 #include "d6sim/config.hpp"
 
+#include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <set>
 #include <sstream>
@@ -62,17 +66,33 @@ bool parse_list(std::string s, std::vector<double> &out) {
   return true;
 }
 
-void flatten(const YAML::Node &n, const std::string &prefix, std::map<std::string, Params::Value> &out) {
+struct FlattenBudget {
+  size_t values = 0;
+};
+
+void flatten(const YAML::Node &n, const std::string &prefix, std::map<std::string, Params::Value> &out,
+             FlattenBudget &budget, int depth) {
   const auto where = [&] { return " (line " + std::to_string(n.Mark().line + 1) + ")"; };
+  if (depth > Params::kMaxDepth)
+    throw ConfigError("config: " + prefix + ": nested deeper than " + std::to_string(Params::kMaxDepth) + where());
   if (n.IsMap()) {
+    std::set<std::string> seen;
     for (const auto &kv : n) {
-      const std::string k = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) throw ConfigError("config: a key that is not a name" + where());
+      const std::string k = kv.first.Scalar();
       if (k.empty() || k.find('.') != std::string::npos || k.find('=') != std::string::npos)
         throw ConfigError("config: bad key name '" + k + "'" + where());
-      flatten(kv.second, prefix.empty() ? k : prefix + "." + k, out);
+      const std::string name = prefix.empty() ? k : prefix + "." + k;
+      if (!seen.insert(k).second)
+        throw ConfigError("config: duplicate key '" + name + "' (line " + std::to_string(kv.first.Mark().line + 1) +
+                          ")");
+      flatten(kv.second, name, out, budget, depth + 1);
     }
     return;
   }
+  if (++budget.values > Params::kMaxValues)
+    throw ConfigError("config: " + prefix + ": more than " + std::to_string(Params::kMaxValues) +
+                      " values (anchors/aliases expanding?)" + where());
   if (prefix.empty()) throw ConfigError("config: top level must be a mapping");
   Params::Value v;
   if (n.IsSequence()) {
@@ -81,6 +101,9 @@ void flatten(const YAML::Node &n, const std::string &prefix, std::map<std::strin
       double d;
       if (!e.IsScalar() || !parse_number(e.Scalar(), d))
         throw ConfigError("config: " + prefix + ": list entries must be numbers" + where());
+      if (++budget.values > Params::kMaxValues)
+        throw ConfigError("config: " + prefix + ": more than " + std::to_string(Params::kMaxValues) +
+                          " values (anchors/aliases expanding?)" + where());
       v.list.push_back(d);
     }
   } else if (n.IsScalar()) {
@@ -106,21 +129,13 @@ int component_index(const std::string &c) {
   return -1;
 }
 
-std::string json_escape(const std::string &s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o;
-}
-
 }  // namespace
 
 Params Params::load_string(const std::string &yaml) {
   Params p;
   try {
-    flatten(YAML::Load(yaml), "", p.v_);
+    FlattenBudget b;
+    flatten(YAML::Load(yaml), "", p.v_, b, 0);
   } catch (const YAML::Exception &e) {
     throw ConfigError(std::string("config: ") + e.what());
   }
@@ -129,8 +144,13 @@ Params Params::load_string(const std::string &yaml) {
 
 Params Params::load_file(const std::string &path) {
   Params p;
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0)
+    throw ConfigError("config: cannot read " + path + ": " + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw ConfigError("config: " + path + " is a directory, not a parameter file");
   try {
-    flatten(YAML::LoadFile(path), "", p.v_);
+    FlattenBudget b;
+    flatten(YAML::LoadFile(path), "", p.v_, b, 0);
   } catch (const YAML::BadFile &) {
     throw ConfigError("config: cannot read " + path);
   } catch (const YAML::Exception &e) {
@@ -223,28 +243,133 @@ std::vector<std::string> Params::keys() const {
   return k;
 }
 
-std::string Params::to_json() const {
-  std::ostringstream o;
-  o.precision(12);
-  o << "{";
-  bool first = true;
+nlohmann::ordered_json Params::to_json() const {
+  nlohmann::ordered_json o = nlohmann::ordered_json::object();
   for (const auto &kv : v_) {
-    o << (first ? "" : ", ") << "\"" << json_escape(kv.first) << "\": ";
-    first = false;
     const Value &v = kv.second;
     switch (v.kind) {
-      case Kind::Number: o << v.num; break;
-      case Kind::Bool: o << (v.flag ? "true" : "false"); break;
-      case Kind::String: o << "\"" << json_escape(v.str) << "\""; break;
-      case Kind::List:
-        o << "[";
-        for (size_t i = 0; i < v.list.size(); ++i) o << (i ? ", " : "") << v.list[i];
-        o << "]";
-        break;
+      case Kind::Number: o[kv.first] = v.num; break;
+      case Kind::Bool: o[kv.first] = v.flag; break;
+      case Kind::String: o[kv.first] = v.str; break;
+      case Kind::List: o[kv.first] = v.list; break;
     }
   }
-  o << "}";
-  return o.str();
+  return o;
+}
+
+namespace {
+
+void in_range(const Params &p, const std::string &key, double lo, double hi, const char *unit) {
+  const double v = p.num(key);
+  if (!(v >= lo && v <= hi)) {
+    std::ostringstream m;
+    m << "bad value for " << key << ": must be in [" << lo << ", " << hi << "]" << unit;
+    throw ConfigError(m.str());
+  }
+}
+
+void list_in_range(const Params &p, const std::string &key, double lo, double hi, size_t max_n, const char *unit) {
+  const auto &l = p.list(key);
+  if (l.empty() || l.size() > max_n)
+    throw ConfigError("bad value for " + key + ": needs 1.." + std::to_string(max_n) + " values");
+  for (double v : l) {
+    if (!(v >= lo && v <= hi)) {
+      std::ostringstream m;
+      m << "bad value for " << key << ": every value must be in [" << lo << ", " << hi << "]" << unit;
+      throw ConfigError(m.str());
+    }
+  }
+}
+
+void one_of(const Params &p, const std::string &key, std::initializer_list<const char *> allowed) {
+  const std::string &v = p.str(key);
+  std::string names;
+  for (const char *a : allowed) {
+    if (v == a) return;
+    names += (names.empty() ? "" : ", ") + std::string(a);
+  }
+  throw ConfigError("bad value for " + key + ": expected one of " + names);
+}
+
+constexpr double kMaxRunS = 36000.0;  // simulated time of one sweep / bilateral run: 10 h
+
+/// A sweep section's simulated time (settle + the measurement window of each
+/// frequency, as the sweep runner computes it).
+void sweep_bounds(const Params &p, const std::string &s) {
+  list_in_range(p, s + "freqs_hz", 0.01, 100.0, 100, " Hz");
+  in_range(p, s + "settle_s", 0.0, 3600.0, " s");
+  in_range(p, s + "cycles", 1.0, 1000.0, "");
+  in_range(p, s + "min_measure_s", 0.0, 3600.0, " s");
+  double total = 0.0;
+  for (double f : p.list(s + "freqs_hz")) {
+    const double T = 1.0 / f;
+    total += p.num(s + "settle_s") + std::max(p.num(s + "cycles"), std::ceil(p.num(s + "min_measure_s") / T)) * T;
+  }
+  if (total > kMaxRunS)
+    throw ConfigError("bad value for " + s + "freqs_hz: the sweep would simulate " + std::to_string(total) +
+                      " s (at most " + std::to_string(kMaxRunS) + " s)");
+}
+
+}  // namespace
+
+void check_bounds(const Params &p) {
+  for (const char *side : {"leader", "follower"}) {
+    one_of(p, std::string(side) + ".arm.profile", {"lite6", "fr3"});
+    one_of(p, std::string(side) + ".arm.state_report", {"measured", "commanded"});
+  }
+  one_of(p, "delta6.variant", {"original", "double-springs-roll-pitch"});
+  one_of(p, "delta6.sensing", {"fixed", "fixed-wire", "double"});
+  one_of(p, "follower.damping_on", {"velocity", "velocity_error"});
+  // The world steps every loop: it must run at least as fast as each, and
+  // fast enough for the plate contact (ω = sqrt(k/m), stable for ω·dt < 2).
+  double need = 0.0;
+  std::string why;
+  for (const char *k : {"rates.f_c_hz", "rates.f_admt_hz", "rates.f_impd_hz", "rates.f_tele_hz"}) {
+    if (p.num(k) > need) {
+      need = p.num(k);
+      why = k;
+    }
+  }
+  const double k_plate = p.num("plate.stiffness_npm"), m = p.num("delta6.tcp_mass_kg");
+  if (k_plate > 0 && m > 0) {
+    const double contact = std::sqrt(k_plate / m) / 2.0;
+    if (contact > need) {
+      need = contact;
+      why = "sqrt(plate.stiffness_npm / delta6.tcp_mass_kg) / 2";
+    }
+  }
+  if (p.num("rates.f_physics_hz") < need) {
+    std::ostringstream msg;
+    msg << "bad value for rates.f_physics_hz: must be at least " << std::ceil(need) << " Hz (" << why << ")";
+    throw ConfigError(msg.str());
+  }
+  sweep_bounds(p, "leader_bode.");
+  sweep_bounds(p, "follower_bode.");
+  in_range(p, "leader_bode.amplitude_n", 0.0, 100.0, " N");
+  in_range(p, "follower_bode.amplitude_m", 0.0, 0.1, " m");
+  in_range(p, "collision.velocity", 0.001, 1.0, " m/s");
+  in_range(p, "collision.hold_s", 0.0, 3600.0, " s");
+  in_range(p, "collision.plate_depth_m", 0.0, 0.5, " m");
+  in_range(p, "collision.target_depth_m", 0.0, 0.5, " m");
+  double bil = 0.0;
+  for (const char *k : {"bilateral.approach_s", "bilateral.press_s", "bilateral.drag_s", "bilateral.lift_s",
+                        "bilateral.rest_s"}) {
+    in_range(p, k, 0.0, 3600.0, " s");
+  }
+  in_range(p, "bilateral.repeats", 1.0, 100.0, "");
+  if (p.num("bilateral.repeats") != std::floor(p.num("bilateral.repeats")))
+    throw ConfigError("bad value for bilateral.repeats: must be a whole number");
+  bil = p.num("bilateral.approach_s") + p.num("bilateral.repeats") * (p.num("bilateral.press_s") +
+        p.num("bilateral.drag_s") + p.num("bilateral.lift_s") + p.num("bilateral.rest_s"));
+  if (bil > kMaxRunS)
+    throw ConfigError("bad value for bilateral.repeats: the run would simulate " + std::to_string(bil) +
+                      " s (at most " + std::to_string(kMaxRunS) + " s)");
+  in_range(p, "bilateral.plate_depth_m", 0.0, 0.5, " m");
+  in_range(p, "bilateral.drag_m", -0.5, 0.5, " m");
+  in_range(p, "bilateral.press_force_n", 0.0, 100.0, " N");
+  list_in_range(p, "calibration.delay_s", 0.0, 1.0, 50, " s");
+  list_in_range(p, "calibration.bandwidth_hz", 0.1, 100.0, 50, " Hz");
+  list_in_range(p, "calibration.freqs_hz", 0.01, 100.0, 100, " Hz");
 }
 
 }  // namespace d6sim

@@ -3,8 +3,11 @@
 /// The d6sim parameter set: a YAML file (sim/config/params.yaml) flattened
 /// into dotted names, with typed access and `--set name=value` overrides.
 /// Every name that can be set exists in the file; an unknown name, or a value
-/// of the wrong kind, is a ConfigError whose message names the key.
+/// of the wrong kind, is a ConfigError whose message names the key. A file
+/// with a duplicate key, more than kMaxValues values (anchors and aliases
+/// count every time they expand) or nesting deeper than kMaxDepth is refused.
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include <map>
 #include <stdexcept>
@@ -30,7 +33,11 @@ class Params {
     std::vector<double> list;
   };
 
-  /// Loads and flattens a YAML file; throws ConfigError (file, line, reason).
+  static constexpr size_t kMaxValues = 100000;  ///< numbers + strings + list entries
+  static constexpr int kMaxDepth = 32;
+
+  /// Loads and flattens a YAML file; throws ConfigError (file, line, reason),
+  /// also for a path that is a directory or cannot be read.
   static Params load_file(const std::string &path);
   /// Same from YAML text (for tests).
   static Params load_string(const std::string &yaml);
@@ -55,12 +62,22 @@ class Params {
   /// Overrides applied so far ("name=value", in order), for provenance.
   const std::vector<std::string> &overrides() const { return overrides_; }
   /// JSON object of every parameter (flat dotted names).
-  std::string to_json() const;
+  nlohmann::ordered_json to_json() const;
 
  private:
   const Value &get(const std::string &name, Kind k) const;
   std::map<std::string, Value> v_;
   std::vector<std::string> overrides_;
 };
+
+/// Bounds that keep a run finite and its output bounded, and the allowed
+/// values of the string parameters; throws ConfigError naming the key:
+/// experiment durations 0..3600 s, cycles 1..1000, sweep frequencies
+/// 0.01..100 Hz (at most 100, each sweep's simulated time ≤ 10 h), collision
+/// velocity 1 mm/s..1 m/s, depths 0..0.5 m, bilateral repeats 1..100 (≤ 10 h
+/// in all), calibration grids ≤ 50 values per axis, and rates.f_physics_hz at
+/// least what the world needs: every loop rate and sqrt(k_plate/m_tcp)/2
+/// (the contact's stability).
+void check_bounds(const Params &p);
 
 }  // namespace d6sim

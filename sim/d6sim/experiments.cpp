@@ -19,9 +19,7 @@ void common_metrics(Metrics &m, const std::string &name, const Params &p, const 
   m.str("experiment", name);
   m.str("net", o.net);
   m.num("seed", static_cast<double>(o.seed));
-  std::string ov = "[";
-  for (size_t i = 0; i < p.overrides().size(); ++i) ov += (i ? ", \"" : "\"") + p.overrides()[i] + "\"";
-  m.raw("overrides", ov + "]");
+  m.strs("overrides", p.overrides());
 }
 
 std::string path(const RunOptions &o, const std::string &f) { return o.out_dir + "/" + f; }

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "d6sim/experiments.hpp"
 #include "d6sim/session.hpp"
 
@@ -36,8 +38,11 @@ static const char *kUsage =
     "  --no-plots     skip gnuplot\n"
     "\n"
     "Exit status: 0 ok, 2 usage or parameter error (the message names the key),\n"
-    "1 run-time failure, 130/143 stopped by SIGINT/SIGTERM (the running session\n"
-    "ends at its next physics step; metrics.json is not written).\n";
+    "1 run-time failure (an output file that cannot be written included: files are\n"
+    "written under a temporary name and renamed when complete), 130/143 stopped\n"
+    "by SIGINT/SIGTERM (the running session ends at its next physics step, a\n"
+    "running gnuplot is stopped; metrics.json is not written, and an earlier\n"
+    "run's metrics.json in DIR is removed when a run starts).\n";
 
 // The only process-wide state: the signal that asked the run to stop.
 static volatile std::sig_atomic_t g_stop_signal = 0;
@@ -66,83 +71,100 @@ static void summary(const std::string &name, const Metrics &m) {
 }
 
 int main(int argc, char **argv) {
-  std::vector<std::string> a(argv + 1, argv + argc);
-  if (a.empty()) return usage_error("missing command");
-  if (a[0] == "--help" || a[0] == "-h" || a[0] == "help") {
+  // Options (CLI11). --help is ours (kUsage), so the documented text stays
+  // the one usage text; every parse error is a usage error (exit 2).
+  CLI::App app{"d6sim"};
+  app.set_help_flag();
+  bool help = false;
+  app.add_flag("-h,--help", help);
+  CLI::App *list = app.add_subcommand("list");
+  CLI::App *help_cmd = app.add_subcommand("help");
+  CLI::App *exp = app.add_subcommand("experiment");
+  exp->set_help_flag();
+  std::string name, seed_text, params_file = D6SIM_DEFAULT_PARAMS;
+  std::vector<std::string> sets;
+  bool no_plots = false, exp_help = false;
+  RunOptions o;
+  exp->add_option("NAME", name);
+  exp->add_option("--out", o.out_dir)->type_size(1);
+  exp->add_option("--net", o.net)->type_size(1);
+  exp->add_option("--set", sets)->type_size(1)->allow_extra_args(false);
+  exp->add_option("--seed", seed_text)->type_size(1);
+  exp->add_option("--params", params_file)->type_size(1);
+  exp->add_flag("--no-plots", no_plots);
+  exp->add_flag("-h,--help", exp_help);
+  if (argc < 2) return usage_error("missing command");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError &e) {
+    std::string what = e.what();
+    if (what.empty()) what = "bad command line";
+    return usage_error(what);
+  }
+  if (help || *help_cmd || exp_help) {
     std::fputs(kUsage, stdout);
     return 0;
   }
-  if (a[0] == "list") {
+  if (*list) {
     for (const auto &e : experiments()) std::printf("%-14s %-11s %s\n", e.name, e.figure, e.summary);
     return 0;
   }
-  if (a[0] != "experiment") return usage_error("unknown command '" + a[0] + "'");
-  if (a.size() < 2) return usage_error("experiment: missing NAME (d6sim list)");
-  const ExperimentInfo *ex = find_experiment(a[1]);
-  if (!ex) return usage_error("unknown experiment '" + a[1] + "' (d6sim list)");
-  RunOptions o;
+  if (!*exp) return usage_error("missing command");
+  if (name.empty()) return usage_error("experiment: missing NAME (d6sim list)");
+  const ExperimentInfo *ex = find_experiment(name);
+  if (!ex) return usage_error("unknown experiment '" + name + "' (d6sim list)");
+  if (exp->count("--seed")) {
+    char *end = nullptr;
+    errno = 0;
+    const unsigned long long v = std::strtoull(seed_text.c_str(), &end, 10);
+    if (seed_text.empty() || *end || errno || seed_text[0] == '-')
+      return usage_error("--seed: bad value '" + seed_text + "'");
+    o.seed = v;
+  }
+  o.plots = !no_plots;
   o.stop = &g_stop_signal;
+  // No SA_RESTART: a blocking wait (gnuplot) returns EINTR and sees the flag.
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
-  std::string params_file = D6SIM_DEFAULT_PARAMS;
-  std::vector<std::string> sets;
-  for (size_t i = 2; i < a.size(); ++i) {
-    auto value = [&](const char *opt) -> std::string {
-      if (i + 1 >= a.size()) throw ConfigError(std::string(opt) + " needs a value");
-      return a[++i];
-    };
-    try {
-      if (a[i] == "--out") o.out_dir = value("--out");
-      else if (a[i] == "--net") o.net = value("--net");
-      else if (a[i] == "--set") sets.push_back(value("--set"));
-      else if (a[i] == "--params") params_file = value("--params");
-      else if (a[i] == "--no-plots") o.plots = false;
-      else if (a[i] == "--seed") {
-        const std::string s = value("--seed");
-        char *end = nullptr;
-        errno = 0;
-        const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
-        if (s.empty() || *end || errno || s[0] == '-') throw ConfigError("--seed: bad value '" + s + "'");
-        o.seed = v;
-      } else if (a[i] == "--help" || a[i] == "-h") {
-        std::fputs(kUsage, stdout);
-        return 0;
-      } else {
-        throw ConfigError("unknown option '" + a[i] + "'");
-      }
-    } catch (const ConfigError &e) {
-      return usage_error(e.what());
-    }
-  }
   if (o.out_dir.empty()) return usage_error("experiment: --out DIR is required");
   Params p;
   try {
     p = Params::load_file(params_file);
     for (const auto &s : sets) p.set(s);
     validate_params(p);
+    check_bounds(p);
     if (!p.has("network." + o.net + ".delay_mean_ms"))
       throw ConfigError("--net: unknown network condition '" + o.net + "' (known: local good fair poor)");
   } catch (const ConfigError &e) {
     return usage_error(e.what());
   }
+  const std::string metrics = o.out_dir + "/metrics.json";
+  auto interrupted = [&]() {
+    const int sig = g_stop_signal;
+    std::cerr << "d6sim: " << ex->name << " stopped by " << (sig == SIGTERM ? "SIGTERM" : "SIGINT")
+              << " (partial output in " << o.out_dir << ", no metrics.json)\n";
+    return 128 + sig;
+  };
   try {
     make_dirs(o.out_dir);
+    // An earlier run's metrics.json must not look like this run's result.
+    if (std::remove(metrics.c_str()) != 0 && errno != ENOENT)
+      throw std::runtime_error("cannot remove the earlier " + metrics + ": " + std::strerror(errno));
     Metrics m = ex->run(p, o);
-    m.raw("params", p.to_json());
-    m.write(o.out_dir + "/metrics.json");
-    std::printf("d6sim %s (net %s, seed %llu) -> %s/metrics.json\n", ex->name, o.net.c_str(),
-                static_cast<unsigned long long>(o.seed), o.out_dir.c_str());
+    if (g_stop_signal != 0) return interrupted();  // e.g. during a plot
+    m.obj("params", p.to_json());
+    m.write(metrics);
+    std::printf("d6sim %s (net %s, seed %llu) -> %s\n", ex->name, o.net.c_str(),
+                static_cast<unsigned long long>(o.seed), metrics.c_str());
     summary(ex->name, m);
+    if (std::fflush(stdout) != 0) throw std::runtime_error("cannot write the summary to stdout");
   } catch (const ConfigError &e) {
     return usage_error(e.what());
   } catch (const Interrupted &) {
-    const int sig = g_stop_signal;
-    std::cerr << "d6sim: " << ex->name << " stopped by " << (sig == SIGTERM ? "SIGTERM" : "SIGINT")
-              << " (partial output in " << o.out_dir << ")\n";
-    return 128 + sig;
+    return interrupted();
   } catch (const std::exception &e) {
     std::cerr << "d6sim: " << ex->name << " failed: " << e.what() << "\n";
     return 1;

@@ -65,4 +65,54 @@ if command -v gnuplot >/dev/null; then
   [ -s "$out/c/collision.png" ] || fail "PNG missing"
   head -c 8 "$out/c/collision.png" | od -An -c | grep -q 'P   N   G' || fail "not a PNG"
 fi
+# metrics.json is valid JSON (written by a JSON library) with the overrides.
+py=${D6_PYTHON:-python3}
+[ -x "$py" ] || py=python3
+"$py" -c 'import json,sys; d=json.load(open(sys.argv[1])); assert "collision.velocity=0.2" in d["overrides"]' \
+  "$out/c/metrics.json" || fail "metrics.json is not valid JSON"
+
+# Unbounded runs and YAML defects: exit 2 naming the key / the file.
+for kv in leader_bode.freqs_hz=[1e-300] collision.hold_s=1e30 leader_bode.cycles=-3 rates.f_physics_hz=200; do
+  msg=$("$d6sim" experiment collision --out "$out/x" --set "$kv" 2>&1); rc=$?
+  [ $rc -eq 2 ] && grep -qF "${kv%%=*}" <<<"$msg" || fail "$kv: rc=$rc msg=$msg"
+done
+msg=$("$d6sim" experiment collision --out "$out/x" --params "$out" 2>&1); rc=$?
+[ $rc -eq 2 ] && grep -q "is a directory" <<<"$msg" || fail "--params DIR: rc=$rc msg=$msg"
+{ cat "${D6_SOURCE_DIR:?}/sim/config/params.yaml"; printf 'collision:\n  hold_s: 1\n'; } >"$out/dup.yaml"
+msg=$("$d6sim" experiment collision --out "$out/x" --params "$out/dup.yaml" 2>&1); rc=$?
+[ $rc -eq 2 ] && grep -q "duplicate key 'collision'" <<<"$msg" || fail "duplicate key: rc=$rc msg=$msg"
+
+# Output that cannot be written (a file size limit, as a full disk would):
+# exit 1 naming the file, no metrics.json, no truncated CSV under its name.
+( trap '' XFSZ; ulimit -f 8; exec "$d6sim" experiment collision --out "$out/full" --no-plots \
+    --set collision.velocity=0.2 --set collision.hold_s=1 ) >"$out/full.log" 2>&1; rc=$?
+[ $rc -eq 1 ] && grep -q "cannot write" "$out/full.log" || fail "write error: rc=$rc $(cat "$out/full.log")"
+[ ! -e "$out/full/metrics.json" ] && [ ! -e "$out/full/collision.csv" ] || fail "write error left output files"
+
+# An interrupted run removes an earlier run's metrics.json: none looks current.
+cp -r "$out/c" "$out/again"
+"$d6sim" experiment leader-bode --out "$out/again" --no-plots --set leader_bode.settle_s=1000 >"$out/again.log" 2>&1 &
+pid=$!
+sleep 0.5
+kill -s INT "$pid"
+wait "$pid"; rc=$?
+[ $rc -eq 130 ] && [ ! -e "$out/again/metrics.json" ] || fail "interrupted rerun: rc=$rc, earlier metrics.json kept"
+
+if command -v gnuplot >/dev/null; then
+  # Plotting runs gnuplot without a shell: a quote in --out is a file name.
+  evil="$out/it's \$(touch $out/pwned); \\`touch $out/pwned2\\`"
+  "$d6sim" experiment collision --out "$evil" --set collision.velocity=0.2 --set collision.hold_s=1 \
+    >"$out/evil.log" 2>&1 || fail "quoted --out: $(cat "$out/evil.log")"
+  [ ! -e "$out/pwned" ] && [ ! -e "$out/pwned2" ] || fail "shell injection through --out"
+  [ -s "$evil/collision.png" ] && [ -s "$evil/metrics.json" ] || fail "quoted --out: outputs missing"
+  # SIGINT while gnuplot draws (a long trace): the run stops with 130, no metrics.json.
+  "$d6sim" experiment collision --out "$out/plot" --set collision.velocity=0.2 --set collision.hold_s=200 \
+    >"$out/plot.log" 2>&1 &
+  pid=$!
+  for _ in $(seq 1 600); do [ -e "$out/plot/collision.png.gp" ] && break; sleep 0.1; done
+  kill -s INT "$pid"
+  wait "$pid"; rc=$?
+  [ $rc -eq 130 ] && grep -q "stopped by SIGINT" "$out/plot.log" || fail "SIGINT in gnuplot: rc=$rc $(cat "$out/plot.log")"
+  [ ! -e "$out/plot/metrics.json" ] || fail "SIGINT in gnuplot: metrics.json written"
+fi
 echo "d6sim CLI ok"

@@ -2,6 +2,7 @@
 // overrides by dotted name and 6-vector component; unknown names and bad
 // values are errors that name the key; malformed YAML is an error.
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "d6sim/config.hpp"
@@ -144,8 +145,99 @@ static void test_malformed_yaml(void **state) {
   assert_true(threw);
 }
 
+static std::string load_error(const std::string &yaml) {
+  try {
+    Params::load_string(yaml);
+  } catch (const ConfigError &e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A duplicate key is an error naming it (yaml-cpp would keep one silently);
+// anchors that expand a million-fold, and deep nesting, are refused; a
+// directory given as the parameter file is an error, not an abort.
+static void test_yaml_defects(void **state) {
+  (void)state;
+  std::string e = load_error("a:\n  b: 1\n  c: 2\n  b: 3\n");
+  assert_true(e.find("duplicate key 'a.b'") != std::string::npos);
+  assert_true(e.find("line 4") != std::string::npos);
+  assert_true(load_error("a: {b: 1}\nc: 2\n").empty());
+  // Each level doubles (10 lists of 10 numbers, 2^17 copies: 13 million values).
+  std::string bomb = "l0: &a0 [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n";
+  for (int i = 1; i <= 17; ++i)
+    bomb += "l" + std::to_string(i) + ": &a" + std::to_string(i) + " {x: *a" + std::to_string(i - 1) + ", y: *a" +
+            std::to_string(i - 1) + "}\n";
+  e = load_error(bomb);
+  assert_true(e.find("more than 100000 values") != std::string::npos);
+  std::string deep = "x: 1\n";
+  for (int i = 0; i < 40; ++i) deep = "k" + std::to_string(i) + ": {" + deep.substr(0, deep.size() - 1) + "}\n";
+  e = load_error(deep);
+  assert_true(e.find("nested deeper") != std::string::npos);
+  bool threw = false;
+  try {
+    Params::load_file("/");
+  } catch (const ConfigError &err) {
+    threw = std::string(err.what()).find("is a directory") != std::string::npos;
+  }
+  assert_true(threw);
+}
+
+// Bounds that keep a run finite, string parameters against their allowed
+// values, and the physics rate the world needs: errors name the key.
+static void test_run_bounds(void **state) {
+  (void)state;
+  const Params base = Params::load_file(D6SIM_DEFAULT_PARAMS);
+  d6sim::check_bounds(base);
+  const char *bad[][2] = {
+      {"leader_bode.freqs_hz=[1e-300]", "leader_bode.freqs_hz"},
+      {"collision.hold_s=1e30", "collision.hold_s"},
+      {"collision.velocity=1e-9", "collision.velocity"},
+      {"leader_bode.cycles=-3", "leader_bode.cycles"},
+      {"follower_bode.min_measure_s=-1", "follower_bode.min_measure_s"},
+      {"bilateral.repeats=2.5", "bilateral.repeats"},
+      {"bilateral.repeats=100", "bilateral.repeats"},  // with 1 h phases below
+      {"leader.arm.profile=x\"y", "leader.arm.profile"},
+      {"rates.f_physics_hz=200", "rates.f_physics_hz"},
+      {"rates.f_physics_hz=499", "rates.f_physics_hz"},
+  };
+  for (const auto &b : bad) {
+    Params p = base;
+    p.set(b[0]);
+    if (std::string(b[0]).rfind("bilateral.repeats=100", 0) == 0) p.set("bilateral.press_s=3600");
+    std::string e;
+    try {
+      d6sim::check_bounds(p);
+    } catch (const ConfigError &err) {
+      e = err.what();
+    }
+    if (e.find(b[1]) == std::string::npos) std::printf("%s: '%s'\n", b[0], e.c_str());
+    assert_true(e.find(b[1]) != std::string::npos);
+  }
+  {
+    // 80 frequencies of 0.01 Hz: each in range, the sweep over 10 h.
+    Params q = base;
+    std::string many = "follower_bode.freqs_hz=[0.01";
+    for (int i = 1; i < 80; ++i) many += ",0.01";
+    q.set(many + "]");
+    std::string e;
+    try {
+      d6sim::check_bounds(q);
+    } catch (const ConfigError &err) {
+      e = err.what();
+    }
+    assert_true(e.find("follower_bode.freqs_hz: the sweep would simulate") != std::string::npos);
+  }
+  Params p = base;
+  p.set("rates.f_physics_hz=2000");
+  p.set("leader_bode.settle_s=1000");  // long, but finite and bounded
+  d6sim::check_bounds(p);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_yaml_defects),
+      cmocka_unit_test(test_run_bounds),
       cmocka_unit_test(test_defaults_are_table_ii),
       cmocka_unit_test(test_validate_names_the_key),
       cmocka_unit_test(test_set_overrides),
