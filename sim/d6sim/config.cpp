@@ -80,7 +80,9 @@ void flatten(const YAML::Node &n, const std::string &prefix, std::map<std::strin
     for (const auto &kv : n) {
       if (!kv.first.IsScalar()) throw ConfigError("config: a key that is not a name" + where());
       const std::string k = kv.first.Scalar();
-      if (k.empty() || k.find('.') != std::string::npos || k.find('=') != std::string::npos)
+      // A name: letters, digits, '_' and '-' (it becomes part of a dotted name and a JSON key).
+      if (k.empty() || k.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
+                           std::string::npos)
         throw ConfigError("config: bad key name '" + k + "'" + where());
       const std::string name = prefix.empty() ? k : prefix + "." + k;
       if (!seen.insert(k).second)
