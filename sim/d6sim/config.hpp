@@ -33,8 +33,8 @@ class Params {
     std::vector<double> list;
   };
 
-  static constexpr size_t kMaxValues = 100000;  ///< numbers + strings + list entries
-  static constexpr int kMaxDepth = 32;
+  static constexpr size_t kMaxValues = 10000;  ///< numbers + strings + list entries (params.yaml: ~200)
+  static constexpr int kMaxDepth = 16;
 
   /// Loads and flattens a YAML file; throws ConfigError (file, line, reason),
   /// also for a path that is a directory or cannot be read.

@@ -96,8 +96,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
 
 extern "C" void d6_fuzz_seeds(d6_fuzz_seeds_t *sd) {
   const char *const seeds[] = {
-      "\x01rates:\n  f_physics_hz: 1000\n  f_c_hz: 250\nleader:\n  B: [60, 60, 100, 0.3, 0.3, 0.2]\n"
-      "  notch: {enabled: true, f0_hz: 1.0}\n  arm: {profile: lite6}\n",
+      ("\x01rates:\n  f_physics_hz: 1000\n  f_c_hz: 250\nleader:\n  B: [60, 60, 100, 0.3, 0.3, 0.2]\n"
+       "  notch: {enabled: true, f0_hz: 1.0}\n  arm: {profile: lite6}\n"),
       "\x01a: &x [1, 2, 3]\nb: *x\nc: {d: *x, e: yes, f: \"str\\\"q\"}\n",
       "\x01a:\n  b: 1\n  b: 2\n",
       "\x01- 1\n- 2\n",

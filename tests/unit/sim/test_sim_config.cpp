@@ -169,9 +169,9 @@ static void test_yaml_defects(void **state) {
     bomb += "l" + std::to_string(i) + ": &a" + std::to_string(i) + " {x: *a" + std::to_string(i - 1) + ", y: *a" +
             std::to_string(i - 1) + "}\n";
   e = load_error(bomb);
-  assert_true(e.find("more than 100000 values") != std::string::npos);
+  assert_true(e.find("more than " + std::to_string(Params::kMaxValues) + " values") != std::string::npos);
   std::string deep = "x: 1\n";
-  for (int i = 0; i < 40; ++i) deep = "k" + std::to_string(i) + ": {" + deep.substr(0, deep.size() - 1) + "}\n";
+  for (int i = 0; i < 20; ++i) deep = "k" + std::to_string(i) + ": {" + deep.substr(0, deep.size() - 1) + "}\n";
   e = load_error(deep);
   assert_true(e.find("nested deeper") != std::string::npos);
   bool threw = false;
