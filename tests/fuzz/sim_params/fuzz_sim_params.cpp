@@ -75,7 +75,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   }
   Params p = shipped();
   size_t at = 0;
-  while (at <= text.size()) {
+  // At most 32 assignments per input: each one is checked against a full copy.
+  for (int lines = 0; at <= text.size() && lines < 32; ++lines) {
     const size_t nl = std::min(text.find('\n', at), text.size());
     const std::string line = text.substr(at, nl - at);
     at = nl + 1;
