@@ -525,8 +525,9 @@ int Session::listen() {
   }
   std::fprintf(stderr,
                "received %" PRIu64 " samples (%" PRIu64 " incomplete), lost %" PRIu64 " samples / %" PRIu64
-               " frames, %" PRIu64 " malformed, %" PRIu64 " heartbeats\n",
-               st.samples, st.incomplete_samples, st.lost_samples, st.lost_frames, st.malformed, st.heartbeats);
+               " frames, %" PRIu64 " malformed, %" PRIu64 " heartbeats, %" PRIu64 " dropped at the port\n",
+               st.samples, st.incomplete_samples, st.lost_samples, st.lost_frames, st.malformed, st.heartbeats,
+               port_.stats().rx_overflow);
   return 0;
 }
 
@@ -550,7 +551,7 @@ int main(int argc, char **argv) {
   try {
     port = d6::can::open_port(o.uri);
   } catch (const d6::can::PortError &e) {
-    die(e.what());
+    die(e.what(), e.bad_uri() ? 2 : 1);
   }
   Session s(o, *port);
   s.run_commands();
