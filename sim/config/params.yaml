@@ -71,6 +71,21 @@ hand:                     # operator hand impedance (bilateral runs)
   b_nspm: 15
   k_rot_nm_per_rad: 1.0
   b_rot_nms_per_rad: 0.05
+  start_delay_s: 1.0      # d6sim world (leader): the hand starts this long after the first arm command
+
+gripper:                  # d6sim world: the gripper channel's two ends (1-DOF models, sim/world/gripper.hpp)
+  range_m: [0.0, 0.08]    # opening range of the leader's handle and the follower's gripper
+  handle:                 # leader: the operator's handle, rendering the force reference
+    mass_kg: 0.05
+    finger_k_npm: 200     # the operator's fingers: spring-damper towards finger_target_m
+    finger_b_nspm: 5
+    finger_target_m: 0.04
+    max_force_n: 20
+  parallel:               # follower: position-servoed parallel gripper and the object it squeezes
+    speed_mps: 0.1
+    object_width_m: 0.03
+    object_stiffness_npm: 2000
+    default_force_limit_n: 20
 
 server:                   # the teleop path's topology
   # legs: 1 = one emulated link per direction (default); 2 = leader-client ->

@@ -1,6 +1,8 @@
 #include "d6sim/analysis.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace d6sim {
 
@@ -57,6 +59,59 @@ double bandwidth_3db_hz(const std::vector<BodePoint> &pts) {
     }
   }
   return -1.0;
+}
+
+}  // namespace d6sim
+
+namespace d6sim {
+
+BilateralScore::BilateralScore(std::vector<TimeWindow> drag_windows_s)
+    : drags_(std::move(drag_windows_s)), osc_(drags_.size()) {}
+
+void BilateralScore::add_power(double p_hand_w, double p_env_w, double dt_s) {
+  e_ += (p_hand_w + p_env_w) * dt_s;
+  ein_ += p_hand_w * dt_s;
+  emin_ = std::min(emin_, e_);
+}
+
+void BilateralScore::add_force(double t_s, double fext_z_n, double wl_z_n, double contact_n) {
+  t_last_ = t_s;
+  any_ = true;
+  if (contact_n > 0.5) {
+    if (in_contact_since_ < 0) in_contact_since_ = t_s;
+    if (t_s - in_contact_since_ >= 0.3) {
+      sum_ += -fext_z_n;
+      se_ += (fext_z_n + wl_z_n) * (fext_z_n + wl_z_n);  // F^F_ext vs −W^L (hand) along z
+      ++n_;
+    }
+  } else {
+    in_contact_since_ = -1;
+  }
+  for (size_t i = 0; i < drags_.size(); ++i)
+    if (t_s >= drags_[i].a && t_s <= drags_[i].b) {
+      osc_[i].mu += fext_z_n;
+      osc_[i].m2 += fext_z_n * fext_z_n;
+      ++osc_[i].k;
+    }
+}
+
+void BilateralScore::write(Metrics &m) const {
+  std::vector<double> osc;
+  for (const Osc &o : osc_) {
+    if (o.k > 1) {
+      const double mu = o.mu / o.k;
+      osc.push_back(std::sqrt(std::max(0.0, o.m2 / o.k - mu * mu)));
+    }
+  }
+  m.num("E_sum_min_j", emin_);
+  m.num("E_sum_final_j", e_);
+  m.num("E_hand_in_j", ein_);
+  m.num("P_sum_avg_w", any_ && t_last_ > 0 ? e_ / t_last_ : NAN);
+  m.num("contact_force_mean_n", n_ ? sum_ / static_cast<double>(n_) : NAN);
+  m.num("force_tracking_rmse_n", n_ ? std::sqrt(se_ / static_cast<double>(n_)) : NAN);
+  m.num("contact_samples", static_cast<double>(n_));
+  m.arr("drag_force_osc_std_n", osc);
+  m.num("osc_growth_ratio", osc.size() >= 2 && osc.front() > 0 ? osc.back() / osc.front() : NAN);
 }
 
 }  // namespace d6sim

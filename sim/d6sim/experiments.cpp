@@ -383,7 +383,7 @@ Metrics run_collision(const Params &p, const RunOptions &o) {
 
 // ------------------------------------------------------------ bilateral
 
-Metrics run_bilateral(const Params &p, const RunOptions &o) {
+BilateralHand bilateral_hand(const Params &p, const Vec6 &x0) {
   const std::string e = "bilateral.";
   const double plate = p.num(e + "plate_depth_m"), press = p.num(e + "press_force_n"), drag = p.num(e + "drag_m");
   const double ta = p.num(e + "approach_s"), tp = p.num(e + "press_s"), td = p.num(e + "drag_s"),
@@ -391,18 +391,12 @@ Metrics run_bilateral(const Params &p, const RunOptions &o) {
   const int reps = static_cast<int>(p.num(e + "repeats"));
   if (reps < 1 || reps > 20) throw ConfigError(e + "repeats must be in 1..20");
   const HandParams hp = hand_params(p);
-  SessionConfig sc = session_config(o, o.seed);
-  sc.leader = true;
-  sc.follower = true;
-  sc.follower_plate_depth_m = plate;
-  Session s(p, sc);
   // The operator's hand target: down to where, with the hand's own stiffness
   // in series with the follower's K_z, the static contact force is press_force;
   // hold, drag along x, lift, come back; repeated.
   const double Kz = p.vec6("follower.K")[2];
   const double depth = plate + press * (1.0 / hp.k_npm + 1.0 / Kz);
   std::vector<Trajectory::Waypoint> w;
-  const Vec6 x0 = s.leader()->tcp_pose();
   auto at = [&](double dx, double dz) {
     Vec6 v = x0;
     v[0] += dx;
@@ -412,10 +406,7 @@ Metrics run_bilateral(const Params &p, const RunOptions &o) {
   double t = 0.5;
   w.push_back({0.0, at(0, 0)});
   w.push_back({t, at(0, 0)});
-  struct Window {
-    double a, b;
-  };
-  std::vector<Window> drags;
+  std::vector<TimeWindow> drags;
   for (int r = 0; r < reps; ++r) {
     w.push_back({t += ta, at(0, depth)});
     w.push_back({t += tp, at(0, depth)});
@@ -425,7 +416,21 @@ Metrics run_bilateral(const Params &p, const RunOptions &o) {
     w.push_back({t += tl, at(drag, 0)});
     w.push_back({t += trest, at(0, 0)});
   }
-  const Trajectory hand(w);
+  return BilateralHand{Trajectory(w), drags, depth};
+}
+
+Metrics run_bilateral(const Params &p, const RunOptions &o) {
+  const double plate = p.num("bilateral.plate_depth_m");
+  const int reps = static_cast<int>(p.num("bilateral.repeats"));
+  const HandParams hp = hand_params(p);
+  SessionConfig sc = session_config(o, o.seed);
+  sc.leader = true;
+  sc.follower = true;
+  sc.follower_plate_depth_m = plate;
+  Session s(p, sc);
+  const Vec6 x0 = s.leader()->tcp_pose();
+  const BilateralHand bh = bilateral_hand(p, x0);
+  const Trajectory &hand = bh.trajectory;
   const double t_end = hand.duration_s() + 0.5;
   Vec6 fhand = Vec6::Zero();
   s.before_step = [&](Session &ss) {
@@ -436,8 +441,7 @@ Metrics run_bilateral(const Params &p, const RunOptions &o) {
   const Vec6 xf0 = s.follower()->tcp_pose();
   Trace tr({"t_s", "dz_L_mm", "dz_F_mm", "dx_L_mm", "dx_F_mm", "F_hand_z_n", "W_L_z_n", "F_ext_F_z_n", "P_sum_w",
             "E_sum_j", "P_hand_w", "P_env_w"});
-  double E = 0, Emin = 0, Ein = 0;
-  std::vector<double> T, fext, wl, fc;
+  BilateralScore score(bh.drag_windows_s);
   const double dt = s.world().dt_s();
   while (s.t_s() < t_end - 1e-9) {
     s.step();
@@ -445,60 +449,19 @@ Metrics run_bilateral(const Params &p, const RunOptions &o) {
     const Vec6 vl = s.leader()->tcp_twist(), vf = s.follower()->tcp_twist();
     const double Ph = fhand.dot(vl);
     const double Pe = s.follower()->contact_wrench().dot(vf);
-    E += (Ph + Pe) * dt;
-    Ein += Ph * dt;
-    Emin = std::min(Emin, E);
+    score.add_power(Ph, Pe, dt);
     const double Fext = s.follower()->sample().wrench_tcp[2];
     const double WL = s.leader()->sample().wrench_tcp[2];
-    T.push_back(tt);
-    fext.push_back(Fext);
-    wl.push_back(WL);
-    fc.push_back(-s.follower()->contact_wrench()[2]);
+    score.add_force(tt, Fext, WL, -s.follower()->contact_wrench()[2]);
     if (s.world().t_ns() % 10000000 == 0)
       tr.row({tt, 1e3 * (s.leader()->tcp_pose()[2] - x0[2]), 1e3 * (s.follower()->tcp_pose()[2] - xf0[2]),
               1e3 * (s.leader()->tcp_pose()[0] - x0[0]), 1e3 * (s.follower()->tcp_pose()[0] - xf0[0]), fhand[2], WL,
-              Fext, Ph + Pe, E, Ph, Pe});
-  }
-  // Contact samples: the plate force above 0.5 N for at least 0.3 s.
-  double sum = 0, se = 0;
-  int n = 0;
-  double in_contact_since = -1;
-  for (size_t i = 0; i < T.size(); ++i) {
-    if (fc[i] > 0.5) {
-      if (in_contact_since < 0) in_contact_since = T[i];
-      if (T[i] - in_contact_since >= 0.3) {
-        sum += -fext[i];
-        se += (fext[i] + wl[i]) * (fext[i] + wl[i]);  // F^F_ext vs −W^L (hand) along z
-        ++n;
-      }
-    } else {
-      in_contact_since = -1;
-    }
-  }
-  // Oscillation amplitude of the follower's contact force in each drag window.
-  std::vector<double> osc;
-  for (const auto &win : drags) {
-    double mu = 0, m2 = 0;
-    int k = 0;
-    for (size_t i = 0; i < T.size(); ++i)
-      if (T[i] >= win.a && T[i] <= win.b) mu += fext[i], m2 += fext[i] * fext[i], ++k;
-    if (k > 1) {
-      mu /= k;
-      osc.push_back(std::sqrt(std::max(0.0, m2 / k - mu * mu)));
-    }
+              Fext, Ph + Pe, score.energy_j(), Ph, Pe});
   }
   Metrics m;
   common_metrics(m, "bilateral", p, o);
-  m.num("E_sum_min_j", Emin);
-  m.num("E_sum_final_j", E);
-  m.num("E_hand_in_j", Ein);
-  m.num("P_sum_avg_w", E / T.back());
-  m.num("contact_force_mean_n", n ? sum / n : NAN);
-  m.num("force_tracking_rmse_n", n ? std::sqrt(se / n) : NAN);
-  m.num("contact_samples", n);
-  m.arr("drag_force_osc_std_n", osc);
-  m.num("osc_growth_ratio", osc.size() >= 2 && osc.front() > 0 ? osc.back() / osc.front() : NAN);
-  m.num("hand_depth_m", depth);
+  score.write(m);
+  m.num("hand_depth_m", bh.depth_m);
   m.num("packets_sent", static_cast<double>(s.packets_sent()));
   m.num("packets_lost", static_cast<double>(s.packets_lost()));
   m.num("leader_faults", static_cast<double>(s.leader_faults()));

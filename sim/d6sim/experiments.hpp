@@ -8,7 +8,9 @@
 #include <vector>
 
 #include "d6sim/config.hpp"
+#include "d6sim/analysis.hpp"
 #include "d6sim/output.hpp"
+#include "world/hand.hpp"
 
 namespace d6sim {
 
@@ -36,5 +38,18 @@ Metrics run_follower_bode(const Params &p, const RunOptions &o);
 Metrics run_collision(const Params &p, const RunOptions &o);
 Metrics run_bilateral(const Params &p, const RunOptions &o);
 Metrics run_calibrate_leader(const Params &p, const RunOptions &o);
+
+/// The bilateral experiment's operator hand (params bilateral.*, hand.k_npm,
+/// follower.K): from the leader TCP's start pose x0, rest 0.5 s, then per
+/// repeat down to the depth where the hand's stiffness in series with K^F_z
+/// gives press_force_n on the plate, hold, drag along x, lift, come back.
+/// Used by `d6sim experiment bilateral` and by the leader's `d6sim world`.
+struct BilateralHand {
+  Trajectory trajectory;                  ///< hand pose vs time from the hand's start (s)
+  std::vector<TimeWindow> drag_windows_s; ///< where each drag's force oscillation is measured
+  double depth_m;                         ///< hand target depth below x0
+};
+/// Throws ConfigError naming the key (bilateral.repeats in 1..20, hand.*).
+BilateralHand bilateral_hand(const Params &p, const Vec6 &x0);
 
 }  // namespace d6sim

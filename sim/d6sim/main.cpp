@@ -12,6 +12,7 @@
 
 #include "d6sim/experiments.hpp"
 #include "d6sim/session.hpp"
+#include "d6sim/world_cmd.hpp"
 
 using namespace d6sim;
 
@@ -19,6 +20,7 @@ static const char *kUsage =
     "usage: d6sim list\n"
     "       d6sim experiment NAME --out DIR [--net local|good|fair|poor] [--set key=value]...\n"
     "                         [--seed N] [--params FILE] [--no-plots]\n"
+    "       d6sim world --side leader|follower --arm-port PORT [--counts udp:HOST:PORT] ... (d6sim world --help)\n"
     "       d6sim --help\n"
     "\n"
     "Runs one of the paper's experiments (Sec. V) in the simulated two-arm world\n"
@@ -72,6 +74,7 @@ int main(int argc, char **argv) {
     std::fputs(kUsage, stdout);
     return 0;
   }
+  if (a[0] == "world") return world_main(argc - 1, argv + 1);
   if (a[0] == "list") {
     for (const auto &e : experiments()) std::printf("%-14s %-11s %s\n", e.name, e.figure, e.summary);
     return 0;
