@@ -1,0 +1,55 @@
+#pragma once
+/// @file log_reader.hpp
+/// Reading an LCM log (lcm-logger's format) with liblcm's lcm_eventlog_* C
+/// API, and naming the d6lcm type of a message by its LCM fingerprint.
+#include <lcm/eventlog.h>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace d6log {
+
+struct LogError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Event {
+  int64_t timestamp_us = 0;  ///< the logger's receive time
+  std::string channel;
+  std::vector<uint8_t> data;
+};
+
+class LogReader {
+ public:
+  /// Throws LogError when the file cannot be opened.
+  explicit LogReader(const std::string &path);
+  ~LogReader();
+  LogReader(const LogReader &) = delete;
+  LogReader &operator=(const LogReader &) = delete;
+  /// The next event; false at the end of the log or at a cut (a truncated last
+  /// event is not returned: the log reads up to the cut).
+  bool next(Event &e);
+  /// True when the log ended inside an event (bytes left after the last whole one).
+  bool truncated() const;
+
+ private:
+  lcm_eventlog_t *log_ = nullptr;
+  int64_t size_ = 0;
+  int64_t good_end_ = 0;  ///< file offset after the last whole event
+};
+
+/// The 8-byte LCM fingerprint that starts every encoded message (0 if shorter).
+int64_t fingerprint(const std::vector<uint8_t> &data);
+/// The d6lcm type with that fingerprint ("" if none).
+std::string type_name(int64_t fp);
+
+/// Decodes data as T when its fingerprint is T's and it decodes whole.
+template <class T>
+bool decode_as(const std::vector<uint8_t> &data, T &out) {
+  if (fingerprint(data) != T::getHash()) return false;
+  return out.decode(data.data(), 0, static_cast<int>(data.size())) == static_cast<int>(data.size());
+}
+
+}  // namespace d6log
