@@ -213,7 +213,7 @@ int run_post(const ProcessSpec &spec, const std::string &log_dir, double timeout
   spawn(one[0], log_dir);
   spdlog::info("event=post_start name={} pid={}", spec.name, one[0].pid);
   const int64_t until = rt::now_ns() + static_cast<int64_t>(timeout_s * 1e9);
-  while (!one[0].exited && rt::now_ns() < until && !rt::stop_requested()) {
+  while (!one[0].exited && rt::now_ns() < until) {
     pump(one, 50, -1);
     reap(one);
   }
@@ -252,7 +252,7 @@ int main(int argc, char **argv) {
       ->check(CLI::IsMember({"local", "good", "fair", "poor"}));
   app.add_option("--duration", duration_s, "stop everything after S seconds (0: run until SIGINT/SIGTERM)")
       ->check(CLI::Range(0.0, 86400.0));
-  app.add_option("--lcm-url", lcm_url, "${lcm_url}: the LCM URL the processes share");
+  auto *url_opt = app.add_option("--lcm-url", lcm_url, "${lcm_url}: the LCM URL the processes share (default: the file's vars.lcm_url, else the runtime's default)");
   app.add_option("--seed", seed, "${seed}");
   app.add_option("--var", var_sets, "NAME=VALUE: set a variable (repeatable)");
   app.add_option("--stop-wait", int_wait_s, "seconds to wait after SIGINT before SIGTERM")->check(CLI::Range(0.1, 60.0));
@@ -283,7 +283,11 @@ int main(int argc, char **argv) {
                                                   {"launch_dir", abs_dir_of(file)},
                                                   {"seed", std::to_string(seed)}};
     vars = builtin;
+    // A file may give its own lcm_url (a side's own bus); --lcm-url still wins.
+    if (lf.vars.count("lcm_url") && url_opt->count() == 0) builtin["lcm_url"] = lf.vars["lcm_url"];
+    vars = builtin;
     for (const auto &v : lf.vars) {
+      if (v.first == "lcm_url") continue;
       if (builtin.count(v.first)) throw LaunchError("vars." + v.first + ": is a built-in variable");
       vars[v.first] = d6::launch::substitute(v.second, builtin);
     }

@@ -1,0 +1,72 @@
+# The whole simulated bilateral run on one machine (d6-launch):
+#   d6-launch sim/launch/bilateral.yaml --net NET --duration S --out DIR
+# Per side: d6sim world -> delta6-virtual (firmware loop) -> udp: CAN bus ->
+# delta6d -> LCM -> node -> LCM -> armd --driver sim -> world. Both sides share
+# one LCM URL with the channel prefixes L. and F. so that one lcm-logger
+# records everything (DIR/run.lcmlog); the teleop leg (TELEOP_SETPOINT /
+# TELEOP_FEEDBACK, no prefix) goes through the nodes' network model (--net).
+# Each side has its own CAN bus (group/port) and its own UDP ports; override
+# any of them with --var NAME=VALUE (tests use their own).
+vars:
+  params: "${launch_dir}/../config/params.yaml"
+  can_l: "udp:239.255.6.6:7611"
+  can_f: "udp:239.255.6.6:7612"
+  counts_l: "7621"
+  counts_f: "7622"
+  arm_l: "7631"
+  arm_f: "7632"
+
+processes:
+  - name: logger
+    role: recorder
+    argv: [lcm-logger, "--lcm-url=${lcm_url}", --quiet, --force, "${out}/run.lcmlog"]
+
+  - name: world-L
+    after: logger
+    delay_s: 0.3
+    argv: ["${bin}/d6sim", world, --side, leader, --lcm-url, "${lcm_url}", --set, lcm.prefix=L.,
+           --arm-port, "${arm_l}", --counts, "udp:127.0.0.1:${counts_l}", --params, "${params}", "--set", "world.seed=${seed}"]
+  - name: world-F
+    after: logger
+    delay_s: 0.3
+    argv: ["${bin}/d6sim", world, --side, follower, --lcm-url, "${lcm_url}", --set, lcm.prefix=F.,
+           --arm-port, "${arm_f}", --counts, "udp:127.0.0.1:${counts_f}", --params, "${params}", "--set", "world.seed=${seed}"]
+
+  - name: sensor-L
+    after: world-L
+    argv: ["${bin}/delta6-virtual", --can, "${can_l}", --counts, "udp:127.0.0.1:${counts_l}", --quiet]
+  - name: sensor-F
+    after: world-F
+    argv: ["${bin}/delta6-virtual", --can, "${can_f}", --counts, "udp:127.0.0.1:${counts_f}", --quiet]
+
+  - name: delta6d-L
+    after: sensor-L
+    delay_s: 0.2
+    argv: ["${bin}/delta6d", --can, "${can_l}", --lcm-url, "${lcm_url}", --set, lcm.prefix=L.]
+  - name: delta6d-F
+    after: sensor-F
+    delay_s: 0.2
+    argv: ["${bin}/delta6d", --can, "${can_f}", --lcm-url, "${lcm_url}", --set, lcm.prefix=F.]
+
+  - name: armd-L
+    after: world-L
+    delay_s: 0.2
+    argv: ["${bin}/armd", --driver, sim, --sim-port, "${arm_l}", --lcm-url, "${lcm_url}", --set, lcm.prefix=L.]
+  - name: armd-F
+    after: world-F
+    delay_s: 0.2
+    argv: ["${bin}/armd", --driver, sim, --sim-port, "${arm_f}", --lcm-url, "${lcm_url}", --set, lcm.prefix=F.]
+
+  - name: d6-follower
+    after: delta6d-F
+    delay_s: 0.5
+    argv: ["${bin}/d6-follower", --net, "${net}", --lcm-url, "${lcm_url}", --set, lcm.prefix=F.]
+  - name: d6-leader
+    after: delta6d-L
+    delay_s: 0.5
+    argv: ["${bin}/d6-leader", --net, "${net}", --lcm-url, "${lcm_url}", --set, lcm.prefix=L.]
+
+post:
+  - name: metrics
+    argv: ["${bin}/d6-log", metrics, "${out}/run.lcmlog", --out, "${out}/metrics.json", --params, "${params}",
+           --leader-prefix, L., --follower-prefix, F.]

@@ -1,0 +1,40 @@
+# One side of the simulated bilateral set-up (leader), as its own "robot PC":
+#   d6-launch sim/launch/leader.yaml --net NET --out DIR
+# d6sim world --side leader -> delta6-virtual -> udp: CAN bus -> delta6d -> LCM
+# -> d6-leader -> LCM -> armd --driver sim -> world, on this side's own LCM bus
+# (no channel prefix, as on a real robot host). The teleop leg goes over
+# ${teleop_url}, which the follower side's launch file shares. Run
+# sim/launch/follower.yaml beside it for a bilateral run in two launches;
+# sim/launch/bilateral.yaml does both in one (one bus, prefixes L./F.).
+vars:
+  lcm_url: "udpm://239.255.76.67:7667?ttl=0"   # this side's bus (--lcm-url overrides)
+  teleop_url: "udpm://239.255.76.67:7690?ttl=0"  # shared with the follower side
+  params: "${launch_dir}/../config/params.yaml"
+  can: "udp:239.255.6.6:7613"
+  counts: "7623"
+  arm: "7633"
+
+processes:
+  - name: logger
+    role: recorder
+    argv: [lcm-logger, "--lcm-url=${lcm_url}", --quiet, --force, "${out}/leader.lcmlog"]
+  - name: world
+    after: logger
+    delay_s: 0.3
+    argv: ["${bin}/d6sim", world, --side, leader, --lcm-url, "${lcm_url}", --arm-port, "${arm}",
+           --counts, "udp:127.0.0.1:${counts}", --params, "${params}", --set, "world.seed=${seed}"]
+  - name: sensor
+    after: world
+    argv: ["${bin}/delta6-virtual", --can, "${can}", --counts, "udp:127.0.0.1:${counts}", --quiet]
+  - name: delta6d
+    after: sensor
+    delay_s: 0.2
+    argv: ["${bin}/delta6d", --can, "${can}", --lcm-url, "${lcm_url}"]
+  - name: armd
+    after: world
+    delay_s: 0.2
+    argv: ["${bin}/armd", --driver, sim, --sim-port, "${arm}", --lcm-url, "${lcm_url}"]
+  - name: d6-leader
+    after: delta6d
+    delay_s: 0.5
+    argv: ["${bin}/d6-leader", --net, "${net}", --lcm-url, "${lcm_url}", --set, "teleop.url=${teleop_url}"]
