@@ -1,0 +1,124 @@
+// d6-launch's launch file (host/tools/d6-launch/launch.hpp): parsing and
+// ${var} substitution. Round trip: random argument strings with random
+// variable references (fixed seed) expand to the same text built directly;
+// malformed files and references are errors naming the entry and key.
+#include <cstring>
+#include <map>
+#include <string>
+
+#include "d6_splitmix.h"
+#include "launch.hpp"
+// CMocka last: its fail() macro clashes with the standard library headers.
+#include "cmocka_cxx.hpp"
+
+using namespace d6::launch;
+
+static void test_parse(void **) {
+  const LaunchFile f = parse_launch(R"(
+vars: {a: "1"}
+processes:
+  - {name: rec, role: recorder, argv: [lcm-logger, "${out}/x"]}
+  - name: w
+    after: rec
+    delay_s: 0.25
+    env: {K: "${a}"}
+    argv: ["${bin}/d6sim", world]
+post:
+  - {name: m, argv: [echo, done]}
+)");
+  assert_int_equal(f.processes.size(), 2);
+  assert_true(f.processes[0].recorder);
+  assert_false(f.processes[1].recorder);
+  assert_string_equal(f.processes[1].after.c_str(), "rec");
+  assert_true(f.processes[1].delay_s == 0.25);
+  assert_int_equal(f.post.size(), 1);
+  const LaunchFile g = expand(f, {{"out", "/o"}, {"bin", "/b"}, {"a", "1"}});
+  assert_string_equal(g.processes[0].argv[1].c_str(), "/o/x");
+  assert_string_equal(g.processes[1].argv[0].c_str(), "/b/d6sim");
+  assert_string_equal(g.processes[1].env.at("K").c_str(), "1");
+}
+
+static void expect_error(const std::string &yaml, const std::string &needle) {
+  try {
+    parse_launch(yaml);
+  } catch (const LaunchError &e) {
+    if (std::string(e.what()).find(needle) == std::string::npos) {
+      print_error("error '%s' lacks '%s'\n", e.what(), needle.c_str());
+      fail();
+    }
+    return;
+  }
+  print_error("no error for: %s\n", yaml.c_str());
+  fail();
+}
+
+static void test_errors(void **) {
+  expect_error("", "expected a map");
+  expect_error("processes: []", "processes: missing or empty");
+  expect_error("processes: [{argv: [x]}]", "processes[0].name");
+  expect_error("processes: [{name: 'a b', argv: [x]}]", "processes[0].name");
+  expect_error("processes: [{name: a}]", "processes[0].argv: missing");
+  expect_error("processes: [{name: a, argv: []}]", "processes[0].argv: expected a non-empty list");
+  expect_error("processes: [{name: a, argv: [[1]]}]", "processes[0].argv[0]");
+  expect_error("processes: [{name: a, argv: [x], after: a}]", "processes[0].after");
+  expect_error("processes: [{name: a, argv: [x], delay_s: x}]", "processes[0].delay_s");
+  expect_error("processes: [{name: a, argv: [x], env: [1]}]", "processes[0].env");
+  expect_error("processes: [{name: a, argv: [x]}]\npost: [{name: a, argv: [y]}]", "used twice");
+  expect_error("processes: [{name: a, argv: [x]}]\npost: [{name: p, argv: [y], after: a}]", "post[0].after: unknown key");
+  expect_error("processes: [{name: a, argv: [x]}]\nextra: 1", "extra: unknown key");
+  expect_error("processes: [{name: a, argv: [x]\n", "YAML");
+  assert_string_equal(substitute("$$HOME ${x}$", {{"x", "1"}}).c_str(), "$HOME 1$");
+  try {
+    substitute("${x", {{"x", "1"}});
+    fail();
+  } catch (const LaunchError &e) {
+    assert_non_null(std::strstr(e.what(), "unclosed"));
+  }
+  try {
+    expand(parse_launch("processes: [{name: a, argv: [\"${nope}\"]}]"), {});
+    fail();
+  } catch (const LaunchError &e) {
+    assert_non_null(std::strstr(e.what(), "a: unknown variable ${nope}"));
+  }
+}
+
+static void test_substitute_round_trip(void **) {
+  uint64_t s = 2026;
+  const char *names[] = {"out", "net", "bin", "lcm_url", "x_1"};
+  std::map<std::string, std::string> vars;
+  for (const char *n : names) vars[n] = "<" + std::string(n) + ":" + std::to_string(d6_splitmix64(&s) % 1000) + ">";
+  for (int k = 0; k < 500; ++k) {
+    std::string in, want;
+    const int parts = static_cast<int>(d6_splitmix64(&s) % 8);
+    for (int i = 0; i < parts; ++i) {
+      switch (d6_splitmix64(&s) % 4) {
+        case 0: {
+          const char *n = names[d6_splitmix64(&s) % 5];
+          in += "${" + std::string(n) + "}";
+          want += vars[n];
+          break;
+        }
+        case 1:
+          in += "$$";
+          want += "$";
+          break;
+        default: {
+          const char alphabet[] = "abc/:.-_ {}=";
+          const char c = alphabet[d6_splitmix64(&s) % (sizeof alphabet - 1)];
+          in += c;
+          want += c;
+        }
+      }
+    }
+    assert_string_equal(substitute(in, vars).c_str(), want.c_str());
+  }
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_parse),
+      cmocka_unit_test(test_errors),
+      cmocka_unit_test(test_substitute_round_trip),
+  };
+  return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
