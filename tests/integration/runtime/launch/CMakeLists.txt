@@ -1,3 +1,5 @@
 # d6-launch with small shell processes, and the shipped launch files.
 d6_add_script_test(NAME test_launch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_launch.sh ${D6_BIN_DIR}/d6-launch
                    ${CMAKE_SOURCE_DIR} TIMEOUT 120)
+d6_add_script_test(NAME test_bilateral_launch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bilateral_launch.sh ${D6_BIN_DIR}
+                   ${CMAKE_SOURCE_DIR} TIMEOUT 180)
