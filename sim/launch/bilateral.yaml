@@ -15,11 +15,15 @@ vars:
   counts_f: "7622"
   arm_l: "7631"
   arm_f: "7632"
+  # The recorder takes every channel (~5000 messages/s): a larger socket
+  # receive buffer than the default (capped by net.core.rmem_max), so it keeps
+  # up on a loaded machine. lcm_url must already carry an option (?ttl=0).
+  logger_url: "${lcm_url}&recv_buf_size=4194304"
 
 processes:
   - name: logger
     role: recorder
-    argv: [lcm-logger, "--lcm-url=${lcm_url}", --quiet, --force, "${out}/run.lcmlog"]
+    argv: [lcm-logger, "--lcm-url=${logger_url}", --quiet, --force, "${out}/run.lcmlog"]
 
   - name: world-L
     after: logger
