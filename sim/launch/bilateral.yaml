@@ -16,8 +16,8 @@ vars:
   arm_l: "7631"
   arm_f: "7632"
   # The recorder takes every channel (~5000 messages/s): a larger socket
-  # receive buffer than the default (capped by net.core.rmem_max), so it keeps
-  # up on a loaded machine. lcm_url must already carry an option (?ttl=0).
+  # receive buffer than the default (capped by net.core.rmem_max), so bursts
+  # do not overflow it. lcm_url must already carry an option (?ttl=0).
   logger_url: "${lcm_url}&recv_buf_size=4194304"
 
 processes:
