@@ -31,6 +31,7 @@
 #include "runtime/health.hpp"
 #include "runtime/loop.hpp"
 #include "runtime/process.hpp"
+#include "runtime/report.hpp"
 #include "world/gripper.hpp"
 
 namespace d6sim {
@@ -428,6 +429,7 @@ int world_main(int argc, char **argv) {
   rt::install_stop_handlers();
   try {
     SideWorld w(p, cfg, side);
+    rt::RunReport rep("world-" + side);  // wall and CPU time from here (--stats)
     rt::apply_realtime(static_cast<int>(cfg.integer("world.rt_priority", 1, 99)), !co.no_realtime);
     rt::PeriodicLoop loop(w.dt_ns());
     // World time follows the wall clock: a tick that woke late (the machine is
@@ -452,6 +454,18 @@ int world_main(int argc, char **argv) {
       w.publish_health(now, loop, false);
     }
     w.publish_health(rt::now_ns(), loop, true, d6lcm::node_health_t::STATE_STOPPING);
+    if (!co.stats_path.empty()) {
+      rep.histogram("loop_jitter", loop.jitter());
+      rep.value("deadline_misses", static_cast<double>(loop.deadline_misses()));
+      rep.value("lag_resyncs", static_cast<double>(resyncs));
+      rep.value("sim_t_s", w.sim_t_s());
+      rep.value("arm_requests", static_cast<double>(w.requests()));
+      rep.value("invalid", static_cast<double>(w.invalid()));
+      if (!rep.write(co.stats_path)) {
+        spdlog::error("event=failure reason=\"cannot write --stats {}: {}\"", co.stats_path, std::strerror(errno));
+        return rt::kExitFailure;
+      }
+    }
     spdlog::info("event=stop signal={} sim_t_s={:.3f} requests={} invalid={} deadline_misses={} jitter_p99_us={:.1f}",
                  rt::stop_signal(), w.sim_t_s(), w.requests(), w.invalid(), loop.deadline_misses(),
                  1e-3 * static_cast<double>(loop.jitter().percentile_ns(0.99)));

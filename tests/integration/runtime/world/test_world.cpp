@@ -8,7 +8,8 @@
 //   followed; SIGINT: exit 0.
 // - follower: a descent onto the plate gives a contact force on SIM_TRUTH and
 //   changes the counts; the parallel gripper closes on the object up to the
-//   commanded force limit (reply and truth); a stale request_seq is not applied.
+//   commanded force limit (reply and truth); a stale request_seq is not applied;
+//   --stats writes the run report at exit.
 // Every wait is bounded; the world is stopped by its PID; the LCM URL and the
 // UDP ports are this test's own.
 #include <arpa/inet.h>
@@ -279,8 +280,9 @@ void test_follower(void **) {
     tr.last = m;
     ++tr.n;
   });
+  const std::string stats = "/tmp/d6-test-world-" + std::to_string(getpid()) + ".json";
   World w({"--side", "follower", "--arm-port", std::to_string(arm_port), "--lcm-url", url(), "--set", "lcm.prefix=U.",
-           "--set", "sim.bilateral.plate_depth_m=0.02"});
+           "--set", "sim.bilateral.plate_depth_m=0.02", "--stats", stats});
   ArmLink arm(arm_port);
   std::optional<d6lcm::sim_arm_reply_t> rep;
   for (int k = 0; k < 30 && !rep; ++k) rep = arm.call(request(1, nullptr, 0), 100);
@@ -328,6 +330,17 @@ void test_follower(void **) {
   assert_true(std::fabs(rep->gripper.force_n - 8.0) < 0.05);
   assert_true(std::fabs(rep->gripper.position_m - (0.03 - 8.0 / 2000)) < 1e-4);
   assert_int_equal(w.interrupt(5.0), 0);
+  // --stats: the run report with the loop's jitter and the link's requests.
+  FILE *f = std::fopen(stats.c_str(), "r");
+  assert_non_null(f);
+  char buf[4096];
+  const size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+  buf[n] = 0;
+  std::fclose(f);
+  std::remove(stats.c_str());
+  assert_non_null(std::strstr(buf, "\"loop_jitter\""));
+  assert_non_null(std::strstr(buf, "\"arm_requests\""));
+  assert_non_null(std::strstr(buf, "\"node\": \"world-follower\""));
 }
 
 }  // namespace
