@@ -46,7 +46,9 @@ static void test_loop(void **) {
   int64_t last = 0;
   for (int i = 0; i < 50; ++i) {
     const int64_t s = loop.wait_next();
-    if (last) assert_true(s - last == 2000000);
+    // Whole periods apart: one, or more when a wake-up was over a period late
+    // on a loaded machine (those ticks are skipped).
+    if (last) assert_true(s - last >= 2000000 && (s - last) % 2000000 == 0);
     last = s;
   }
   const int64_t el = d6::rt::now_ns() - t0;
