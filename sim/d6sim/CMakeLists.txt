@@ -1,4 +1,5 @@
-# sim/d6sim: the experiment runner (library d6sim_core + executable d6sim).
+# sim/d6sim: the experiment runner (library d6sim_core + executable d6sim,
+# whose `world` subcommand runs one side as a real-time process).
 # The parameter layer (config.cpp) is a library of its own, d6sim_config,
 # which the fuzz target tests/fuzz/sim_params also links.
 find_package(PkgConfig REQUIRED)
@@ -14,5 +15,5 @@ add_library(d6sim_core STATIC analysis.cpp output.cpp session.cpp experiments.cp
 target_include_directories(d6sim_core PUBLIC ${CMAKE_SOURCE_DIR}/sim)
 target_link_libraries(d6sim_core PUBLIC d6sim_config sim_world d6_nodes d6_control d6_netem)
 
-add_executable(d6sim main.cpp)
-target_link_libraries(d6sim PRIVATE d6sim_core CLI11::CLI11)
+add_executable(d6sim main.cpp world_cmd.cpp)
+target_link_libraries(d6sim PRIVATE d6sim_core d6_runtime CLI11::CLI11)

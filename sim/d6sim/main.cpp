@@ -14,6 +14,7 @@
 
 #include "d6sim/experiments.hpp"
 #include "d6sim/session.hpp"
+#include "d6sim/world_cmd.hpp"
 
 using namespace d6sim;
 
@@ -21,6 +22,7 @@ static const char *kUsage =
     "usage: d6sim list\n"
     "       d6sim experiment NAME --out DIR [--net local|good|fair|poor] [--set key=value]...\n"
     "                         [--seed N] [--params FILE] [--no-plots]\n"
+    "       d6sim world --side leader|follower --arm-port PORT [--counts udp:HOST:PORT] ... (d6sim world --help)\n"
     "       d6sim --help\n"
     "\n"
     "Runs one of the paper's experiments (Sec. V) in the simulated two-arm world\n"
@@ -94,6 +96,8 @@ int main(int argc, char **argv) {
   exp->add_flag("--no-plots", no_plots);
   exp->add_flag("-h,--help", exp_help);
   if (argc < 2) return usage_error("missing command");
+  // `world` has options of its own (d6sim world --help): dispatched before CLI11.
+  if (std::string(argv[1]) == "world") return world_main(argc - 1, argv + 1);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError &e) {

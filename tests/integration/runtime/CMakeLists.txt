@@ -20,3 +20,6 @@ endforeach()
 d6_add_script_test(NAME test_node_apps_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/node_apps_cli.sh $<TARGET_FILE:d6-leader> $<TARGET_FILE:d6-follower>
   TIMEOUT 60 LABELS integration)
+
+# Tests of the host runtime's processes in their own folders (launch/, world/, log/).
+d6_add_subdirectories()
