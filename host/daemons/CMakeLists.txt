@@ -1,0 +1,2 @@
+# Each daemon of host/daemons/ has its own CMakeLists.txt.
+d6_add_subdirectories()

@@ -1,0 +1,74 @@
+#include "teleop/validate.hpp"
+
+#include <cmath>
+
+namespace d6::teleop {
+
+const char *verdict_name(Verdict v) {
+  switch (v) {
+    case Verdict::kAccepted: return "accepted";
+    case Verdict::kInvalid: return "invalid";
+    case Verdict::kLate: return "late";
+    case Verdict::kStaleSeq: return "stale_seq";
+  }
+  return "?";
+}
+
+void StreamCounters::count(Verdict v) {
+  ++received;
+  switch (v) {
+    case Verdict::kAccepted: ++accepted; break;
+    case Verdict::kInvalid: ++invalid; break;
+    case Verdict::kLate: ++late; break;
+    case Verdict::kStaleSeq: ++stale_seq; break;
+  }
+}
+
+namespace {
+bool within(double v, double lim) { return std::isfinite(v) && std::fabs(v) <= lim; }
+bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+}  // namespace
+
+bool setpoint_in_range(const d6lcm::teleop_setpoint_t &m, const Limits &lim) {
+  for (int i = 0; i < 3; ++i)
+    if (!within(m.dx_leader_m_rad[i], lim.dx_translation_m) || !within(m.dx_leader_m_rad[i + 3], lim.angle_rad))
+      return false;
+  return in(m.gripper_position_ref_m, lim.gripper_min_m, lim.gripper_max_m);
+}
+
+bool feedback_in_range(const d6lcm::teleop_feedback_t &m, const Limits &lim) {
+  for (int i = 0; i < 3; ++i) {
+    if (!within(m.wrench_ext_n_nm[i], lim.force_n) || !within(m.wrench_ext_n_nm[i + 3], lim.moment_nm)) return false;
+    if (!within(m.follower_tcp_pose_m_rad[i], lim.pose_translation_m) ||
+        !within(m.follower_tcp_pose_m_rad[i + 3], lim.angle_rad))
+      return false;
+  }
+  return within(m.gripper_force_n, lim.gripper_force_n) &&
+         in(m.gripper_position_m, lim.gripper_min_m, lim.gripper_max_m);
+}
+
+Verdict StreamGate::finish(bool in_range, int64_t seq, int64_t source_ns, int64_t now_ns) {
+  Verdict v;
+  if (!in_range || seq <= 0) {
+    v = Verdict::kInvalid;
+  } else if (now_ns - source_ns > timeout_ns_ || source_ns - now_ns > timeout_ns_) {
+    v = Verdict::kLate;
+  } else if (seq <= last_seq_) {
+    v = Verdict::kStaleSeq;
+  } else {
+    v = Verdict::kAccepted;
+    last_seq_ = seq;
+  }
+  c_.count(v);
+  return v;
+}
+
+Verdict StreamGate::check(const d6lcm::teleop_setpoint_t &m, int64_t now_ns) {
+  return finish(setpoint_in_range(m, lim_), m.seq, m.source_time_ns, now_ns);
+}
+
+Verdict StreamGate::check(const d6lcm::teleop_feedback_t &m, int64_t now_ns) {
+  return finish(feedback_in_range(m, lim_), m.seq, m.source_time_ns, now_ns);
+}
+
+}  // namespace d6::teleop
