@@ -10,7 +10,7 @@
 
 namespace d6::teleop {
 
-/// Copies the content; session is truncated to the IDL bound (31 chars).
+/// Copies the content; session is truncated to the IDL bound (string<32>).
 d6dds_TeleopSetpoint to_dds(const d6lcm::teleop_setpoint_t &m, const std::string &session);
 d6dds_TeleopFeedback to_dds(const d6lcm::teleop_feedback_t &m, const std::string &session);
 d6lcm::teleop_setpoint_t to_lcm(const d6dds_TeleopSetpoint &m);

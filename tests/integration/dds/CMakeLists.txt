@@ -1,0 +1,17 @@
+# Teleop over DDS through d6-server on loopback: each case its own PKI (in the
+# build tree) and its own DDS domain id; the sanitizer build uses other ids so
+# both builds may run at once.
+if(NOT TARGET d6-server)
+  return()
+endif()
+set(_domain 100)
+if(D6_SANITIZE)
+  set(_domain 120)
+endif()
+foreach(_case relay unauthenticated permissions expired second_leader silent_side validation net_switch storage_kill9)
+  d6_add_script_test(NAME dds_${_case}
+    COMMAND ${D6_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/dds_test.py ${_case}
+            ${CMAKE_CURRENT_BINARY_DIR}/work/${_case} ${_domain}
+    TIMEOUT 180 LABELS integration dds)
+  math(EXPR _domain "${_domain} + 1")
+endforeach()
