@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -76,8 +77,9 @@ int main(int argc, char **argv) {
   std::string role_s = "leader", session = "s1", xml, json_path, bad, command, log_level = "info";
   unsigned domain = 0;
   double rate_hz = 50, duration_s = 5, linger_s = 0.5, wait_paired_s = 10, command_at_s = 0, timeout_s = 0.25;
+  double warmup_s = 0;
   int depth = 1;
-  bool no_wait = false, try_foreign = false, insecure = false;
+  bool no_wait = false, try_foreign = false, insecure = false, realtime = false;
   app.add_option("--role", role_s, "leader or follower")->check(CLI::IsMember({"leader", "follower"}));
   app.add_option("--session", session, "session name");
   app.add_option("--xml", xml, "the role's Cyclone XML (from scripts/pki)");
@@ -86,6 +88,8 @@ int main(int argc, char **argv) {
   app.add_option("--duration", duration_s, "seconds of streaming")->check(CLI::Range(0.0, 3600.0));
   app.add_option("--linger", linger_s, "seconds of receiving after the stream")->check(CLI::Range(0.0, 60.0));
   app.add_option("--wait-paired", wait_paired_s, "seconds to wait for the session to pair before streaming")
+      ->check(CLI::Range(0.0, 600.0));
+  app.add_option("--warmup", warmup_s, "delay statistics ignore samples sent in the first S seconds of streaming")
       ->check(CLI::Range(0.0, 600.0));
   app.add_flag("--no-wait", no_wait, "stream at once, paired or not");
   app.add_option("--depth", depth, "keep-last depth of the stream reader (1: latest wins)")->check(CLI::Range(1, 64));
@@ -96,6 +100,7 @@ int main(int argc, char **argv) {
   app.add_option("--command-at", command_at_s, "seconds into the stream to send --command");
   app.add_flag("--try-foreign", try_foreign,
                "try to create the other role's stream writer (setpoint <-> feedback) and report what DDS said");
+  app.add_flag("--realtime", realtime, "SCHED_FIFO + mlockall (as the nodes run), where permitted");
   app.add_flag("--insecure", insecure, "no DDS Security (closed lab LAN only)");
   app.add_option("--json", json_path, "write the statistics here at exit");
   app.add_option("--log-level", log_level, "trace..error");
@@ -103,6 +108,8 @@ int main(int argc, char **argv) {
   d6::rt::init_logging("d6-teleop-peer", log_level);
   d6::rt::install_stop_handlers();
   const Role role = role_s == "leader" ? Role::kLeader : Role::kFollower;
+  // Before the participant: Cyclone's threads inherit the scheduling policy.
+  if (realtime) d6::rt::apply_realtime(40, true);
 
   nlohmann::json out;
   out["role"] = role_s;
@@ -123,6 +130,8 @@ int main(int argc, char **argv) {
     if (!json_path.empty()) std::ofstream(json_path) << out.dump(2) << "\n";
     return d6::rt::kExitFailure;
   }
+  if (insecure)
+    spdlog::warn("INSECURE: DDS Security is off (--insecure): use only on a closed lab LAN");
   spdlog::info("role={} session={} domain={} secure={} guid={}", role_s, session, domain,
                ep->participant().secure(), d6::teleop::guid_hex(ep->participant().guid()));
 
@@ -145,7 +154,10 @@ int main(int argc, char **argv) {
   }
 
   DelayStats stats;
-  ep->set_observer([&](int64_t seq, int64_t src, int64_t arr) { stats.add(seq, src, arr); });
+  int64_t stats_from_ns = INT64_MAX;  // set when streaming starts
+  ep->set_observer([&](int64_t seq, int64_t src, int64_t arr) {
+    if (src >= stats_from_ns) stats.add(seq, src, arr);
+  });
   std::vector<std::string> reasons;
   auto spin = [&](int64_t now) {
     const std::string before = ep->session().status_reason + "|" + ep->session().reply_reason;
@@ -185,6 +197,7 @@ int main(int argc, char **argv) {
   // Stream, receive, then linger.
   const int64_t period = static_cast<int64_t>(1e9 / rate_hz);
   const int64_t start = d6::rt::now_ns();
+  stats_from_ns = start + static_cast<int64_t>(warmup_s * 1e9);
   const int64_t stream_end = start + static_cast<int64_t>(duration_s * 1e9);
   const int64_t end = stream_end + static_cast<int64_t>(linger_s * 1e9);
   int64_t next = start, seq = 0;
