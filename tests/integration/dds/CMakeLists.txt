@@ -8,7 +8,8 @@ set(_domain 100)
 if(D6_SANITIZE)
   set(_domain 120)
 endif()
-foreach(_case relay unauthenticated permissions expired second_leader silent_side validation net_switch storage_kill9)
+foreach(_case relay unauthenticated permissions expired second_leader silent_side validation net_switch storage_kill9
+              server_restart)
   d6_add_script_test(NAME dds_${_case}
     COMMAND ${D6_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/dds_test.py ${_case}
             ${CMAKE_CURRENT_BINARY_DIR}/work/${_case} ${_domain}

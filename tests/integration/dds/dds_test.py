@@ -333,6 +333,37 @@ def case_storage_kill9(h):
     check(len(cut_recs) == len(recs) - 1, "a log cut mid-record reads every record before the cut")
 
 
+def case_server_restart(h):
+    """A server killed mid-session and restarted: the sides are re-paired and the streams resume."""
+    pki = h.pki()
+    srv = h.server(f"{pki}/server/cyclone.xml")
+    run = ["--duration", "9", "--wait-paired", "20"]
+    lp = h.peer("leader", "leader", f"{pki}/leader.s1/cyclone.xml", "s1", run)
+    fp = h.peer("follower", "follower", f"{pki}/follower.s1/cyclone.xml", "s1", run)
+    deadline = time.time() + 30
+    while time.time() < deadline and "paired=true" not in h.log("follower"):
+        time.sleep(0.1)
+    time.sleep(1.5)
+    srv.kill()
+    srv.wait(timeout=5)
+    time.sleep(1.0)
+    t_restart = time.monotonic_ns()
+    srv2 = h.server(f"{pki}/server/cyclone.xml", "server2")
+    for p in (lp, fp):
+        check(h.wait(p, 60) == 0, f"{p.name} exits 0")
+    h.stop(srv2)
+    recs, _, _ = read_lcm_log(os.path.join(h.work, "sessions", "s1.lcmlog"))
+    rel = [decode_relay(b) for ch, b, _ in recs if ch == "SERVER_RELAY"]
+    before = [r for r in rel if r["outcome"] == 0 and r["rx"] < t_restart]
+    after = [r for r in rel if r["outcome"] == 0 and r["rx"] > t_restart]
+    check(len(before) > 50 and len(after) > 100,
+          f"relayed before the kill ({len(before)}) and after the restart ({len(after)}), in the same session log")
+    check("session=s1 state=active" in h.log("server2"), "the restarted server pairs the session again")
+    F = h.result("follower")
+    check(F["session_view"]["paired"] and F["rx"]["stale_seq"] == 0 and F["rx"]["invalid"] == 0,
+          "the follower is paired at the end, and nothing stale or invalid reached it")
+
+
 CASES = {n[5:]: f for n, f in globals().items() if n.startswith("case_")}
 
 
