@@ -16,3 +16,8 @@ foreach(_case relay unauthenticated permissions expired second_leader silent_sid
     TIMEOUT 180 LABELS integration dds)
   math(EXPR _domain "${_domain} + 1")
 endforeach()
+# The server and the two sides in three network namespaces joined by veth
+# pairs (root only; skipped with the reason elsewhere).
+d6_add_script_test(NAME dds_netns
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns.sh ${D6_BIN_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work/netns 6
+  TIMEOUT 120 LABELS integration dds)
