@@ -49,7 +49,11 @@ int main(int argc, char **argv) {
   app.add_option("--seed", seed, "network emulation seed (net.seed)");
   app.add_option("--storage", storage, "folder of the session logs (storage.dir; \"\" = none)");
   app.add_flag("--insecure", insecure, "no DDS Security: only on a closed lab LAN (dds.insecure)");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError &e) {
+    return app.exit(e) == 0 ? d6::rt::kExitOk : d6::rt::kExitUsage;
+  }
 
   d6::rt::Config cfg(kDefaults);
   d6::server::ServerOptions o;

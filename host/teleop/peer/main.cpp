@@ -104,7 +104,11 @@ int main(int argc, char **argv) {
   app.add_flag("--insecure", insecure, "no DDS Security (closed lab LAN only)");
   app.add_option("--json", json_path, "write the statistics here at exit");
   app.add_option("--log-level", log_level, "trace..error");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError &e) {
+    return app.exit(e) == 0 ? d6::rt::kExitOk : d6::rt::kExitUsage;
+  }
   d6::rt::init_logging("d6-teleop-peer", log_level);
   d6::rt::install_stop_handlers();
   const Role role = role_s == "leader" ? Role::kLeader : Role::kFollower;
