@@ -247,7 +247,9 @@ int main(int argc, char **argv) {
     }
     spin(now);
     now = d6::rt::now_ns();
-    const int64_t wait = std::max<int64_t>(0, std::min(next, end) - now);
+    // Until the next send while streaming, then until the end (never a busy loop:
+    // at SCHED_FIFO that would starve the server on a small machine).
+    const int64_t wait = std::max<int64_t>(0, (now < stream_end ? std::min(next, end) : end) - now);
     if (ep->wait_stream(std::min<int64_t>(wait, DDS_MSECS(5)))) drain();
   }
   drain();
