@@ -1,6 +1,7 @@
 #include "runtime/report.hpp"
 
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -37,6 +38,8 @@ nlohmann::json RunReport::json() const {
 }
 
 bool RunReport::write(const std::string &path) const {
+  const auto slash = path.rfind('/');
+  if (slash != std::string::npos && slash > 0) ::mkdir(path.substr(0, slash).c_str(), 0755);  // one level, as --out/stats
   const std::string tmp = path + ".tmp." + std::to_string(getpid());
   FILE *f = std::fopen(tmp.c_str(), "w");
   if (!f) return false;

@@ -29,12 +29,12 @@ processes:
     after: logger
     delay_s: 0.3
     argv: ["${bin}/d6sim", world, --side, leader, --lcm-url, "${lcm_url}", --set, lcm.prefix=L.,
-           --arm-port, "${arm_l}", --counts, "udp:127.0.0.1:${counts_l}", --params, "${params}", "--set", "world.seed=${seed}"]
+           --arm-port, "${arm_l}", --counts, "udp:127.0.0.1:${counts_l}", --params, "${params}", "--set", "world.seed=${seed}", --stats, "${out}/stats/world-L.json"]
   - name: world-F
     after: logger
     delay_s: 0.3
     argv: ["${bin}/d6sim", world, --side, follower, --lcm-url, "${lcm_url}", --set, lcm.prefix=F.,
-           --arm-port, "${arm_f}", --counts, "udp:127.0.0.1:${counts_f}", --params, "${params}", "--set", "world.seed=${seed}"]
+           --arm-port, "${arm_f}", --counts, "udp:127.0.0.1:${counts_f}", --params, "${params}", "--set", "world.seed=${seed}", --stats, "${out}/stats/world-F.json"]
 
   - name: sensor-L
     after: world-L
@@ -46,29 +46,29 @@ processes:
   - name: delta6d-L
     after: sensor-L
     delay_s: 0.2
-    argv: ["${bin}/delta6d", --can, "${can_l}", --lcm-url, "${lcm_url}", --set, lcm.prefix=L.]
+    argv: ["${bin}/delta6d", --can, "${can_l}", --lcm-url, "${lcm_url}", --set, lcm.prefix=L., --stats, "${out}/stats/delta6d-L.json"]
   - name: delta6d-F
     after: sensor-F
     delay_s: 0.2
-    argv: ["${bin}/delta6d", --can, "${can_f}", --lcm-url, "${lcm_url}", --set, lcm.prefix=F.]
+    argv: ["${bin}/delta6d", --can, "${can_f}", --lcm-url, "${lcm_url}", --set, lcm.prefix=F., --stats, "${out}/stats/delta6d-F.json"]
 
   - name: armd-L
     after: world-L
     delay_s: 0.2
-    argv: ["${bin}/armd", --driver, sim, --sim-port, "${arm_l}", --lcm-url, "${lcm_url}", --set, lcm.prefix=L.]
+    argv: ["${bin}/armd", --driver, sim, --sim-port, "${arm_l}", --lcm-url, "${lcm_url}", --set, lcm.prefix=L., --stats, "${out}/stats/armd-L.json"]
   - name: armd-F
     after: world-F
     delay_s: 0.2
-    argv: ["${bin}/armd", --driver, sim, --sim-port, "${arm_f}", --lcm-url, "${lcm_url}", --set, lcm.prefix=F.]
+    argv: ["${bin}/armd", --driver, sim, --sim-port, "${arm_f}", --lcm-url, "${lcm_url}", --set, lcm.prefix=F., --stats, "${out}/stats/armd-F.json"]
 
   - name: d6-follower
     after: delta6d-F
     delay_s: 0.5
-    argv: ["${bin}/d6-follower", --net, "${net}", --lcm-url, "${lcm_url}", --set, lcm.prefix=F.]
+    argv: ["${bin}/d6-follower", --net, "${net}", --lcm-url, "${lcm_url}", --set, lcm.prefix=F., --stats, "${out}/stats/d6-follower.json"]
   - name: d6-leader
     after: delta6d-L
     delay_s: 0.5
-    argv: ["${bin}/d6-leader", --net, "${net}", --lcm-url, "${lcm_url}", --set, lcm.prefix=L.]
+    argv: ["${bin}/d6-leader", --net, "${net}", --lcm-url, "${lcm_url}", --set, lcm.prefix=L., --stats, "${out}/stats/d6-leader.json"]
 
 post:
   - name: metrics

@@ -27,6 +27,7 @@
 #include "apps/common/node_app.hpp"
 #include "runtime/clock.hpp"
 #include "runtime/process.hpp"
+#include "runtime/report.hpp"
 
 namespace d6::apps {
 
@@ -82,6 +83,7 @@ int node_main(int argc, char **argv) {
     rt::apply_realtime(s.realtime_priority, !o.no_realtime);
     rt::PeriodicLoop loop(static_cast<int64_t>(1e9 / s.loop_rate_hz));
     rt::Histogram command_latency;
+    rt::RunReport report(Side::kName);  // --stats: wall and CPU time from here
     nodes::Hold last_hold = nodes::Hold::NoArmState;
     bool last_fresh = false;
     auto in = [&] {
@@ -151,6 +153,15 @@ int node_main(int argc, char **argv) {
                  c.controller_faults, c.teleop_received, c.teleop_invalid, c.teleop_late, c.teleop_timeouts, leg.sent(),
                  leg.lost(), loop.deadline_misses(), 1e-3 * static_cast<double>(loop.jitter().percentile_ns(0.99)),
                  latency_text(inputs.sensor_latency, command_latency));
+    if (!o.stats_path.empty()) {
+      report.histogram("loop_jitter", loop.jitter());
+      report.value("deadline_misses", static_cast<double>(loop.deadline_misses()));
+      report.histogram("sample_to_node", inputs.sensor_latency);
+      report.histogram("sample_to_command", command_latency);
+      report.value("holds", static_cast<double>(c.holds));
+      report.value("steps", static_cast<double>(c.steps));
+      if (!report.write(o.stats_path)) spdlog::warn("event=stats reason=\"cannot write {}\"", o.stats_path);
+    }
   } catch (const std::exception &e) {
     spdlog::error("event=failure reason=\"{}\"", e.what());
     return rt::kExitFailure;

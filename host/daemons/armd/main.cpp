@@ -24,6 +24,7 @@
 #include "runtime/health.hpp"
 #include "runtime/loop.hpp"
 #include "runtime/process.hpp"
+#include "runtime/report.hpp"
 
 namespace {
 
@@ -185,6 +186,7 @@ int run(rt::Config &cfg, const rt::CommonOptions &co, const arm::DriverInfo &inf
                                            });
   rt::HealthPublisher health(*bus, "armd", s.ch_health);
   rt::PeriodicLoop loop(static_cast<int64_t>(std::llround(1e9 / s.rate_hz)));
+  rt::RunReport report("armd");  // --stats: wall and CPU time from here
   const double period_s = 1.0 / s.rate_hz;
 
   arm::ArmReading reading;
@@ -288,6 +290,11 @@ int run(rt::Config &cfg, const rt::CommonOptions &co, const arm::DriverInfo &inf
   health.maybe_publish(rt::now_ns(), hc, d6lcm::node_health_t::STATE_STOPPING, "stopping", true);
   spdlog::info("event=stop signal={} cycles={} deadline_misses={} jitter_p99_us={}", rt::stop_signal(), loop.ticks(),
                loop.deadline_misses(), static_cast<double>(loop.jitter().percentile_ns(0.99)) * 1e-3);
+  if (!co.stats_path.empty()) {
+    report.histogram("loop_jitter", loop.jitter());
+    report.value("deadline_misses", static_cast<double>(loop.deadline_misses()));
+    if (!report.write(co.stats_path)) spdlog::warn("event=stats reason=\"cannot write {}\"", co.stats_path);
+  }
   return rt::kExitOk;
 }
 

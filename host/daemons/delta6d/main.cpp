@@ -23,6 +23,7 @@
 #include "runtime/config.hpp"
 #include "runtime/health.hpp"
 #include "runtime/process.hpp"
+#include "runtime/report.hpp"
 
 namespace {
 
@@ -378,12 +379,18 @@ int main(int argc, char **argv) {
     }
     spdlog::info("event=start lcm_url={} can={} node={} prefix=\"{}\"", bus->url(), st.uri, st.node, st.prefix);
     rt::apply_realtime(st.priority, !co.no_realtime);
+    rt::RunReport report("delta6d");  // --stats: wall and CPU time from here
     while (!rt::stop_requested())
       if (!d.pass()) return rt::kExitFailure;
     d.publish_health(rt::now_ns(), true);
     const Totals &t = d.totals();
     spdlog::info("event=stop signal={} samples={} invalid={} lost={} hb_losses={} sensor_restarts={} port_reopens={}",
                  rt::stop_signal(), t.samples, t.invalid, t.lost, t.hb_losses, t.restarts, t.reopens);
+    if (!co.stats_path.empty()) {
+      report.value("samples", static_cast<double>(t.samples));
+      report.value("lost", static_cast<double>(t.lost));
+      if (!report.write(co.stats_path)) spdlog::warn("event=stats reason=\"cannot write {}\"", co.stats_path);
+    }
     return rt::kExitOk;
   } catch (const rt::ConfigError &e) {
     std::fprintf(stderr, "delta6d: %s\n", e.what());
