@@ -111,8 +111,17 @@ TimecodeStatus find_timecode(const cv::Mat &img, Timecode &out, int cell, int ma
     for (int x = 0; x <= max_x; ++x) {
       const TimecodeStatus s = read_timecode(grey, out, cell, x, y);
       if (s == TimecodeStatus::kOk) {
-        if (xf) *xf = x;
-        if (yf) *yf = y;
+        // The strip reads over a range of corners around the true one: take
+        // the middle of the run, first down, then across.
+        Timecode t2;
+        int y1 = y;
+        while (read_timecode(grey, t2, cell, x, y1 + 1) == TimecodeStatus::kOk) ++y1;
+        const int ym = (y + y1) / 2;
+        int x0 = x, x1 = x;
+        while (x0 > 0 && read_timecode(grey, t2, cell, x0 - 1, ym) == TimecodeStatus::kOk) --x0;
+        while (read_timecode(grey, t2, cell, x1 + 1, ym) == TimecodeStatus::kOk) ++x1;
+        if (xf) *xf = (x0 + x1) / 2;
+        if (yf) *yf = ym;
         return s;
       }
       if (s != TimecodeStatus::kTooSmall) worst = s;

@@ -115,9 +115,9 @@ static void test_find_in_screenshot(void **) {
   Timecode tc;
   int x = -1, y = -1;
   assert_int_equal(static_cast<int>(find_timecode(canvas, tc, 8, 40, 80, &x, &y)), static_cast<int>(TimecodeStatus::kOk));
-  // The middle-half sampling reads the strip up to a quarter cell off its corner.
-  assert_true(x >= 1 && x <= 5);
-  assert_true(y >= 35 && y <= 39);
+  // The middle of the run of corners the strip reads from.
+  assert_true(x >= 2 && x <= 4);
+  assert_true(y >= 36 && y <= 38);
   assert_int_equal(tc.frame_number, 4242);
   assert_true(tc.capture_time_ns == 123456789012345LL);
 }
