@@ -12,7 +12,7 @@ target_link_libraries(d6_opencv INTERFACE ${D6_OPENCV_core} ${D6_OPENCV_imgproc}
 add_library(d6_opencv_highgui INTERFACE)
 target_link_libraries(d6_opencv_highgui INTERFACE d6_opencv ${D6_OPENCV_highgui})
 
-add_library(d6_video STATIC timecode.cpp codec.cpp scene.cpp link.cpp)
+add_library(d6_video STATIC timecode.cpp codec.cpp scene.cpp link.cpp recorder.cpp)
 target_include_directories(d6_video PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 target_link_libraries(d6_video PUBLIC d6_opencv d6cfg d6_teleop)
 

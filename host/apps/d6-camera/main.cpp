@@ -98,6 +98,9 @@ int main(int argc, char **argv) {
   size_t max_bytes = 262144;
   double rate_hz = 30, duration_s = 0, retry_s = 1.0;
   bool insecure = false;
+  int bad_every = 0;
+  app.add_option("--bad-every", bad_every, "fault injection: every Nth JPEG is cut in half (tests)")
+      ->check(CLI::Range(0, 1000000));
   app.add_option("--source", source, "synthetic, a V4L2 device (/dev/videoN) or a video file");
   app.add_option("--width", width, "frame width, px")->check(CLI::Range(160, 4096));
   app.add_option("--height", height, "frame height, px")->check(CLI::Range(120, 4096));
@@ -199,6 +202,7 @@ int main(int argc, char **argv) {
                      refused_oversize);
       continue;
     }
+    if (bad_every > 0 && fn % static_cast<uint32_t>(bad_every) == 0) jpg.resize(jpg.size() / 2);
     Frame f;
     f.session = session;
     f.frame_number = fn;

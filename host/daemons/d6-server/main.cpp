@@ -27,6 +27,9 @@ session:
 storage:
   dir: d6-server-sessions  # one LCM log per session, DIR/SESSION.lcmlog ("" = none)
   flush_period_s: 0.05     # a kill -9 loses at most this much of the log
+  record_video: true       # the session's video frames into DIR/SESSION.avi (MJPG), frame times in the log
+video:
+  max_bytes: 1048576       # a video frame whose JPEG is larger is dropped (invalid)
 )";
 }  // namespace
 
@@ -76,6 +79,8 @@ int main(int argc, char **argv) {
     o.watchdog_timeout_s = cfg.num_in("session.watchdog_timeout_s", 0.001, 60);
     o.storage_dir = cfg.str("storage.dir");
     o.flush_period_s = cfg.num_in("storage.flush_period_s", 0.0, 0.1);
+    o.record_video = cfg.flag("storage.record_video");
+    o.video_max_bytes = static_cast<size_t>(cfg.integer("video.max_bytes", 1000, 16000000));
   } catch (const d6::rt::ConfigError &e) {
     std::cerr << "d6-server: " << e.what() << "\n";
     return d6::rt::kExitUsage;
@@ -112,9 +117,9 @@ int main(int argc, char **argv) {
       for (const auto &[name, s] : srv->table().sessions()) {
         const auto *c = srv->counters(name);
         if (c)
-          spdlog::info("session={} relayed_setpoints={} relayed_feedback={} dropped={} lost_netem={} invalid={} "
+          spdlog::info("session={} relayed_setpoints={} relayed_feedback={} relayed_video={} dropped={} lost_netem={} invalid={} "
                        "late={} stale_seq={} unpaired={} no_peer={}",
-                       name, c->forwarded[0], c->forwarded[1], c->dropped(), c->lost_netem, c->invalid, c->late,
+                       name, c->forwarded[0], c->forwarded[1], c->forwarded[2], c->dropped(), c->lost_netem, c->invalid, c->late,
                        c->stale_seq, c->unpaired, c->no_peer);
       }
     }
@@ -123,9 +128,9 @@ int main(int argc, char **argv) {
   for (const auto &[name, s] : srv->table().sessions()) {
     const auto *c = srv->counters(name);
     if (c)
-      spdlog::info("session={} final relayed_setpoints={} relayed_feedback={} dropped={} invalid={} late={} "
+      spdlog::info("session={} final relayed_setpoints={} relayed_feedback={} relayed_video={} dropped={} invalid={} late={} "
                    "stale_seq={} unpaired={} no_peer={} lost_netem={}",
-                   name, c->forwarded[0], c->forwarded[1], c->dropped(), c->invalid, c->late, c->stale_seq,
+                   name, c->forwarded[0], c->forwarded[1], c->forwarded[2], c->dropped(), c->invalid, c->late, c->stale_seq,
                    c->unpaired, c->no_peer, c->lost_netem);
   }
   spdlog::info("stopped signal={} unknown={}", d6::rt::stop_signal(), srv->unknown());

@@ -69,6 +69,9 @@ Server::Server(const ServerOptions &o) : opt_(o), table_(static_cast<int64_t>(o.
   r_fb_ = dds_check(dds_create_reader(sub_, topic(pp, &d6dds_TeleopFeedback_desc, teleop::kTopicFeedbackUp),
                                       stream.get(), nullptr),
                     "feedback reader");
+  r_video_ = dds_check(dds_create_reader(sub_, topic(pp, &d6dds_VideoFrame_desc, teleop::kTopicVideoUp),
+                                         stream.get(), nullptr),
+                       "video reader");
   r_announce_ = dds_check(dds_create_reader(sub_, topic(pp, &d6dds_SessionAnnounce_desc, teleop::kTopicAnnounce),
                                             state.get(), nullptr),
                           "announce reader");
@@ -77,10 +80,11 @@ Server::Server(const ServerOptions &o) : opt_(o), table_(static_cast<int64_t>(o.
                          "command reader");
   t_sp_down_ = topic(pp, &d6dds_TeleopSetpoint_desc, teleop::kTopicSetpointDown);
   t_fb_down_ = topic(pp, &d6dds_TeleopFeedback_desc, teleop::kTopicFeedbackDown);
+  t_video_down_ = topic(pp, &d6dds_VideoFrame_desc, teleop::kTopicVideoDown);
   t_status_ = topic(pp, &d6dds_SessionStatus_desc, teleop::kTopicStatus);
   t_reply_ = topic(pp, &d6dds_SessionReply_desc, teleop::kTopicReply);
   waitset_ = dds_check(dds_create_waitset(pp), "waitset");
-  for (dds_entity_t r : {r_sp_, r_fb_, r_announce_, r_command_})
+  for (dds_entity_t r : {r_sp_, r_fb_, r_video_, r_announce_, r_command_})
     dds_check(dds_waitset_attach(waitset_, dds_check(dds_create_readcondition(r, DDS_ANY_STATE), "condition"), r),
               "waitset");
 }
@@ -132,6 +136,7 @@ Server::Live &Server::live(const std::string &session) {
   Qos stream(teleop::stream_qos(1)), state(teleop::state_qos());
   l.setpoint_w = dds_check(dds_create_writer(l.pub, t_sp_down_, stream.get(), nullptr), "setpoint writer");
   l.feedback_w = dds_check(dds_create_writer(l.pub, t_fb_down_, stream.get(), nullptr), "feedback writer");
+  l.video_w = dds_check(dds_create_writer(l.pub, t_video_down_, stream.get(), nullptr), "video writer");
   l.status_w = dds_check(dds_create_writer(l.pub, t_status_, state.get(), nullptr), "status writer");
   l.reply_w = dds_check(dds_create_writer(l.pub, t_reply_, state.get(), nullptr), "reply writer");
   const int64_t to = static_cast<int64_t>(opt_.watchdog_timeout_s * 1e9);
@@ -151,6 +156,8 @@ void Server::set_net(Live &l, const std::string &session, const std::string &nam
   const uint64_t base = opt_.seed ^ fnv1a(session);
   l.sp_line.link() = netem::Link(p->link(base * 2 + 1, opt_.allow_reordering));
   l.fb_line.link() = netem::Link(p->link(base * 2 + 2, opt_.allow_reordering));
+  // Video goes the feedback's way (follower -> leader), on its own seeded link.
+  l.video_line.link() = netem::Link(p->link(base * 2 + 3, opt_.allow_reordering));
   l.net[0] = l.net[1] = name;
 }
 
@@ -269,7 +276,7 @@ void Server::take_commands() {
 void Server::log_relay(Live &l, const std::string &session, int8_t dir, int8_t outcome, int64_t seq, int64_t src,
                        int64_t rx, int64_t fwd) {
   switch (outcome) {
-    case R::FORWARDED: ++l.c.forwarded[dir - 1]; break;
+    case R::FORWARDED: ++l.c.forwarded[dir - 1]; break;  // DIR_ 1, 2, 3
     case R::LOST_NETEM: ++l.c.lost_netem; break;
     case R::INVALID: ++l.c.invalid; break;
     case R::LATE: ++l.c.late; break;
@@ -287,7 +294,7 @@ void Server::log_relay(Live &l, const std::string &session, int8_t dir, int8_t o
   r.source_time_ns = src;
   r.receive_ns = rx;
   r.forward_ns = fwd;
-  r.net = l.net[dir - 1];
+  r.net = l.net[dir == R::DIR_SETPOINT ? 0 : 1];
   l.log->write("SERVER_RELAY", r, fwd ? fwd : rx);
 }
 
@@ -376,6 +383,45 @@ void Server::take_feedback() {
   }
 }
 
+void Server::take_video() {
+  constexpr int kN = 8;
+  void *p[kN] = {nullptr};
+  dds_sample_info_t info[kN];
+  int n;
+  while ((n = dds_take(r_video_, p, info, kN, kN)) > 0) {
+    const int64_t rx = rt::now_ns();
+    for (int i = 0; i < n; ++i) {
+      if (!info[i].valid_data) continue;
+      const auto &m = *static_cast<const d6dds_VideoFrame *>(p[i]);
+      const WriterInfo &w = writer_info(r_video_, info[i].publication_handle);
+      if (!w.ok || !table_.find(w.session)) {
+        ++unknown_;
+        continue;
+      }
+      Live &l = live(w.session);
+      ++l.c.received[2];
+      const Session &s = *table_.find(w.session);
+      // The camera is its own participant: the permissions (follower.S
+      // only may write d6_video_up in partition S) say who it is.
+      int8_t out = R::FORWARDED;
+      const int64_t watchdog = static_cast<int64_t>(opt_.watchdog_timeout_s * 1e9);
+      if (bounded(m.session, sizeof m.session) != w.session || m.width_px == 0 || m.height_px == 0 ||
+          m.jpeg._length == 0 || m.jpeg._length > opt_.video_max_bytes || m.frame_number <= 0)
+        out = R::INVALID;
+      else if (rx - m.capture_time_ns > watchdog || m.capture_time_ns - rx > watchdog)
+        out = R::LATE;
+      else if (m.capture_time_ns <= l.last_video_capture_ns)  // a restarted camera counts from 1 again
+        out = R::STALE_SEQ;
+      if (out == R::FORWARDED) l.last_video_capture_ns = m.capture_time_ns;
+      if (out == R::FORWARDED && !s.active()) out = R::NO_PEER;
+      if (out == R::FORWARDED && !l.video_line.send(PendingVideo{video::from_dds(m), rx}, rx)) out = R::LOST_NETEM;
+      if (out != R::FORWARDED) log_relay(l, w.session, R::DIR_VIDEO, out, m.frame_number, m.capture_time_ns, rx, 0);
+    }
+    dds_return_loan(r_video_, p, n);
+    if (n < kN) break;
+  }
+}
+
 void Server::forward_due(int64_t now) {
   for (auto &[name, l] : live_) {
     const Session *s = table_.find(name);
@@ -402,8 +448,32 @@ void Server::forward_due(int64_t now) {
       log_relay(l, name, R::DIR_FEEDBACK, R::FORWARDED, fb.m.seq, fb.m.source_time_ns, fb.rx_ns, fwd);
       if (l.log) l.log->write("TELEOP_FEEDBACK", teleop::to_lcm(fb.m), fwd);
     }
+    PendingVideo v;
+    while (l.video_line.receive(now, v)) {
+      if (!active) {
+        log_relay(l, name, R::DIR_VIDEO, R::NO_PEER, v.f.frame_number, v.f.capture_time_ns, v.rx_ns, 0);
+        continue;
+      }
+      const d6dds_VideoFrame m = video::to_dds(v.f);
+      dds_write(l.video_w, &m);
+      const int64_t fwd = rt::now_ns();
+      log_relay(l, name, R::DIR_VIDEO, R::FORWARDED, v.f.frame_number, v.f.capture_time_ns, v.rx_ns, fwd);
+      record(l, name, v.f);
+    }
     if (l.log) l.log->maybe_flush(now);
   }
+}
+
+void Server::record(Live &l, const std::string &session, const video::Frame &f) {
+  if (!l.log || !opt_.record_video) return;
+  if (!l.recorder) {
+    l.recorder = std::make_unique<video::Recorder>(video::Recorder::free_path(opt_.storage_dir + "/" + session));
+    spdlog::info("session={} recording video to {}", session, l.recorder->path());
+  }
+  const std::string err = l.recorder->add(f);
+  if (!err.empty() && l.recorder->errors() % 30 == 1)
+    spdlog::warn("session={} video frame {} not recorded: {} ({} so far)", session, f.frame_number, err,
+                 l.recorder->errors());
 }
 
 int64_t Server::next_due_ns() const {
@@ -411,6 +481,7 @@ int64_t Server::next_due_ns() const {
   for (const auto &[name, l] : live_) {
     if (auto a = l.sp_line.next_arrival_ns()) due = std::min(due, *a);
     if (auto a = l.fb_line.next_arrival_ns()) due = std::min(due, *a);
+    if (auto a = l.video_line.next_arrival_ns()) due = std::min(due, *a);
     if (l.log) due = std::min(due, l.log->flush_due_ns());
   }
   return due;
@@ -426,6 +497,7 @@ void Server::step(int64_t max_wait_ns) {
   take_commands();
   take_setpoints();
   take_feedback();
+  take_video();
   now = rt::now_ns();
   forward_due(now);
   for (const std::string &s : table_.expire(now)) publish_status(s);

@@ -9,6 +9,7 @@
 /// everything in the session's LCM log.
 #include <dds/dds.h>
 
+#include <climits>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -23,6 +24,8 @@
 #include "teleop/participant.hpp"
 #include "teleop/validate.hpp"
 #include "teleop_types.h"
+#include "video/link.hpp"
+#include "video/recorder.hpp"
 
 namespace d6::server {
 
@@ -37,13 +40,15 @@ struct ServerOptions {
   double watchdog_timeout_s = 0.25;  ///< older source times are dropped (late)
   std::string storage_dir;        ///< "" = no session logs
   double flush_period_s = 0.05;
+  bool record_video = true;       ///< with storage: DIR/SESSION.avi (MJPG) of the forwarded frames
+  size_t video_max_bytes = 1 << 20;
   teleop::Limits limits;
 };
 
 /// What happened to the messages of one session.
 struct RelayCounters {
-  uint64_t received[2] = {0, 0};  ///< [0] setpoints, [1] feedback
-  uint64_t forwarded[2] = {0, 0};
+  uint64_t received[3] = {0, 0, 0};  ///< [0] setpoints, [1] feedback, [2] video frames
+  uint64_t forwarded[3] = {0, 0, 0};
   uint64_t lost_netem = 0, invalid = 0, late = 0, stale_seq = 0, unpaired = 0, no_peer = 0;
   uint64_t dropped() const { return lost_netem + invalid + late + stale_seq + unpaired + no_peer; }
 };
@@ -77,8 +82,15 @@ class Server {
     d6dds_TeleopFeedback m;
     int64_t rx_ns;
   };
+  struct PendingVideo {
+    video::Frame f;
+    int64_t rx_ns;
+  };
   struct Live {
-    dds_entity_t pub = 0, setpoint_w = 0, feedback_w = 0, status_w = 0, reply_w = 0;
+    dds_entity_t pub = 0, setpoint_w = 0, feedback_w = 0, video_w = 0, status_w = 0, reply_w = 0;
+    netem::DelayLine<PendingVideo> video_line;
+    int64_t last_video_capture_ns = INT64_MIN;
+    std::unique_ptr<video::Recorder> recorder;
     netem::DelayLine<PendingSp> sp_line;
     netem::DelayLine<PendingFb> fb_line;
     std::string net[2];
@@ -103,7 +115,9 @@ class Server {
   void take_commands();
   void take_setpoints();
   void take_feedback();
+  void take_video();
   void forward_due(int64_t now);
+  void record(Live &l, const std::string &session, const video::Frame &f);
   void log_relay(Live &l, const std::string &session, int8_t dir, int8_t outcome, int64_t seq, int64_t src,
                  int64_t rx, int64_t fwd);
   int64_t next_due_ns() const;
@@ -111,7 +125,7 @@ class Server {
   ServerOptions opt_;
   std::unique_ptr<teleop::Participant> participant_;
   dds_entity_t sub_ = 0;
-  dds_entity_t t_sp_down_ = 0, t_fb_down_ = 0, t_status_ = 0, t_reply_ = 0;
+  dds_entity_t t_sp_down_ = 0, t_fb_down_ = 0, t_video_down_ = 0, r_video_ = 0, t_status_ = 0, t_reply_ = 0;
   dds_entity_t r_sp_ = 0, r_fb_ = 0, r_announce_ = 0, r_command_ = 0;
   dds_entity_t waitset_ = 0;
   SessionTable table_;
