@@ -68,6 +68,16 @@ VideoSender::VideoSender(const LinkOptions &o) : opt_(o), participant_(make_part
                       "writer on d6_video_up");
 }
 
+bool VideoSender::wait_matched(int64_t timeout_ns) {
+  const int64_t end = dds_time() + timeout_ns;
+  for (;;) {
+    dds_publication_matched_status_t st{};
+    if (dds_get_publication_matched_status(writer_, &st) >= 0 && st.current_count > 0) return true;
+    if (dds_time() >= end) return false;
+    dds_sleepfor(DDS_MSECS(10));
+  }
+}
+
 bool VideoSender::send(const Frame &f) {
   const d6dds_VideoFrame m = to_dds(f);
   if (dds_write(writer_, &m) < 0) {

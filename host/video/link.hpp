@@ -49,6 +49,9 @@ class VideoSender {
  public:
   explicit VideoSender(const LinkOptions &o);
   bool send(const Frame &f);
+  /// Waits until a reader (the server's) matches the writer, at most
+  /// timeout_ns (secured discovery takes a moment); true if one did.
+  bool wait_matched(int64_t timeout_ns);
   uint64_t write_errors() const { return write_errors_; }
 
  private:

@@ -99,6 +99,9 @@ int main(int argc, char **argv) {
   double rate_hz = 30, duration_s = 0, retry_s = 1.0;
   bool insecure = false;
   int bad_every = 0;
+  double wait_matched_s = 5.0;
+  app.add_option("--wait-matched", wait_matched_s, "seconds to wait for the server's reader before capturing")
+      ->check(CLI::Range(0.0, 60.0));
   app.add_option("--bad-every", bad_every, "fault injection: every Nth JPEG is cut in half (tests)")
       ->check(CLI::Range(0, 1000000));
   app.add_option("--source", source, "synthetic, a V4L2 device (/dev/videoN) or a video file");
@@ -138,6 +141,8 @@ int main(int argc, char **argv) {
   spdlog::info("source={} {}x{} at {} Hz quality={} session={} domain={}", source, width, height, rate_hz, quality,
                session, domain);
 
+  if (!tx->wait_matched(static_cast<int64_t>(wait_matched_s * 1e9)))
+    spdlog::warn("no server matched d6_video_up within {} s: capturing anyway", wait_matched_s);
   Source src(source, width, height, rate_hz);
   uint64_t captured = 0, sent = 0, refused_oversize = 0, encode_fail = 0, camera_lost = 0, reopened = 0,
            skipped_ticks = 0, bytes = 0;
