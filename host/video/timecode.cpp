@@ -71,8 +71,11 @@ TimecodeStatus read_timecode(const cv::Mat &img, Timecode &out, int cell, int x0
       img.rows - y0 < kTimecodeRows * cell)
     return TimecodeStatus::kTooSmall;
   std::array<double, kTimecodeBits> level{};
-  for (int k = 0; k < kTimecodeBits; ++k)
-    level[k] = cell_mean(img, x0 + (k % kTimecodeCellsPerRow) * cell, y0 + (k / kTimecodeCellsPerRow) * cell, cell);
+  auto read_cells = [&](int from, int to) {
+    for (int k = from; k < to; ++k)
+      level[k] = cell_mean(img, x0 + (k % kTimecodeCellsPerRow) * cell, y0 + (k / kTimecodeCellsPerRow) * cell, cell);
+  };
+  read_cells(0, 16);  // the sync word first: a search rejects most corners on it
   // Black and white levels from the sync word; it must separate clearly.
   double lo = 0, hi = 0, lo_max = 0, hi_min = 255;
   int nlo = 0, nhi = 0;
@@ -86,6 +89,7 @@ TimecodeStatus read_timecode(const cv::Mat &img, Timecode &out, int cell, int x0
   lo /= nlo;
   hi /= nhi;
   if (hi - lo < 64.0 || hi_min <= lo_max) return TimecodeStatus::kBadSync;
+  read_cells(16, kTimecodeBits);
   const double mid = 0.5 * (lo + hi);
   Bits b{};
   for (int k = 0; k < kTimecodeBits; ++k) b[k] = level[k] > mid ? 1 : 0;

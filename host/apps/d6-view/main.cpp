@@ -89,6 +89,7 @@ int main(int argc, char **argv) {
   }
   if (insecure) spdlog::warn("INSECURE: DDS Security is off (--insecure): use only on a closed lab LAN");
   cv::VideoWriter file;
+  bool placed = false;
   if (!headless) {
     cv::namedWindow(title, cv::WINDOW_AUTOSIZE);
     cv::moveWindow(title, 0, 0);
@@ -96,6 +97,10 @@ int main(int argc, char **argv) {
   auto show = [&](const cv::Mat &img) {
     if (!headless) {
       cv::imshow(title, img);
+      if (!placed) {  // Qt places the window at its first show: move it after
+        cv::moveWindow(title, 0, 0);
+        placed = true;
+      }
       cv::waitKey(1);
     } else if (!out_path.empty()) {
       if (!file.isOpened() &&

@@ -139,9 +139,9 @@ def case_corrupt(h, pki):
 
 
 def case_no_video(h, pki):
-    h.sides(pki, 10)
+    h.sides(pki, 16)
     h.wait_paired()
-    v = h.view("view", pki, ["--headless", "--duration", "6.5"])
+    v = h.view("view", pki, ["--headless", "--duration", "12"])
     time.sleep(0.3)
     h.wait(h.camera("camera1", pki, ["--duration", "2"]), 20)
     time.sleep(1.2)
@@ -150,9 +150,11 @@ def case_no_video(h, pki):
     view = h.result("view")
     ev = [e["event"] for e in view["events"]]
     print("events:", view["events"], "no-video after", view["no_video_delay_s"])
-    check("no video" in ev and "video back" in ev[ev.index("no video"):], "no video, then video back")
+    # Before the first camera, the gap between the cameras, after the second.
+    check(ev[:4] == ["no video", "video back", "no video", "video back"], "no video, back, no video, back")
     check(all(d <= 0.5 for d in view["no_video_delay_s"]), "no video said within 0.5 s of the last frame")
-    check(view["shown"] >= 90, f"frames of both cameras shown ({view['shown']})")
+    cams = h.result("camera1")["sent"] + h.result("camera2")["sent"]
+    check(view["shown"] >= 0.8 * cams, f"frames of both cameras shown ({view['shown']} of {cams})")
 
 
 def case_oversize(h, pki):
@@ -171,7 +173,9 @@ def ppm_pixels(path):
         data = f.read()
     parts, i = [], 0
     while len(parts) < 4:
-        while data[i:i + 1].isspace():
+        while data[i:i + 1].isspace() or data[i:i + 1] == b"#":
+            if data[i:i + 1] == b"#":
+                i = data.index(b"\n", i)
             i += 1
         j = i
         while not data[j:j + 1].isspace():
@@ -188,7 +192,7 @@ def case_window(h, pki):
             print(f"skipped: {tool} is not installed (scripts/setup installs xvfb, x11-apps, imagemagick)")
             sys.exit(77)
     r, w = os.pipe()
-    xvfb = subprocess.Popen(["Xvfb", "-displayfd", str(w), "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
+    xvfb = subprocess.Popen(["Xvfb", "-displayfd", str(w), "-screen", "0", "1280x1024x24", "-nolisten", "tcp"],
                             pass_fds=(w,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     xvfb.name = "Xvfb"
     h.procs.append(xvfb)
@@ -209,10 +213,11 @@ def case_window(h, pki):
     shot = os.path.join(h.work, "screenshot")
     subprocess.run(["xwd", "-root", "-display", ":" + disp, "-out", shot + ".xwd"], check=True, timeout=20)
     subprocess.run(["convert", shot + ".xwd", shot + ".png"], check=True, timeout=30)
-    subprocess.run(["convert", shot + ".png", shot + ".ppm"], check=True, timeout=30)
+    subprocess.run(["convert", shot + ".png", "-strip", "-depth", "8", "ppm:" + shot + ".ppm"], check=True,
+                   timeout=30)
     h.wait(c, 20)
     h.wait(v, 20)
-    dec = subprocess.run([os.path.join(BIN, "d6-timecode"), shot + ".png", "--search", "80", "200", "--cell", "8"],
+    dec = subprocess.run([os.path.join(BIN, "d6-timecode"), shot + ".png", "--search", "900", "120", "--cell", "8"],
                          capture_output=True, text=True, timeout=60)
     print("d6-timecode:", dec.stdout.strip())
     check(dec.returncode == 0 and dec.stdout.startswith("frame "), "the timecode decodes from the screenshot")
