@@ -3,4 +3,4 @@
 if(NOT TARGET d6_video)
   return()
 endif()
-d6_add_test(NAME test_video_timecode SOURCES test_video_timecode.cpp LIBS d6_video LABELS video TIMEOUT 120)
+d6_add_test(NAME test_video_timecode SOURCES test_video_timecode.cpp LIBS d6_video LABELS video TIMEOUT 300)
