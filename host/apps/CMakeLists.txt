@@ -8,3 +8,5 @@ foreach(_app d6-leader d6-follower)
   add_executable(${_app} ${_app}/main.cpp)
   target_link_libraries(${_app} PRIVATE d6_node_app)
 endforeach()
+# d6-camera and d6-view: one folder each.
+d6_add_subdirectories()
