@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "arm/driver.hpp"
+#include "arm/fr3_driver.hpp"
 #include "arm/sim_driver.hpp"
 #include "runtime/config.hpp"
 
@@ -22,6 +23,20 @@ std::unique_ptr<ArmDriver> make_sim(const rt::Config &cfg) {
     throw rt::ConfigError(std::string("driver.sim.host: ") + e.what());
   }
 }
+std::unique_ptr<ArmDriver> make_fr3(const rt::Config &cfg) {
+  Fr3DriverParams p;
+  p.host = cfg.str("driver.fr3.host");
+  p.port = static_cast<int>(cfg.integer("driver.fr3.port", 1, 65535));
+  p.timeout_ms = static_cast<int>(cfg.integer("driver.fr3.timeout_ms", 10, 60000));
+  p.limit_fraction = cfg.num_in("driver.fr3.limit_fraction", 0.01, 0.9);
+  p.budget_us = cfg.num_in("driver.fr3.budget_us", 10, 1000);
+  p.link_timeout_ms = static_cast<int>(cfg.integer("driver.fr3.link_timeout_ms", 5, 10000));
+  try {
+    return std::make_unique<Fr3Driver>(p);
+  } catch (const std::invalid_argument &e) {
+    throw rt::ConfigError(std::string("driver.fr3: ") + e.what());
+  }
+}
 }  // namespace
 
 const std::vector<DriverInfo> &drivers() {
@@ -36,6 +51,17 @@ const std::vector<DriverInfo> &drivers() {
         "link_timeout_ms: 20   # no reply for this long: fault, stop commanding\n",
         {{"--sim-port", "driver.sim.port", "UDP port of the sim world's arm link (driver.sim.port)"}},
         make_sim});
+    v.push_back(DriverInfo{
+        "fr3",
+        "a Franka FR3 through FCI protocol v10 (TCP 1337 + 1 kHz UDP), Cartesian pose interpolated to 1 kHz",
+        "host: 172.16.0.2      # the robot's FCI address\n"
+        "port: 1337            # FCI command port\n"
+        "timeout_ms: 2000      # connect and each command response\n"
+        "limit_fraction: 0.5   # of the FR3 Cartesian velocity/acceleration/jerk limits\n"
+        "budget_us: 300        # per-cycle computation budget; cycles over it are counted\n"
+        "link_timeout_ms: 50   # no robot state for this long: link fault\n",
+        {{"--host", "driver.fr3.host", "FCI address of the FR3 (driver.fr3.host)"}},
+        make_fr3});
     std::sort(v.begin(), v.end(), [](const DriverInfo &a, const DriverInfo &b) { return a.name < b.name; });
     return v;
   }();
