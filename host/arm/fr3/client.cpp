@@ -413,6 +413,11 @@ Status Fr3Motion::recover(int timeout_ms) {
   Status s = c_.call(Command::kAutomaticErrorRecovery, status, &others);
   if (!s.ok) return Status::fail("automatic error recovery: " + s.error);
   if (status != 0) return Status::fail("automatic error recovery refused (status " + std::to_string(status) + ")");
+  // States queued before the recovery still carry the old error: drop them.
+  RobotState stale;
+  Status ignored;
+  for (int i = 0; i < 4096 && c_.receive_state(0, stale, ignored) != 0; ++i) {
+  }
   fault_.clear();
   fault_errors_.reset();
   active_ = false;
