@@ -232,6 +232,14 @@ bool SensorClient::place(d6_can_layout_t layout, uint32_t wire, int64_t t_ns, ui
     step = n;
     return true;
   }
+  // A sensor that restarted on a bus without sender ids (SocketCAN) starts its
+  // counter again at 0: a low counter after the stream was quiet is a restart,
+  // not a replay (an old frame replayed into a live stream comes within jitter).
+  if (wire <= 1U && t_ns - ref_t > kQuietRestartNs) {
+    old_run_ = 0;
+    ++stats_.seq_restarts;
+    return true;  // step 0: continues the unwrapped counter by one
+  }
   // A frame of an earlier sample, unless a run of them says the counter restarted.
   if (old_run_ > 0 && (wire == old_wire_ || wire == (old_wire_ + 1) % modulo)) {
     if (wire != old_wire_) ++old_run_;

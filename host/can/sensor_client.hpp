@@ -116,6 +116,8 @@ class SensorClient {
   static constexpr int kRestartRun = 8;
   /// Time-stamp jitter the loss bound tolerates, ns (see Sequence).
   static constexpr int64_t kJitterNs = 20000000;
+  /// A counter back at 0 or 1 after the stream was quiet this long: the sensor restarted.
+  static constexpr int64_t kQuietRestartNs = 100000000;
 
   /// port must outlive the client. Sets the port's filter to this node's ids.
   SensorClient(Port &port, uint8_t node);

@@ -14,7 +14,7 @@ expect_msg() { # name pattern text
 out=$("$bin" --help 2>&1); check help 0 $?; expect_msg help "--can" "$out"
 out=$("$bin" --print-config 2>&1); check print-config 0 $?; expect_msg print-config "heartbeat_timeout_s" "$out"
 out=$("$bin" --set can.node=3 --print-config 2>&1); check set 0 $?; expect_msg set "node: 3" "$out"
-out=$("$bin" --set bogus.key=1 2>&1); check unknown-key 2 $?; expect_msg unknown-key "bogus: unknown key" "$out"
+out=$("$bin" --set bogus.key=1 2>&1); check unknown-key 2 $?; expect_msg unknown-key "bogus.key: unknown key" "$out"
 out=$("$bin" --node 16 2>&1); check node-range 2 $?; expect_msg node-range "can.node" "$out"
 out=$("$bin" --set sensor.heartbeat_timeout_s=abc --print-config 2>&1); check bad-number 2 $?
 expect_msg bad-number "sensor.heartbeat_timeout_s" "$out"

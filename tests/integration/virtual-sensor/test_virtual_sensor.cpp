@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -415,12 +416,16 @@ int main(int argc, char **argv) {
     }
     // 6b. SAVE: the stream settings in effect become the stored boot values
     //     (the flash file), and a restart streams with them.
-    auto with_tick = [&](auto fn) {  // the stdin sensor answers on its next tick
+    auto with_tick = [&](auto fn) {  // the stdin sensor answers on a tick: feed ticks until it has
+      std::atomic<bool> done{false};
       std::thread feeder([&] {
-        std::this_thread::sleep_for(std::chrono::milliseconds(30));
-        vs.line(counts_line(zero));
+        for (int i = 0; i < 100 && !done; ++i) {  // bounded: 3 s
+          std::this_thread::sleep_for(std::chrono::milliseconds(30));
+          if (!done) vs.line(counts_line(zero));
+        }
       });
       const auto r = fn();
+      done = true;
       feeder.join();
       return r;
     };
@@ -456,11 +461,15 @@ int main(int argc, char **argv) {
       CHECK(s->layout == D6_CAN_LAYOUT_FD);
       CHECK(s->parts == D6_CAN_CONTENT_ALL);
     }
+    std::atomic<bool> queried{false};
     std::thread feeder([&] {
-      std::this_thread::sleep_for(std::chrono::milliseconds(30));
-      vs.line(counts_line(zero));
+      for (int i = 0; i < 100 && !queried; ++i) {  // bounded: 3 s
+        std::this_thread::sleep_for(std::chrono::milliseconds(30));
+        if (!queried) vs.line(counts_line(zero));
+      }
     });
     const auto q = client.query(1000);
+    queried = true;
     feeder.join();
     CHECK(q.ok() && client.heartbeat().status.rate_hz == 300);
     CHECK(vs.finish() == 0);

@@ -3,6 +3,7 @@
 // reported as kFaultArm by name with no further command, reset() recovers
 // (AutomaticErrorRecovery) and drives again, e-stop holds, no robot ->
 // not connected, and the registry entry (`--driver fr3 --host`).
+#include <string>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -107,9 +108,8 @@ void test_no_robot(void **) {
 void test_registry_entry(void **) {
   const DriverInfo *i = find_driver("fr3");
   assert_non_null(i);
-  bool host = false;
-  for (const auto &o : i->options) host |= o.flag == "--host" && o.key == "driver.fr3.host";
-  assert_true(host);
+  // armd's generic --host sets driver.<name>.host: the entry must have that key.
+  assert_true(std::string(i->defaults_yaml).find("host:") != std::string::npos);
 }
 }  // namespace
 
