@@ -505,7 +505,9 @@ static void test_reader_pause_no_false_loss(void **) {
   assert_int_equal(span, rig.samples.size());
   for (size_t k = 1; k < rig.samples.size(); ++k) {
     assert_int_equal(rig.samples[k].seq, rig.samples[k - 1].seq + 1);
-    assert_true(rig.samples[k].t_ns >= rig.samples[k - 1].t_ns);
+    // Kernel stamps (CLOCK_REALTIME mapped onto the monotonic clock) may step
+    // back by a little between datagrams; never by a sample period.
+    assert_true(rig.samples[k].t_ns >= rig.samples[k - 1].t_ns - 1000000);
   }
 }
 

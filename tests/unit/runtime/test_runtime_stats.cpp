@@ -52,7 +52,8 @@ static void test_loop(void **) {
     last = s;
   }
   const int64_t el = d6::rt::now_ns() - t0;
-  assert_true(el >= 50 * 2000000LL);
+  // The first tick is one period after the loop was made (before t0).
+  assert_true(el >= 49 * 2000000LL);
   // A 20 ms stall misses ~10 ticks; they are skipped, not run in a burst.
   usleep(20000);
   const uint64_t before = loop.deadline_misses();
