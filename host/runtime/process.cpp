@@ -1,5 +1,7 @@
 #include "runtime/process.hpp"
 
+#include <dirent.h>
+
 #include <sched.h>
 #include <sys/eventfd.h>
 #include <sys/mman.h>
@@ -9,6 +11,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 namespace d6::rt {
@@ -93,16 +96,34 @@ bool apply_realtime(int priority, bool enabled) {
   bool ok = true;
   sched_param sp{};
   sp.sched_priority = priority;
-  if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+  // Every thread of the process, not only the caller: libraries start their
+  // own (LCM's udpm receive thread, Cyclone's), and one left SCHED_OTHER
+  // delays what it carries on a loaded machine. Threads started later inherit
+  // the policy of the thread that starts them.
+  int threads = 0;
+  std::string failed;
+  if (DIR *d = opendir("/proc/self/task")) {
+    while (const dirent *e = readdir(d)) {
+      if (e->d_name[0] == '.') continue;
+      const pid_t tid = static_cast<pid_t>(std::strtol(e->d_name, nullptr, 10));
+      if (tid <= 0) continue;
+      ++threads;
+      if (sched_setscheduler(tid, SCHED_FIFO, &sp) != 0 && failed.empty()) failed = std::strerror(errno);
+    }
+    closedir(d);
+  } else if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+    failed = std::strerror(errno);
+  }
+  if (!failed.empty()) {
     spdlog::warn("event=realtime state=unavailable what=SCHED_FIFO priority={} reason=\"{}\" (running SCHED_OTHER)",
-                 priority, std::strerror(errno));
+                 priority, failed);
     ok = false;
   }
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
     spdlog::warn("event=realtime state=unavailable what=mlockall reason=\"{}\"", std::strerror(errno));
     ok = false;
   }
-  if (ok) spdlog::info("event=realtime state=on policy=SCHED_FIFO priority={} mlockall=yes", priority);
+  if (ok) spdlog::info("event=realtime state=on policy=SCHED_FIFO priority={} threads={} mlockall=yes", priority, threads);
   return ok;
 }
 

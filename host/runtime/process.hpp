@@ -47,7 +47,8 @@ bool stop_requested();
 /// The signal that requested the stop (0 if none).
 int stop_signal();
 
-/// SCHED_FIFO at priority and mlockall(MCL_CURRENT|MCL_FUTURE). Where not
+/// SCHED_FIFO at priority for every thread of the process (those libraries
+/// started too, e.g. LCM's receive thread) and mlockall(MCL_CURRENT|MCL_FUTURE). Where not
 /// permitted, one warning line and the process goes on. Returns true when
 /// both took effect.
 bool apply_realtime(int priority, bool enabled);

@@ -21,8 +21,14 @@ vars:
   logger_url: "${lcm_url}&recv_buf_size=4194304"
 
 processes:
+  # Priorities (SCHED_FIFO where permitted, else a warning): delta6d 85,
+  # armd and the nodes 80, the worlds 70 (their own realtime settings); the
+  # virtual sensors stand in for the sensor's MCU: 75; the recorder 20, above
+  # everything SCHED_OTHER so that a loaded machine does not drop messages
+  # from the log.
   - name: logger
     role: recorder
+    rt_priority: 20
     argv: [lcm-logger, "--lcm-url=${logger_url}", --quiet, --force, "${out}/run.lcmlog"]
 
   - name: world-L
@@ -38,9 +44,11 @@ processes:
 
   - name: sensor-L
     after: world-L
+    rt_priority: 75
     argv: ["${bin}/delta6-virtual", --can, "${can_l}", --counts, "udp:127.0.0.1:${counts_l}", --quiet]
   - name: sensor-F
     after: world-F
+    rt_priority: 75
     argv: ["${bin}/delta6-virtual", --can, "${can_f}", --counts, "udp:127.0.0.1:${counts_f}", --quiet]
 
   - name: delta6d-L

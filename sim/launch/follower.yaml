@@ -16,6 +16,7 @@ vars:
 
 processes:
   - name: logger
+    rt_priority: 20          # the recorder above everything SCHED_OTHER (no drops when loaded)
     role: recorder
     argv: [lcm-logger, "--lcm-url=${lcm_url}", --quiet, --force, "${out}/follower.lcmlog"]
   - name: world
@@ -25,6 +26,7 @@ processes:
            --counts, "udp:127.0.0.1:${counts}", --params, "${params}", --set, "world.seed=${seed}"]
   - name: sensor
     after: world
+    rt_priority: 75          # stands in for the sensor's MCU
     argv: ["${bin}/delta6-virtual", --can, "${can}", --counts, "udp:127.0.0.1:${counts}", --quiet]
   - name: delta6d
     after: sensor

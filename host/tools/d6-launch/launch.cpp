@@ -52,6 +52,14 @@ ProcessSpec parse_spec(const YAML::Node &n, const std::string &where, bool post,
       }
       if (!(d >= 0 && d <= 3600)) throw LaunchError(w + ": expected seconds in [0, 3600]");
       p.delay_s = d;
+    } else if (k == "rt_priority" && !post) {
+      int r = 0;
+      try {
+        r = kv.second.as<int>();
+      } catch (const YAML::Exception &) {
+      }
+      if (r < 1 || r > 99) throw LaunchError(w + ": expected a SCHED_FIFO priority in [1, 99]");
+      p.rt_priority = r;
     } else if (k == "role" && !post) {
       const std::string r = scalar(kv.second, w);
       if (r != "recorder" && r != "process") throw LaunchError(w + ": expected recorder or process, got '" + r + "'");

@@ -1,7 +1,7 @@
 #pragma once
 /// @file launch.hpp
 /// d6-launch's launch file: a YAML list of processes (name, argv, optional
-/// env, `after: NAME` + `delay_s`, `role: recorder`) and `post:` commands,
+/// env, `after: NAME` + `delay_s`, `role: recorder`, `rt_priority`) and `post:` commands,
 /// with `${var}` substitution. Parsing and substitution are pure (tested on
 /// their own); running is in main.cpp.
 #include <map>
@@ -22,6 +22,7 @@ struct ProcessSpec {
   std::string after;     ///< start this long (delay_s) after that process started ("" = after the launch)
   double delay_s = 0.0;
   bool recorder = false;  ///< role: recorder: stopped last, after every other process
+  int rt_priority = 0;    ///< rt_priority: SCHED_FIFO priority it is started with (0: inherited policy)
 };
 
 struct LaunchFile {

@@ -6,6 +6,7 @@
 // After a clean stop the `post:` commands run in order.
 #include <fcntl.h>
 #include <poll.h>
+#include <sched.h>
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -78,8 +79,10 @@ struct Child {
   FILE *log = nullptr;
   std::string line;
   bool exited = false;
+  bool skip = false;          ///< --skip: never started here (someone else runs it)
+  bool started() const { return pid > 0 || (skip && started_ns >= 0); }
   int status = 0;
-  int64_t started_ns = 0;
+  int64_t started_ns = -1;  ///< when it was started (or, skipped, when it was due)
 };
 
 pid_t spawn(Child &c, const std::string &log_dir) {
@@ -106,6 +109,13 @@ pid_t spawn(Child &c, const std::string &log_dir) {
     dup2(fds[1], 1);
     dup2(fds[1], 2);
     for (const auto &e : c.spec.env) setenv(e.first.c_str(), e.second.c_str(), 1);
+    if (c.spec.rt_priority > 0) {  // kept across exec; a program that sets its own policy overrides it
+      sched_param sp{};
+      sp.sched_priority = c.spec.rt_priority;
+      if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0)
+        std::fprintf(stderr, "d6-launch: %s: SCHED_FIFO priority %d not permitted (%s): running SCHED_OTHER\n",
+                     c.spec.name.c_str(), c.spec.rt_priority, std::strerror(errno));
+    }
     execvp(argv[0], argv.data());
     std::fprintf(stderr, "d6-launch: cannot run %s: %s\n", argv[0], std::strerror(errno));
     _exit(127);
@@ -246,6 +256,7 @@ int main(int argc, char **argv) {
   unsigned long seed = 1;
   std::vector<std::string> var_sets;
   bool dry_run = false;
+  std::vector<std::string> skips;
   app.add_option("file", file, "launch file (YAML)")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out, "output directory (logs/, and whatever the processes write there)");
   app.add_option("--net", net, "network condition ${net}: local, good, fair or poor")
@@ -259,6 +270,8 @@ int main(int argc, char **argv) {
   app.add_option("--term-wait", term_wait_s, "seconds to wait after SIGTERM before SIGKILL")->check(CLI::Range(0.1, 60.0));
   app.add_option("--post-timeout", post_timeout_s, "seconds each post: command may take")->check(CLI::Range(1.0, 3600.0));
   app.add_flag("--dry-run", dry_run, "print the expanded commands and exit");
+  app.add_option("--skip", skips, "NAME: do not start this process (you run it yourself: --dry-run prints its "
+                                  "command); what comes after it starts when it would have (repeatable)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn or error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   try {
@@ -327,6 +340,13 @@ int main(int argc, char **argv) {
     cs[i].spec = lf.processes[i];
     index[cs[i].spec.name] = i;
   }
+  for (const auto &k : skips) {
+    if (!index.count(k)) {
+      std::fprintf(stderr, "d6-launch: --skip %s: no such process in %s\n", k.c_str(), file.c_str());
+      return rt::kExitUsage;
+    }
+    cs[index[k]].skip = true;
+  }
   std::string failure;  // the unexpected exit, if any
   bool all_started = false;
   int64_t stop_at = 0;
@@ -335,11 +355,11 @@ int main(int argc, char **argv) {
     // Start what is due: after the launch, or after its `after` process started, plus delay_s.
     all_started = true;
     for (auto &c : cs) {
-      if (c.pid > 0) continue;
+      if (c.started()) continue;
       int64_t base = t0;
       if (!c.spec.after.empty()) {
         const Child &a = cs[index[c.spec.after]];
-        if (a.pid <= 0) {
+        if (!a.started()) {
           all_started = false;
           continue;
         }
@@ -347,6 +367,11 @@ int main(int argc, char **argv) {
       }
       if (now < base + static_cast<int64_t>(c.spec.delay_s * 1e9)) {
         all_started = false;
+        continue;
+      }
+      if (c.skip) {  // due now: what comes after it starts as if it had
+        c.started_ns = now;
+        spdlog::info("event=skip process={}", c.spec.name);
         continue;
       }
       try {

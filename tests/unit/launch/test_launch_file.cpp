@@ -21,6 +21,7 @@ processes:
   - name: w
     after: rec
     delay_s: 0.25
+    rt_priority: 40
     env: {K: "${a}"}
     argv: ["${bin}/d6sim", world]
 post:
@@ -31,6 +32,8 @@ post:
   assert_false(f.processes[1].recorder);
   assert_string_equal(f.processes[1].after.c_str(), "rec");
   assert_true(f.processes[1].delay_s == 0.25);
+  assert_int_equal(f.processes[1].rt_priority, 40);
+  assert_int_equal(f.processes[0].rt_priority, 0);
   assert_int_equal(f.post.size(), 1);
   const LaunchFile g = expand(f, {{"out", "/o"}, {"bin", "/b"}, {"a", "1"}});
   assert_string_equal(g.processes[0].argv[1].c_str(), "/o/x");
@@ -63,6 +66,10 @@ static void test_errors(void **) {
   expect_error("processes: [{name: a, argv: [x], after: a}]", "processes[0].after");
   expect_error("processes: [{name: a, argv: [x], delay_s: x}]", "processes[0].delay_s");
   expect_error("processes: [{name: a, argv: [x], env: [1]}]", "processes[0].env");
+  expect_error("processes: [{name: a, argv: [x], rt_priority: 0}]", "processes[0].rt_priority");
+  expect_error("processes: [{name: a, argv: [x], rt_priority: 100}]", "processes[0].rt_priority");
+  expect_error("processes: [{name: a, argv: [x], rt_priority: high}]", "processes[0].rt_priority");
+  expect_error("processes: [{name: a, argv: [x]}]\npost: [{name: p, argv: [y], rt_priority: 5}]", "post[0].rt_priority: unknown key");
   expect_error("processes: [{name: a, argv: [x]}]\npost: [{name: a, argv: [y]}]", "used twice");
   expect_error("processes: [{name: a, argv: [x]}]\npost: [{name: p, argv: [y], after: a}]", "post[0].after: unknown key");
   expect_error("processes: [{name: a, argv: [x]}]\nextra: 1", "extra: unknown key");

@@ -3,3 +3,8 @@ d6_add_script_test(NAME test_launch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tes
                    ${CMAKE_SOURCE_DIR} TIMEOUT 120)
 d6_add_script_test(NAME test_bilateral_launch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bilateral_launch.sh ${D6_BIN_DIR}
                    ${CMAKE_SOURCE_DIR} TIMEOUT 180)
+# Whole-stack faults: one process of a bilateral run killed (and restarted).
+foreach(_case kill_delta6d kill_world)
+  d6_add_script_test(NAME test_bilateral_${_case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bilateral_faults.sh
+                     ${D6_BIN_DIR} ${CMAKE_SOURCE_DIR} ${_case} TIMEOUT 180)
+endforeach()

@@ -4,7 +4,7 @@
 # status, the others stopped, exit 1), a process that ignores SIGINT/SIGTERM
 # (SIGKILL after the bounded waits, its whole process group, exit 1), SIGINT
 # to the launcher (clean stop, exit 0), launch-file errors naming the key
-# (exit 2), and the shipped launch files expand (--dry-run).
+# (exit 2), --skip, and the shipped launch files expand (--dry-run).
 set -u
 bin=$(readlink -f "$1") src=$(readlink -f "$2")
 fail=0
@@ -100,6 +100,25 @@ expect2 'processes\[0\].delay_s' 'processes: [{name: a, argv: [true], delay_s: -
 expect2 'processes\[0\].role' 'processes: [{name: a, argv: [true], role: boss}]'
 "$bin" --help | grep -q 'd6-launch' || no "--help"
 "$bin" >/dev/null 2>&1; [ $? -eq 2 ] || no "no arguments: want exit 2"
+
+# 5b. --skip: the skipped process is not started; what comes after it starts
+# when it would have; an unknown name is exit 2.
+cat >"$t/skip.yaml" <<'Y'
+processes:
+  - name: a
+    argv: [sh, -c, 'echo a ran; trap "exit 0" INT; while :; do sleep 0.05; done']
+  - name: b
+    after: a
+    delay_s: 0.1
+    argv: [sh, -c, 'echo b ran; trap "exit 0" INT; while :; do sleep 0.05; done']
+Y
+"$bin" "$t/skip.yaml" --out "$t/o5" --duration 0.4 --skip a >"$t/out5" 2>"$t/err5"; rc=$?
+[ $rc -eq 0 ] || no "--skip run exited $rc: $(cat "$t/err5")"
+grep -q 'b ran' "$t/out5" || no "--skip a: b (after a) did not start"
+grep -q 'a ran' "$t/out5" && no "--skip a: a was started"
+grep -q 'event=skip process=a' "$t/err5" || no "--skip a: not logged"
+"$bin" "$t/skip.yaml" --out "$t/o5" --duration 0.4 --skip zz >/dev/null 2>"$t/err5"; rc=$?
+[ $rc -eq 2 ] && grep -q 'skip zz: no such process' "$t/err5" || no "--skip zz: want exit 2 naming it, got $rc: $(cat "$t/err5")"
 
 # 6. The shipped launch files expand with every variable known.
 for f in bilateral leader follower; do
