@@ -158,6 +158,8 @@ void SensorClient::handle(const TimedFrame &tf) {
         deliver();
         have_last_ = false;  // the counter restarts; not a loss
       }
+      // The firmware sends a heartbeat at boot, before its first sample.
+      boot_status_ = m.u.status.uptime_s == 0;
       hb_.status = m.u.status;
       hb_.status_t_ns = tf.t_ns;
       ++stats_.heartbeats;
@@ -189,16 +191,20 @@ uint32_t SensorClient::stream_rate_hz() const {
   return status_rate > commanded_rate_hz_ ? status_rate : commanded_rate_hz_;
 }
 
+void SensorClient::restarted() {
+  old_run_ = 0;
+  ++stats_.seq_restarts;
+}
+
 bool SensorClient::place(d6_can_layout_t layout, uint32_t wire, int64_t t_ns, uint32_t source,
-                         uint64_t &step) {
+                         bool after_boot_status, uint64_t &step) {
   step = 0;
   const bool have_ref = pending_ || have_last_;
   const uint32_t ref_source = pending_ ? cur_source_ : last_source_;
   if (have_ref && source != ref_source) {
     // Another sender (a restarted sensor process on the udp bus): its counter
     // starts afresh; no loss, no late frames against the old one's.
-    old_run_ = 0;
-    ++stats_.seq_restarts;
+    restarted();
     return true;
   }
   const uint32_t ref_wire = pending_ ? cur_.wire_seq : last_wire_;
@@ -233,11 +239,14 @@ bool SensorClient::place(d6_can_layout_t layout, uint32_t wire, int64_t t_ns, ui
     return true;
   }
   // A sensor that restarted on a bus without sender ids (SocketCAN) starts its
-  // counter again at 0: a low counter after the stream was quiet is a restart,
-  // not a replay (an old frame replayed into a live stream comes within jitter).
-  if (wire <= 1U && t_ns - ref_t > kQuietRestartNs) {
-    old_run_ = 0;
-    ++stats_.seq_restarts;
+  // counter again at 0, right after the heartbeat it sends at boot (uptime
+  // 0 s): a counter at 0 behind the newest sample with that heartbeat just
+  // before it is the restart, however soon after the old stream it came. A
+  // low counter after the stream was quiet is one too (the boot heartbeat
+  // missed), not a replay (an old frame replayed into a live stream comes
+  // within jitter).
+  if ((wire == 0U && after_boot_status) || (wire <= 1U && t_ns - ref_t > kQuietRestartNs)) {
+    restarted();
     return true;  // step 0: continues the unwrapped counter by one
   }
   // A frame of an earlier sample, unless a run of them says the counter restarted.
@@ -248,8 +257,7 @@ bool SensorClient::place(d6_can_layout_t layout, uint32_t wire, int64_t t_ns, ui
   }
   old_wire_ = wire;
   if (old_run_ >= kRestartRun) {
-    old_run_ = 0;
-    ++stats_.seq_restarts;
+    restarted();
     return true;  // step 0: continues the unwrapped counter by one
   }
   ++stats_.late_frames;
@@ -333,9 +341,11 @@ void SensorClient::handle_stream(const d6_can_msg_t &m, int64_t t_ns, uint32_t s
       wire = m.u.vec3.seq;
       break;
   }
+  const bool after_boot_status = boot_status_;  // only the first stream frame after it
+  boot_status_ = false;
   if (!(pending_ && layout == cur_.layout && wire == cur_.wire_seq && source == cur_source_)) {
     uint64_t step = 0;
-    if (!place(layout, wire, t_ns, source, step)) return;  // an earlier sample's frame: counted
+    if (!place(layout, wire, t_ns, source, after_boot_status, step)) return;  // an earlier sample's frame: counted
     deliver();
     begin_sample(layout, wire, t_ns, source, step);
   } else if ((cur_.parts & frame_bit(m.type)) != 0) {

@@ -25,6 +25,11 @@
 ///    and ignored. Delivered samples' seq therefore only grows.
 ///  - a frame from another source (TimedFrame::source: a restarted sensor
 ///    process on the udp bus) starts the counter afresh (seq_restarts);
+///  - on a bus without sender ids (SocketCAN): a counter at 0 that looks
+///    earlier, as the first stream frame after a STATUS with uptime 0 (the
+///    heartbeat the firmware sends at boot, before its first sample), or a
+///    counter at 0 or 1 after the stream was quiet for kQuietRestartNs, is a
+///    restarted sensor (seq_restarts);
 ///  - kRestartRun consecutive samples that all look earlier but follow each
 ///    other are a stream that restarted its counter (seq_restarts).
 #include <array>
@@ -178,7 +183,9 @@ class SensorClient {
 
  private:
   void handle_stream(const d6_can_msg_t &m, int64_t t_ns, uint32_t source);
-  bool place(d6_can_layout_t layout, uint32_t wire, int64_t t_ns, uint32_t source, uint64_t &step);
+  bool place(d6_can_layout_t layout, uint32_t wire, int64_t t_ns, uint32_t source, bool after_boot_status,
+             uint64_t &step);
+  void restarted();
   void begin_sample(d6_can_layout_t layout, uint32_t wire_seq, int64_t t_ns, uint32_t source,
                     uint64_t step);
   uint32_t stream_rate_hz() const;
@@ -209,6 +216,7 @@ class SensorClient {
   int old_run_ = 0;
   uint32_t cur_source_ = 0, last_source_ = 0;  // TimedFrame::source of the samples
   uint32_t old_wire_ = 0;
+  bool boot_status_ = false;  // the last frame of this node was a STATUS with uptime 0 (a boot heartbeat)
   // Ack matching.
   bool waiting_ = false;
   uint8_t wait_opcode_ = 0, wait_token_ = 0;

@@ -193,6 +193,33 @@ int main(int argc, char **argv) {
     ++delivered;
   });
 
+  // Between two sensor processes: read what the one that exited left unread.
+  // The test stops reading once it has the sample it waits for, so frames of
+  // the old process (samples fed after it, heartbeats) can still wait in the
+  // client's socket; read as the new process's, they answer "is it up?"
+  // before it has opened its CAN port (a command sent then is lost: no ACK)
+  // and give its first sample the old process's values. On the udp: bus each
+  // process is a sender of its own; SocketCAN names no sender, and the client
+  // tells a restarted counter from old frames by a quiet bus (kQuietRestartNs),
+  // so the bus must have been quiet that long before the next process starts.
+  const auto drain = [&] {
+    const int quiet_ms = static_cast<int>(d6::can::SensorClient::kQuietRestartNs / 1000000) + 10;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (client.poll(quiet_ms) > 0 && std::chrono::steady_clock::now() < deadline) {
+    }
+    client.flush();
+    last.reset();
+  };
+  // The first sample of a process just started: its own (counter at 0), which
+  // also says that it listens to commands now.
+  const auto first_sample = [&](VirtualSensor &vs, const std::string &line) {
+    vs.line(line);
+    auto s = wait_any(client, last);
+    CHECK(s.has_value());
+    if (s) CHECK(s->wire_seq == 0u);
+    return s;
+  };
+
   d6_params_t p;
   d6_params_default(&p);
   std::array<uint16_t, 6> zero{};
@@ -401,15 +428,16 @@ int main(int argc, char **argv) {
       CHECK(s_rb->wire_seq <= 1u);
       CHECK(s_rb->status == 0);  // zero offsets came back from the flash file
     }
+    // Samples the client does not read before the process exits: the next
+    // section's start must not take them for the new process's (drain).
+    for (int k = 0; k < 3; ++k) vs.line(counts_line(zero));
     CHECK(vs.finish() == 0);  // end of input: clean exit
   }
   // 6. Restart from the flash file: zeroed at once, neutral reads zero wrench.
   {
-    last.reset();
+    drain();
     VirtualSensor vs(bin, can, flash);
-    vs.line(counts_line(zero));
-    auto s = wait_any(client, last);
-    CHECK(s.has_value());
+    auto s = first_sample(vs, counts_line(zero));
     if (s) {
       CHECK(s->status == 0);
       CHECK(near(s->pose[2], 0.167301, 2e-6));
@@ -452,11 +480,9 @@ int main(int argc, char **argv) {
   }
   // 6c. Restart after SAVE: the saved stream (FD, all content, 300 Hz) from the first sample.
   {
-    last.reset();
+    drain();
     VirtualSensor vs(bin, can, flash);
-    vs.line(counts_line(zero));
-    auto s = wait_any(client, last);
-    CHECK(s.has_value());
+    auto s = first_sample(vs, counts_line(zero));
     if (s) {
       CHECK(s->layout == D6_CAN_LAYOUT_FD);
       CHECK(s->parts == D6_CAN_CONTENT_ALL);
@@ -487,6 +513,7 @@ int main(int argc, char **argv) {
     close(probe);  // the sensor binds this free port next
     const int counts_port = ntohs(a.sin_port);
     const std::string flash2 = std::string(dir_tmpl) + "/flash2.bin";
+    drain();
     VirtualSensor vs(bin, {"--can", can, "--counts", "udp:127.0.0.1:" + std::to_string(counts_port),
                            "--rate", "200", "--flash", flash2, "--quiet"});
     int tx = socket(AF_INET, SOCK_DGRAM, 0);
@@ -521,7 +548,7 @@ int main(int argc, char **argv) {
   //    sample followed by a NUL byte, are one input error each, whole; the
   //    next line is the first sample. At exit stdin's O_NONBLOCK is undone.
   {
-    last.reset();
+    drain();  // section 7's process streamed until SIGTERM, unzeroed (flash2)
     VirtualSensor vs(bin, can, flash);
     std::array<uint16_t, 6> moved = zero;
     moved[0] = static_cast<uint16_t>((zero[0] + 300) % 16384);
@@ -531,9 +558,7 @@ int main(int argc, char **argv) {
     with_nul += '\0';
     with_nul += " 1";
     vs.line(with_nul);
-    vs.line(counts_line(zero));
-    const auto s = wait_any(client, last);
-    CHECK(s.has_value());
+    const auto s = first_sample(vs, counts_line(zero));
     if (s) {
       CHECK(s->valid);
       for (int i = 0; i < 6; ++i) CHECK(std::fabs(s->wrench[i]) < 1e-3);  // the zero line, not `moved`

@@ -356,6 +356,15 @@ struct Feeder {
     feed(fr[0]);
     if (send_moment) feed(fr[1]);
   }
+  // Sample `seq`'s frames at time t_ns (only the first when !whole).
+  void sample_at(uint32_t seq, int64_t t_ns, bool whole = true) {
+    t = t_ns;
+    d6_can_sample_t s = d6test::expected_sample(seq);
+    d6_can_frame_t fr[6];
+    assert_int_equal(d6_can_pack_sample(6, &s, D6_CAN_CONTENT_WRENCH, D6_CAN_LAYOUT_CLASSIC, fr, 6), 2);
+    feed(fr[0]);
+    if (whole) feed(fr[1]);
+  }
 };
 }  // namespace
 
@@ -606,6 +615,65 @@ static void test_late_duplicate_reordered_frames(void **) {
   for (size_t k = before + 1; k < f.got.size(); ++k) assert_true(f.got[k].seq > f.got[k - 1].seq);
 }
 
+// SocketCAN names no sender (TimedFrame::source 0, as the Feeder's frames): a
+// sensor that restarts soon after its old stream, well within
+// kQuietRestartNs, is known by the heartbeat the firmware sends at boot
+// (STATUS with uptime 0, then INFO) before its counter's 0, and followed at
+// once: its first sample delivered, no late frames, no loss, the delivered
+// counter going on by one. A counter at 0 anywhere else in a live stream is an
+// earlier sample's frame.
+static void test_fast_restart_without_sender_ids(void **) {
+  Feeder f(10);
+  f.status(0);  // a sensor that booted less than a second ago, 1000 Hz
+  for (uint32_t k = 0; k < 100; ++k) f.sample(k);
+  const auto &st = f.c->stats();
+  assert_int_equal(f.got.size(), 100);
+  // Its process restarts: 3 ms later the boot heartbeat, then the counter from 0.
+  int64_t t = f.t + 3000000;
+  f.t = t;
+  f.status(0);
+  f.info(D6_CAN_PROTOCOL_VERSION);
+  for (uint32_t k = 0; k < 5; ++k) f.sample_at(k, t + (k + 1) * 1000000LL);
+  assert_int_equal(f.got.size(), 105);
+  assert_int_equal(f.got[100].wire_seq, 0);
+  assert_int_equal(st.seq_restarts, 1);
+  assert_int_equal(st.late_frames, 0);
+  assert_int_equal(st.lost_samples, 0);
+  assert_int_equal(st.reboots, 0);  // uptime 0 → 0: the STATUS alone cannot tell
+  for (size_t k = 1; k < f.got.size(); ++k) assert_int_equal(f.got[k].seq, f.got[k - 1].seq + 1);
+  assert_true(matches(f.got[100], 0, false));
+  // Counter 0 replayed into the live stream (no boot heartbeat before it): late.
+  f.sample_at(0, f.t + 1000000, false);
+  assert_int_equal(st.late_frames, 1);
+  assert_int_equal(f.got.size(), 105);
+  // The live stream's own heartbeat (uptime still 0), then its next sample: no restart.
+  f.status(0);
+  f.sample_at(5, f.t + 1000000);
+  assert_int_equal(f.got.size(), 106);
+  assert_int_equal(f.got.back().seq, f.got[104].seq + 1);
+  // A heartbeat, then an earlier counter that is not 0: late, no restart.
+  f.status(0);
+  f.sample_at(2, f.t + 1000000, false);
+  assert_int_equal(st.late_frames, 2);
+  assert_int_equal(st.seq_restarts, 1);
+  assert_int_equal(st.lost_samples, 0);
+  for (uint32_t k = 6; k <= 100; ++k) f.sample_at(k, f.t + 1000000);
+  assert_int_equal(f.got.size(), 201);
+  // Without the boot heartbeat, a restart this soon is not recognised before
+  // kRestartRun samples (the first ones count as late) ...
+  const size_t before = f.got.size();
+  t = f.t + 3000000;
+  for (uint32_t k = 0; k < SensorClient::kRestartRun; ++k) f.sample_at(k, t + k * 1000000LL);
+  assert_int_equal(st.seq_restarts, 2);
+  assert_int_equal(f.got.size(), before + 1);
+  // ... and after a quiet bus (kQuietRestartNs) a counter at 0 is one at once.
+  f.sample_at(0, f.t + SensorClient::kQuietRestartNs + 1000000);
+  assert_int_equal(st.seq_restarts, 3);
+  assert_int_equal(f.got.size(), before + 2);
+  assert_int_equal(f.got.back().seq, f.got[before].seq + 1);
+  assert_int_equal(st.lost_samples, 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_reader_pause_no_false_loss),
@@ -615,6 +683,7 @@ int main(void) {
       cmocka_unit_test(test_two_sensors_one_bus),   cmocka_unit_test(test_assembly_by_hand),
       cmocka_unit_test(test_protocol_version_mismatch),
       cmocka_unit_test(test_invalid_samples_flagged),
+      cmocka_unit_test(test_fast_restart_without_sender_ids),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
