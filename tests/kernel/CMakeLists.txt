@@ -10,11 +10,19 @@ d6_add_guest_test(NAME kernel-virtual-sensor SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/
 
 # can-utils and cantools: candump -L logs the stream, cantools decodes the log
 # on the host to d6cat's values; cansend's commands are ACKed / NACKed; vcan0
-# goes down mid-stream and d6cat recovers.
+# goes down mid-stream and d6cat recovers; delta6d on the same bus publishes
+# on LCM (the guest's loopback), answers a tare and recovers from an outage.
 d6_add_guest_test(NAME kernel-interop SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/guest/interop.sh
-  BINS $<TARGET_FILE:d6cat> $<TARGET_FILE:delta6-virtual> /usr/bin/candump /usr/bin/cansend
+  BINS $<TARGET_FILE:d6cat> $<TARGET_FILE:delta6-virtual> $<TARGET_FILE:delta6d> $<TARGET_FILE:delta6d-probe>
+       /usr/bin/candump /usr/bin/cansend
+  ARGS $<TARGET_FILE:delta6d-probe>
   CHECK "${D6_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_interop.py \"$D6_GUEST_OUT\" --dbc ${CMAKE_SOURCE_DIR}/proto/delta6.dbc"
   LABELS integration TIMEOUT 600)
+
+# The LCM side of delta6d in kernel-interop: samples, a tare request, health.
+add_executable(delta6d-probe delta6d_probe.cpp)
+target_link_libraries(delta6d-probe PRIVATE d6_runtime)
+set_target_properties(delta6d-probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
 
 # The SocketCAN figures of `make bench` (scripts/bench.d/60-socketcan runs it
 # in the guest). Not named bench-*: it needs the guest's vcan0.

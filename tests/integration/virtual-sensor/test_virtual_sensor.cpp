@@ -199,9 +199,11 @@ int main(int argc, char **argv) {
   // client's socket; read as the new process's, they answer "is it up?"
   // before it has opened its CAN port (a command sent then is lost: no ACK)
   // and give its first sample the old process's values. On the udp: bus each
-  // process is a sender of its own; SocketCAN names no sender, and the client
-  // tells a restarted counter from old frames by a quiet bus (kQuietRestartNs),
-  // so the bus must have been quiet that long before the next process starts.
+  // process is a sender of its own; SocketCAN names no sender, so only the
+  // order tells them apart: everything the old process sent is read here,
+  // until the bus has been quiet for longer than kQuietRestartNs (so that the
+  // client takes the next counter 0 for a restart even without the boot
+  // heartbeat).
   const auto drain = [&] {
     const int quiet_ms = static_cast<int>(d6::can::SensorClient::kQuietRestartNs / 1000000) + 10;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);

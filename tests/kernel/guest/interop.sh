@@ -7,10 +7,15 @@
 #  3. cansend: a tare command, a too-short command, one with a reserved byte
 #     set and one with an unknown opcode; candump shows the ACK / NACKs;
 #  4. `ip link set vcan0 down` mid-stream and up again: d6cat reports it and
-#     goes on by itself, and so does the sensor.
+#     goes on by itself, and so does the sensor;
+#  5. delta6d on socketcan:vcan0 beside them, LCM on the guest's loopback:
+#     delta6d-probe sees its samples, gets a tare request answered and
+#     follows its health through a second vcan0 outage (FAULT, then OK).
 # Files left in $D6_GUEST_OUT go back to the host (check_interop.py).
-# Needs $D6_BIN_DIR/{delta6-virtual,d6cat}, candump, cansend.
+# Needs $D6_BIN_DIR/{delta6-virtual,d6cat,delta6d}, candump, cansend;
+# $1: delta6d-probe (tests/kernel/delta6d_probe.cpp).
 bin=$D6_BIN_DIR
+probe=$1
 out=$D6_GUEST_OUT
 can=socketcan:vcan0
 fails=0
@@ -130,17 +135,51 @@ awk '/ seq=/ { t = $1 + 0; if (n && t - last > gap) { gap = t - last; at = n } l
   "$out/d6cat-linkdown.txt" || fail "samples do not stop during the outage and resume after it"
 kill -0 "$vs_pid" 2>/dev/null || fail "delta6-virtual did not survive the outage"
 
-# ---- delta6d (the runtime's daemon, another branch) ----------------------
-# Once $bin/delta6d exists: start `delta6d --can socketcan:vcan0` here (LCM
-# on the guest's loopback, e.g. udpm://239.255.76.67:7667?ttl=0), check that
-# it publishes the samples d6cat sees above, reports the vcan0 outage and
-# recovers, then stop it by its PID. Until then this says so.
-if [ -x "$bin/delta6d" ]; then
-  echo "NOTE: delta6d exists but its socketcan:vcan0 check is not written yet (here)"
-else
-  echo "delta6d: not built in this tree; its socketcan:vcan0 check is not run"
-fi
-# ---------------------------------------------------------------------------
+echo "== delta6d on socketcan:vcan0, LCM on the guest's loopback =="
+# The same sensor through the runtime's daemon: delta6d-probe (LCM) sees the
+# samples, sends a tare request and gets its reply, and follows delta6d's
+# HEALTH while vcan0 goes down for 2 s and comes back. LCM's udpm provider
+# sends to a multicast group: the guest's loopback needs the route that
+# scripts/setup adds on the host.
+ip route add 239.0.0.0/8 dev lo src 127.0.0.1 2>/dev/null
+ip route show 239.0.0.0/8 | grep -q 'dev lo' || fail "no multicast route on lo"
+lcm_url="udpm://239.255.76.67:7667?ttl=0"
+"$bin/delta6d" --can $can --lcm-url "$lcm_url" --no-realtime >"$out/delta6d.log" 2>&1 &
+dd_pid=$!
+pids="$pids $dd_pid"
+"$probe" --lcm-url "$lcm_url" --seconds 14 --tare-at 2 >"$out/delta6d-probe.txt" 2>&1 &
+pr_pid=$!
+pids="$pids $pr_pid"
+sleep 6
+ip link set vcan0 down || fail "ip link set vcan0 down"
+echo "vcan0 down at ~6 s"
+sleep 2
+ip link set vcan0 up || fail "ip link set vcan0 up"
+echo "vcan0 up at ~8 s"
+wait $pr_pid || fail "delta6d-probe: exit $?"
+kill "$dd_pid"
+wait "$dd_pid" || fail "delta6d: exit $? on SIGTERM"
+cat "$out/delta6d-probe.txt"
+grep -E 'event=(start|port|stream|heartbeat|samples|request|stop)' "$out/delta6d.log"
+# The tare is answered and the samples after it are flagged tared.
+grep -qE '^reply id=[0-9]+ ok=1 error_code=0 ' "$out/delta6d-probe.txt" || fail "delta6d: no ok reply to the tare request"
+has "$out/delta6d.log" "event=port state=failed uri=$can reason=\"socketcan: vcan0 is down (ENETDOWN)\""
+has "$out/delta6d.log" "event=stop"
+# Samples before, none during the outage, and again after it, by itself;
+# health went FAULT and came back OK (1 OK, 2 DEGRADED, 3 FAULT).
+awk '/^summary / {
+       for (i = 2; i <= NF; i++) { split($i, kv, "="); v[kv[1]] = kv[2] }
+       n = split(v["states"], st, ",")
+       fault = 0; for (i = 1; i <= n; i++) if (st[i] == 3) fault = 1
+       ok = v["samples"] > 300 && v["seq_backwards"] == 0 && v["tared_after_reply"] > 200 &&
+            v["longest_gap_s"] > 1.5 && v["longest_gap_s"] < 4.5 && v["gap_at_s"] > 4 &&
+            v["samples_after_gap"] > 100 && v["valid"] + 3 >= v["samples"] && fault && st[n] == 1
+       found = 1 }
+     END { exit !(found && ok) }' "$out/delta6d-probe.txt" ||
+  fail "delta6d: samples, tare, outage or recovery not as expected (summary above)"
+# The outage is not sequence loss: the last health says lost=0.
+tail_health=$(grep '^health ' "$out/delta6d-probe.txt" | tail -n 1)
+echo "$tail_health" | grep -q ' state=1 .* lost=0 ' || fail "delta6d: last health not OK with lost=0: $tail_health"
 
 stop_all
 echo "interop (guest side): $fails failure(s)"
