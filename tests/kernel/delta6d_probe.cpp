@@ -5,8 +5,10 @@
 // reply, and a summary:
 //   health t=S state=N received=N lost=N detail="..."
 //   reply id=N ok=0|1 error_code=N t=S
-//   summary samples=N valid=N tared_after_reply=N seq_backwards=N
+//   summary samples=N valid=N after_reply=N tared_after_reply=N seq_backwards=N
 //           longest_gap_s=S gap_at_s=S samples_after_gap=N states=N,N,...
+// after_reply: samples that arrived after the first ok reply (all of them come
+// from frames after the sensor's ACK, so all should be flagged tared).
 // Times are seconds since the probe started (CLOCK_MONOTONIC). The caller
 // checks the figures (what it does to the bus meanwhile is its business).
 // Exit 0 when it ran, 1 on bad options or a bus that does not open.
@@ -64,7 +66,7 @@ int main(int argc, char **argv) {
   const int64_t t0 = d6::rt::now_ns();
   const auto rel = [t0](int64_t t) { return static_cast<double>(t - t0) * 1e-9; };
 
-  uint64_t samples = 0, valid = 0, tared_after = 0, backwards = 0, after_gap = 0;
+  uint64_t samples = 0, valid = 0, after_reply = 0, tared_after = 0, backwards = 0, after_gap = 0;
   int64_t last_seq = 0, last_t = 0, gap_ns = 0, gap_at = 0;
   bool replied = false;
   std::vector<int> states;
@@ -79,6 +81,7 @@ int main(int argc, char **argv) {
         ++after_gap;
         ++samples;
         if (m.valid) ++valid;
+        if (replied) ++after_reply;
         if (replied && (m.status & kStatusTared)) ++tared_after;
         last_seq = m.sensor_seq;
         last_t = meta.arrival_ns;
@@ -120,10 +123,10 @@ int main(int argc, char **argv) {
   std::string st;
   for (int s : states) st += (st.empty() ? "" : ",") + std::to_string(s);
   std::printf(
-      "summary samples=%llu valid=%llu tared_after_reply=%llu seq_backwards=%llu longest_gap_s=%.3f "
+      "summary samples=%llu valid=%llu after_reply=%llu tared_after_reply=%llu seq_backwards=%llu longest_gap_s=%.3f "
       "gap_at_s=%.3f samples_after_gap=%llu states=%s\n",
       static_cast<unsigned long long>(samples), static_cast<unsigned long long>(valid),
-      static_cast<unsigned long long>(tared_after), static_cast<unsigned long long>(backwards),
+      static_cast<unsigned long long>(after_reply), static_cast<unsigned long long>(tared_after), static_cast<unsigned long long>(backwards),
       static_cast<double>(gap_ns) * 1e-9, samples ? rel(gap_at) : 0.0, static_cast<unsigned long long>(after_gap),
       st.empty() ? "none" : st.c_str());
   return 0;

@@ -165,15 +165,18 @@ grep -E 'event=(start|port|stream|heartbeat|samples|request|stop)' "$out/delta6d
 grep -qE '^reply id=[0-9]+ ok=1 error_code=0 ' "$out/delta6d-probe.txt" || fail "delta6d: no ok reply to the tare request"
 has "$out/delta6d.log" "event=port state=failed uri=$can reason=\"socketcan: vcan0 is down (ENETDOWN)\""
 has "$out/delta6d.log" "event=stop"
-# Samples before, none during the outage, and again after it, by itself;
-# health went FAULT and came back OK (1 OK, 2 DEGRADED, 3 FAULT).
+# Every sample after the reply flagged tared; samples before, none during the
+# outage, and again after it, by themselves; health went FAULT and came back
+# OK (1 OK, 2 DEGRADED, 3 FAULT). Counts are loose: under TCG the emulated
+# sensor and delta6d deliver well under the 100 Hz stream rate, with stalls.
 awk '/^summary / {
        for (i = 2; i <= NF; i++) { split($i, kv, "="); v[kv[1]] = kv[2] }
        n = split(v["states"], st, ",")
        fault = 0; for (i = 1; i <= n; i++) if (st[i] == 3) fault = 1
-       ok = v["samples"] > 300 && v["seq_backwards"] == 0 && v["tared_after_reply"] > 200 &&
-            v["longest_gap_s"] > 1.5 && v["longest_gap_s"] < 4.5 && v["gap_at_s"] > 4 &&
-            v["samples_after_gap"] > 100 && v["valid"] + 3 >= v["samples"] && fault && st[n] == 1
+       ok = v["samples"] > 50 && v["seq_backwards"] == 0 && v["after_reply"] > 20 &&
+            v["tared_after_reply"] == v["after_reply"] &&
+            v["longest_gap_s"] > 1.5 && v["longest_gap_s"] < 6 && v["gap_at_s"] > 3 &&
+            v["samples_after_gap"] > 20 && v["valid"] + 3 >= v["samples"] && fault && st[n] == 1
        found = 1 }
      END { exit !(found && ok) }' "$out/delta6d-probe.txt" ||
   fail "delta6d: samples, tare, outage or recovery not as expected (summary above)"
