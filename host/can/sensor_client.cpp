@@ -345,7 +345,8 @@ void SensorClient::handle_stream(const d6_can_msg_t &m, int64_t t_ns, uint32_t s
   boot_status_ = false;
   if (!(pending_ && layout == cur_.layout && wire == cur_.wire_seq && source == cur_source_)) {
     uint64_t step = 0;
-    if (!place(layout, wire, t_ns, source, after_boot_status, step)) return;  // an earlier sample's frame: counted
+    // An earlier sample's frame: counted, not delivered.
+    if (!place(layout, wire, t_ns, source, after_boot_status, step)) return;
     deliver();
     begin_sample(layout, wire, t_ns, source, step);
   } else if ((cur_.parts & frame_bit(m.type)) != 0) {

@@ -183,8 +183,8 @@ class SensorClient {
 
  private:
   void handle_stream(const d6_can_msg_t &m, int64_t t_ns, uint32_t source);
-  bool place(d6_can_layout_t layout, uint32_t wire, int64_t t_ns, uint32_t source, bool after_boot_status,
-             uint64_t &step);
+  bool place(d6_can_layout_t layout, uint32_t wire, int64_t t_ns, uint32_t source,
+             bool after_boot_status, uint64_t &step);
   void restarted();
   void begin_sample(d6_can_layout_t layout, uint32_t wire_seq, int64_t t_ns, uint32_t source,
                     uint64_t step);
@@ -216,7 +216,7 @@ class SensorClient {
   int old_run_ = 0;
   uint32_t cur_source_ = 0, last_source_ = 0;  // TimedFrame::source of the samples
   uint32_t old_wire_ = 0;
-  bool boot_status_ = false;  // the last frame of this node was a STATUS with uptime 0 (a boot heartbeat)
+  bool boot_status_ = false;  // no stream frame since a STATUS with uptime 0 (a boot heartbeat)
   // Ack matching.
   bool waiting_ = false;
   uint8_t wait_opcode_ = 0, wait_token_ = 0;

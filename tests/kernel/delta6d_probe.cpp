@@ -30,6 +30,9 @@ namespace {
 
 constexpr uint8_t kStatusTared = 0x08;  // D6_CAN_ST_TARED
 
+using ull = unsigned long long;
+using ll = long long;
+
 int usage() {
   std::fprintf(stderr, "usage: delta6d-probe --lcm-url URL --seconds S --tare-at S [--prefix P]\n");
   return 1;
@@ -54,7 +57,9 @@ int main(int argc, char **argv) {
       return usage();
     }
   }
-  if (url.empty() || seconds <= 0 || seconds > 600 || tare_at < 0 || tare_at >= seconds) return usage();
+  if (url.empty() || seconds <= 0 || seconds > 600 || tare_at < 0 || tare_at >= seconds) {
+    return usage();
+  }
 
   std::unique_ptr<d6::rt::Bus> bus;
   try {
@@ -66,12 +71,14 @@ int main(int argc, char **argv) {
   const int64_t t0 = d6::rt::now_ns();
   const auto rel = [t0](int64_t t) { return static_cast<double>(t - t0) * 1e-9; };
 
-  uint64_t samples = 0, valid = 0, after_reply = 0, tared_after = 0, backwards = 0, after_gap = 0;
+  uint64_t samples = 0, valid = 0, after_reply = 0, tared_after = 0, backwards = 0;
+  uint64_t after_gap = 0;
   int64_t last_seq = 0, last_t = 0, gap_ns = 0, gap_at = 0;
   bool replied = false;
   std::vector<int> states;
+  using d6::rt::RxMeta;
   bus->subscribe<d6lcm::delta6_sample_t>(
-      prefix + "DELTA6_SAMPLE", [&](const d6lcm::delta6_sample_t &m, const d6::rt::RxMeta &meta) {
+      prefix + "DELTA6_SAMPLE", [&](const d6lcm::delta6_sample_t &m, const RxMeta &meta) {
         if (samples > 0 && m.sensor_seq <= last_seq) ++backwards;
         if (samples > 0 && meta.arrival_ns - last_t > gap_ns) {
           gap_ns = meta.arrival_ns - last_t;
@@ -87,18 +94,18 @@ int main(int argc, char **argv) {
         last_t = meta.arrival_ns;
       });
   bus->subscribe<d6lcm::sensor_reply_t>(
-      prefix + "DELTA6_REPLY", [&](const d6lcm::sensor_reply_t &m, const d6::rt::RxMeta &meta) {
-        std::printf("reply id=%lld ok=%d error_code=%d t=%.3f%s%s\n", static_cast<long long>(m.request_id),
-                    m.ok ? 1 : 0, m.error_code, rel(meta.arrival_ns), m.message.empty() ? "" : " message=",
-                    m.message.c_str());
+      prefix + "DELTA6_REPLY", [&](const d6lcm::sensor_reply_t &m, const RxMeta &meta) {
+        std::printf("reply id=%lld ok=%d error_code=%d t=%.3f%s%s\n", static_cast<ll>(m.request_id),
+                    m.ok ? 1 : 0, m.error_code, rel(meta.arrival_ns),
+                    m.message.empty() ? "" : " message=", m.message.c_str());
         if (m.request_id >= 1 && m.ok) replied = true;
       });
   bus->subscribe<d6lcm::node_health_t>(
-      prefix + "HEALTH", [&](const d6lcm::node_health_t &m, const d6::rt::RxMeta &meta) {
+      prefix + "HEALTH", [&](const d6lcm::node_health_t &m, const RxMeta &meta) {
         if (m.node != "delta6d") return;
-        std::printf("health t=%.3f state=%d received=%lld lost=%lld detail=\"%s\"\n", rel(meta.arrival_ns),
-                    m.state, static_cast<long long>(m.received), static_cast<long long>(m.lost),
-                    m.detail.c_str());
+        std::printf("health t=%.3f state=%d received=%lld lost=%lld detail=\"%s\"\n",
+                    rel(meta.arrival_ns), m.state, static_cast<ll>(m.received),
+                    static_cast<ll>(m.lost), m.detail.c_str());
         if (states.empty() || states.back() != m.state) states.push_back(m.state);
       });
 
@@ -122,12 +129,12 @@ int main(int argc, char **argv) {
   }
   std::string st;
   for (int s : states) st += (st.empty() ? "" : ",") + std::to_string(s);
-  std::printf(
-      "summary samples=%llu valid=%llu after_reply=%llu tared_after_reply=%llu seq_backwards=%llu longest_gap_s=%.3f "
-      "gap_at_s=%.3f samples_after_gap=%llu states=%s\n",
-      static_cast<unsigned long long>(samples), static_cast<unsigned long long>(valid),
-      static_cast<unsigned long long>(after_reply), static_cast<unsigned long long>(tared_after), static_cast<unsigned long long>(backwards),
-      static_cast<double>(gap_ns) * 1e-9, samples ? rel(gap_at) : 0.0, static_cast<unsigned long long>(after_gap),
-      st.empty() ? "none" : st.c_str());
+  std::printf("summary samples=%llu valid=%llu after_reply=%llu tared_after_reply=%llu "
+              "seq_backwards=%llu longest_gap_s=%.3f gap_at_s=%.3f samples_after_gap=%llu "
+              "states=%s\n",
+              static_cast<ull>(samples), static_cast<ull>(valid), static_cast<ull>(after_reply),
+              static_cast<ull>(tared_after), static_cast<ull>(backwards),
+              static_cast<double>(gap_ns) * 1e-9, samples ? rel(gap_at) : 0.0,
+              static_cast<ull>(after_gap), st.empty() ? "none" : st.c_str());
   return 0;
 }

@@ -361,7 +361,8 @@ struct Feeder {
     t = t_ns;
     d6_can_sample_t s = d6test::expected_sample(seq);
     d6_can_frame_t fr[6];
-    assert_int_equal(d6_can_pack_sample(6, &s, D6_CAN_CONTENT_WRENCH, D6_CAN_LAYOUT_CLASSIC, fr, 6), 2);
+    assert_int_equal(
+        d6_can_pack_sample(6, &s, D6_CAN_CONTENT_WRENCH, D6_CAN_LAYOUT_CLASSIC, fr, 6), 2);
     feed(fr[0]);
     if (whole) feed(fr[1]);
   }
