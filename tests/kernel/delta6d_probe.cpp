@@ -1,8 +1,9 @@
 // delta6d-probe: the LCM side of delta6d for a guest test (guest/interop.sh).
-// For --seconds it listens on DELTA6_SAMPLE, DELTA6_REPLY and delta6d's
-// HEALTH; at --tare-at it sends a tare request on DELTA6_REQUEST (again every
-// 0.5 s until a reply names it). It prints one line per HEALTH message and per
-// reply, and a summary:
+// Until SIGTERM/SIGINT (at most --seconds) it listens on DELTA6_SAMPLE,
+// DELTA6_REPLY and delta6d's HEALTH; from --tare-at on it sends a tare request
+// on DELTA6_REQUEST, again every 0.5 s until an ok reply (delta6d may not
+// have its port yet). It prints one line per HEALTH message and per reply
+// (flushed, so that the caller can wait for them), and at the end a summary:
 //   health t=S state=N received=N lost=N detail="..."
 //   reply id=N ok=0|1 error_code=N t=S
 //   summary samples=N valid=N after_reply=N tared_after_reply=N seq_backwards=N
@@ -25,6 +26,7 @@
 #include "d6lcm/sensor_request_t.hpp"
 #include "runtime/bus.hpp"
 #include "runtime/clock.hpp"
+#include "runtime/process.hpp"
 
 namespace {
 
@@ -34,7 +36,8 @@ using ull = unsigned long long;
 using ll = long long;
 
 int usage() {
-  std::fprintf(stderr, "usage: delta6d-probe --lcm-url URL --seconds S --tare-at S [--prefix P]\n");
+  std::fprintf(stderr,
+               "usage: delta6d-probe --lcm-url URL --seconds S --tare-at S [--prefix P]\n");
   return 1;
 }
 
@@ -68,6 +71,7 @@ int main(int argc, char **argv) {
     std::fprintf(stderr, "delta6d-probe: %s\n", e.what());
     return 1;
   }
+  d6::rt::install_stop_handlers();
   const int64_t t0 = d6::rt::now_ns();
   const auto rel = [t0](int64_t t) { return static_cast<double>(t - t0) * 1e-9; };
 
@@ -112,8 +116,9 @@ int main(int argc, char **argv) {
   const int64_t end = t0 + static_cast<int64_t>(seconds * 1e9);
   int64_t next_tare = t0 + static_cast<int64_t>(tare_at * 1e9);
   int64_t request_id = 0;
-  for (int64_t now = d6::rt::now_ns(); now < end; now = d6::rt::now_ns()) {
-    if (!replied && now >= next_tare && request_id < 10) {
+  for (int64_t now = d6::rt::now_ns(); now < end && !d6::rt::stop_requested();
+       now = d6::rt::now_ns()) {
+    if (!replied && now >= next_tare && request_id < 200) {
       d6lcm::sensor_request_t r{};
       r.t_ns = now;
       r.request_id = ++request_id;
@@ -121,7 +126,7 @@ int main(int argc, char **argv) {
       bus->publish(prefix + "DELTA6_REQUEST", r);
       next_tare = now + 500000000;
     }
-    if (bus->handle(20) < 0) {
+    if (bus->handle(20) < 0 && !d6::rt::stop_requested()) {
       std::fprintf(stderr, "delta6d-probe: LCM receive failed\n");
       return 1;
     }

@@ -10,7 +10,7 @@
 #     goes on by itself, and so does the sensor;
 #  5. delta6d on socketcan:vcan0 beside them, LCM on the guest's loopback:
 #     delta6d-probe sees its samples, gets a tare request answered and
-#     follows its health through a second vcan0 outage (FAULT, then OK).
+#     follows its health through a second vcan0 outage (not OK, then OK).
 # Files left in $D6_GUEST_OUT go back to the host (check_interop.py).
 # Needs $D6_BIN_DIR/{delta6-virtual,d6cat,delta6d}, candump, cansend;
 # $1: delta6d-probe (tests/kernel/delta6d_probe.cpp).
@@ -147,16 +147,35 @@ lcm_url="udpm://239.255.76.67:7667?ttl=0"
 "$bin/delta6d" --can $can --lcm-url "$lcm_url" --no-realtime >"$out/delta6d.log" 2>&1 &
 dd_pid=$!
 pids="$pids $dd_pid"
-"$probe" --lcm-url "$lcm_url" --seconds 14 --tare-at 2 >"$out/delta6d-probe.txt" 2>&1 &
+"$probe" --lcm-url "$lcm_url" --seconds 240 --tare-at 0.5 >"$out/delta6d-probe.txt" 2>&1 &
 pr_pid=$!
 pids="$pids $pr_pid"
-sleep 6
+# The steps follow the probe's output, not the clock: under TCG (and more so
+# with ASan) delta6d and the probe take seconds to start. Each wait is bounded.
+probe_says() {  # probe_says SECONDS AWK-CONDITION: until the probe's output meets it
+  n=0
+  until awk "$2"' { found = 1 } END { exit !found }' "$out/delta6d-probe.txt"; do
+    n=$((n + 1))
+    [ $n -le $(($1 * 10)) ] || return 1
+    usleep 100000
+  done
+}
+probe_says 90 '/^reply id=[0-9]+ ok=1 /' || fail "delta6d: no ok reply to the tare request in 90 s"
+probe_says 30 '/^health .* state=1 received=[1-9]/' || fail "delta6d: no OK health with samples in 30 s"
+sleep 1
+h0=$(grep -c '^health ' "$out/delta6d-probe.txt")
 ip link set vcan0 down || fail "ip link set vcan0 down"
-echo "vcan0 down at ~6 s"
+echo "vcan0 down"
 sleep 2
 ip link set vcan0 up || fail "ip link set vcan0 up"
-echo "vcan0 up at ~8 s"
-wait $pr_pid || fail "delta6d-probe: exit $?"
+echo "vcan0 up"
+# Reported and recovered by itself: since the outage began, a health that is
+# not OK (FAULT "port down", or DEGRADED "no samples"), then OK again.
+probe_says 60 '/^health / && ++h > '"$h0"' { if ($3 != "state=1") f = 1; else if (f) ok = 1 } ok' ||
+  fail "delta6d: health not down and OK again within 60 s of the outage"
+sleep 2
+kill "$pr_pid"
+wait "$pr_pid" || fail "delta6d-probe: exit $?"
 kill "$dd_pid"
 wait "$dd_pid" || fail "delta6d: exit $? on SIGTERM"
 cat "$out/delta6d-probe.txt"
@@ -166,17 +185,16 @@ grep -qE '^reply id=[0-9]+ ok=1 error_code=0 ' "$out/delta6d-probe.txt" || fail 
 has "$out/delta6d.log" "event=port state=failed uri=$can reason=\"socketcan: vcan0 is down (ENETDOWN)\""
 has "$out/delta6d.log" "event=stop"
 # Every sample after the reply flagged tared; samples before, none during the
-# outage, and again after it, by themselves; health went FAULT and came back
-# OK (1 OK, 2 DEGRADED, 3 FAULT). Counts are loose: under TCG the emulated
-# sensor and delta6d deliver well under the 100 Hz stream rate, with stalls.
+# outage, and again after it, by themselves; health OK at the end (1 OK,
+# 2 DEGRADED, 3 FAULT). Counts are loose: under TCG the emulated sensor and
+# delta6d deliver well under the 100 Hz stream rate, with stalls.
 awk '/^summary / {
        for (i = 2; i <= NF; i++) { split($i, kv, "="); v[kv[1]] = kv[2] }
        n = split(v["states"], st, ",")
-       fault = 0; for (i = 1; i <= n; i++) if (st[i] == 3) fault = 1
        ok = v["samples"] > 50 && v["seq_backwards"] == 0 && v["after_reply"] > 20 &&
             v["tared_after_reply"] == v["after_reply"] &&
-            v["longest_gap_s"] > 1.5 && v["longest_gap_s"] < 6 && v["gap_at_s"] > 3 &&
-            v["samples_after_gap"] > 20 && v["valid"] + 3 >= v["samples"] && fault && st[n] == 1
+            v["longest_gap_s"] > 1.5 && v["longest_gap_s"] < 8 &&
+            v["samples_after_gap"] > 20 && v["valid"] + 3 >= v["samples"] && st[n] == 1
        found = 1 }
      END { exit !(found && ok) }' "$out/delta6d-probe.txt" ||
   fail "delta6d: samples, tare, outage or recovery not as expected (summary above)"
