@@ -8,6 +8,8 @@
 // the neutral pose is stored in the flash file and survives a restart; QUERY
 // reports the stored record's CRC. Last, real time: counts as UDP datagrams at
 // a 200 Hz stream rate, the 10 Hz heartbeat, and a clean exit on SIGTERM.
+// Between two sensor processes the test reads what the exited one left unread
+// (drain), and a process counts as up at its own first sample (counter 0).
 //
 // Exit 77 (skipped) when the UDP bus cannot be opened here (no multicast
 // route on loopback: scripts/setup adds it). With a CAN URI as its argument
@@ -505,6 +507,7 @@ int main(int argc, char **argv) {
   // 7. Real time: counts as UDP datagrams, 200 Hz stream, 10 Hz heartbeat,
   //    SIGTERM ends it cleanly.
   {
+    drain();  // before the free port is picked: the sensor binds it right after
     int probe = socket(AF_INET, SOCK_DGRAM, 0);
     sockaddr_in a{};
     a.sin_family = AF_INET;
@@ -515,7 +518,6 @@ int main(int argc, char **argv) {
     close(probe);  // the sensor binds this free port next
     const int counts_port = ntohs(a.sin_port);
     const std::string flash2 = std::string(dir_tmpl) + "/flash2.bin";
-    drain();
     VirtualSensor vs(bin, {"--can", can, "--counts", "udp:127.0.0.1:" + std::to_string(counts_port),
                            "--rate", "200", "--flash", flash2, "--quiet"});
     int tx = socket(AF_INET, SOCK_DGRAM, 0);
