@@ -144,9 +144,14 @@ echo "== delta6d on socketcan:vcan0, LCM on the guest's loopback =="
 ip route add 239.0.0.0/8 dev lo src 127.0.0.1 2>/dev/null
 ip route show 239.0.0.0/8 | grep -q 'dev lo' || fail "no multicast route on lo"
 lcm_url="udpm://239.255.76.67:7667?ttl=0"
+# 20 Hz (80 frames/s): an ASan delta6d in the emulated guest does not keep up
+# with 400 frames/s (the kernel drops what overflows its socket: real loss).
+d6 --layout classic --rate 20 >/tmp/cmd5.txt 2>&1 || fail "d6cat --rate 20: exit $?"
+has /tmp/cmd5.txt "ack set-stream rate=20 "
 "$bin/delta6d" --can $can --lcm-url "$lcm_url" --no-realtime >"$out/delta6d.log" 2>&1 &
 dd_pid=$!
 pids="$pids $dd_pid"
+: >"$out/delta6d-probe.txt"
 "$probe" --lcm-url "$lcm_url" --seconds 240 --tare-at 0.5 >"$out/delta6d-probe.txt" 2>&1 &
 pr_pid=$!
 pids="$pids $pr_pid"
@@ -173,7 +178,7 @@ echo "vcan0 up"
 # not OK (FAULT "port down", or DEGRADED "no samples"), then OK again.
 probe_says 60 '/^health / && ++h > '"$h0"' { if ($3 != "state=1") f = 1; else if (f) ok = 1 } ok' ||
   fail "delta6d: health not down and OK again within 60 s of the outage"
-sleep 2
+sleep 3
 kill "$pr_pid"
 wait "$pr_pid" || fail "delta6d-probe: exit $?"
 kill "$dd_pid"
@@ -186,8 +191,7 @@ has "$out/delta6d.log" "event=port state=failed uri=$can reason=\"socketcan: vca
 has "$out/delta6d.log" "event=stop"
 # Every sample after the reply flagged tared; samples before, none during the
 # outage, and again after it, by themselves; health OK at the end (1 OK,
-# 2 DEGRADED, 3 FAULT). Counts are loose: under TCG the emulated sensor and
-# delta6d deliver well under the 100 Hz stream rate, with stalls.
+# 2 DEGRADED, 3 FAULT). Counts are loose (20 Hz, and TCG stalls).
 awk '/^summary / {
        for (i = 2; i <= NF; i++) { split($i, kv, "="); v[kv[1]] = kv[2] }
        n = split(v["states"], st, ",")
