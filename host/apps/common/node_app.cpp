@@ -28,6 +28,12 @@ teleop:
   reordering: true      # jittered messages may overtake (the receiver keeps the newest by seq)
   watchdog_timeout_s: 0.25  # no teleop message for this long: follower holds, leader zeroes W^L_d
   max_age_s: 0.25       # a teleop message older than this on arrival is late (0: no check)
+  transport: lcm        # lcm: TELEOP_* on teleop.url through the network model above; dds: through d6-server
+  dds:                  # transport dds (--teleop dds): the network is the server's (d6-server --net)
+    session: s1         # the session (DDS partition) to join
+    xml: ""             # the role's Cyclone XML from scripts/pki (OUT/leader.S/cyclone.xml, ...)
+    domain: 0           # DDS domain id
+    insecure: false     # no DDS Security (closed lab LAN only); xml may then be "" (Cyclone defaults)
 loop:
   rate_hz: 150          # f_admt / f_impd (Table II)
   realtime_priority: 80 # SCHED_FIFO priority where permitted

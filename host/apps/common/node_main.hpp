@@ -22,8 +22,10 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "apps/common/dds_leg.hpp"
 #include "apps/common/node_app.hpp"
 #include "runtime/clock.hpp"
 #include "runtime/process.hpp"
@@ -39,6 +41,16 @@ int node_main(int argc, char **argv) {
   std::string net;
   app.add_option("--net", net, "network model of the teleop leg (sets teleop.net)")
       ->check(CLI::IsMember({"local", "good", "fair", "poor"}));
+  // The teleop leg over DDS through d6-server (sets teleop.transport / teleop.dds.*).
+  std::string transport, session, dds_xml;
+  int dds_domain = -1;
+  bool insecure = false;
+  app.add_option("--teleop", transport, "teleop leg: lcm (teleop.url, --net) or dds (through d6-server)")
+      ->check(CLI::IsMember({"lcm", "dds"}));
+  app.add_option("--session", session, "DDS session name (sets teleop.dds.session)");
+  app.add_option("--dds-xml", dds_xml, "the role's Cyclone XML from scripts/pki (sets teleop.dds.xml)");
+  app.add_option("--dds-domain", dds_domain, "DDS domain id (sets teleop.dds.domain)")->check(CLI::Range(0, 230));
+  app.add_flag("--insecure", insecure, "DDS without Security: closed lab LAN only (sets teleop.dds.insecure)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError &e) {
@@ -46,11 +58,18 @@ int node_main(int argc, char **argv) {
   }
   rt::Config cfg(std::string(kCommonDefaultsYaml) + Side::kDefaultsYaml);
   CommonSettings s;
+  DdsSettings dds;
   typename Side::Params params;
   try {
     rt::load_config(cfg, o);
     if (!net.empty()) cfg.set("teleop.net=" + net);
+    if (!transport.empty()) cfg.set("teleop.transport=" + transport);
+    if (!session.empty()) cfg.set("teleop.dds.session=" + session);
+    if (!dds_xml.empty()) cfg.set("teleop.dds.xml=" + dds_xml);
+    if (dds_domain >= 0) cfg.set("teleop.dds.domain=" + std::to_string(dds_domain));
+    if (insecure) cfg.set("teleop.dds.insecure=true");
     s = read_common(cfg);
+    dds = read_dds(cfg);
     params = Side::params(cfg, s);
   } catch (const rt::ConfigError &e) {
     std::fprintf(stderr, "%s: %s\n", Side::kName, e.what());
@@ -73,13 +92,30 @@ int node_main(int argc, char **argv) {
     LocalInputs inputs(bus, s.prefix, s.timing);
     TeleopLeg<typename Side::OutLcm> leg(tbus, s.teleop_prefix + Side::kOutChannel, s.link);
     uint64_t unrepresentable = 0;  // teleop messages with seq <= 0
-    tbus.subscribe<typename Side::InLcm>(s.teleop_prefix + Side::kInChannel,
-                                         [&](const typename Side::InLcm &m, const rt::RxMeta &meta) {
-                                           Side::offer(node, m, meta.arrival_ns, unrepresentable);
-                                         });
+    // The teleop leg: LCM through the network model, or DDS through d6-server
+    // (then nothing is sent or subscribed on the teleop bus). Either way what
+    // arrives goes through Side::offer: the node's validation and watchdog.
+    std::unique_ptr<DdsLeg> dleg;
+    if (dds.enabled) {
+      constexpr bool kLeaderSide = std::is_same_v<typename Side::OutLcm, d6lcm::teleop_setpoint_t>;
+      dleg = std::make_unique<DdsLeg>(kLeaderSide ? teleop::Role::kLeader : teleop::Role::kFollower, dds,
+                                      s.timing.teleop.timeout_s);
+    } else {
+      tbus.subscribe<typename Side::InLcm>(s.teleop_prefix + Side::kInChannel,
+                                           [&](const typename Side::InLcm &m, const rt::RxMeta &meta) {
+                                             Side::offer(node, m, meta.arrival_ns, unrepresentable);
+                                           });
+    }
+    auto poll_dds = [&] {
+      if (dleg)
+        dleg->template poll<typename Side::InLcm>([&](const typename Side::InLcm &m, int64_t arrival_ns) {
+          Side::offer(node, m, arrival_ns, unrepresentable);
+        });
+    };
     rt::HealthPublisher health(bus, Side::kName, s.prefix + "HEALTH");
-    spdlog::info("event=start lcm_url={} prefix=\"{}\" teleop_url={} teleop_prefix=\"{}\" net={} rate_hz={} tele_hz={}",
-                 s.lcm_url, s.prefix, s.teleop_url, s.teleop_prefix, s.net, s.loop_rate_hz, s.tele_rate_hz);
+    spdlog::info("event=start lcm_url={} prefix=\"{}\" teleop_url={} teleop_prefix=\"{}\" net={} rate_hz={} tele_hz={}{}",
+                 s.lcm_url, s.prefix, s.teleop_url, s.teleop_prefix, s.net, s.loop_rate_hz, s.tele_rate_hz,
+                 dleg ? " teleop=" + dleg->describe() : std::string(" teleop=lcm"));
     rt::apply_realtime(s.realtime_priority, !o.no_realtime);
     rt::PeriodicLoop loop(static_cast<int64_t>(1e9 / s.loop_rate_hz));
     rt::Histogram command_latency;
@@ -99,14 +135,15 @@ int node_main(int argc, char **argv) {
       hc.received = inputs.counters.received + c.teleop_received;
       hc.lost = inputs.lost();
       hc.invalid = inputs.counters.invalid + c.teleop_invalid + bus.malformed_total() +
-                   (own_teleop ? own_teleop->malformed_total() : 0) + unrepresentable;
-      hc.late = inputs.counters.late + c.teleop_late;
+                   (own_teleop ? own_teleop->malformed_total() : 0) + unrepresentable + (dleg ? dleg->invalid() : 0);
+      hc.late = inputs.counters.late + c.teleop_late + (dleg ? dleg->late() : 0);
       hc.deadline_misses = loop.deadline_misses();
       hc.period_jitter_p99_us = 1e-3 * static_cast<double>(loop.jitter().percentile_ns(0.99));
       return hc;
     };
     LoopHooks hooks;
     hooks.tick = [&](int64_t now) {
+      poll_dds();  // the DDS leg has no fd for the loop: what waits is taken before each step
       const auto &out = node.step(in(), now);
       if (out.arm.send) {
         const int64_t t_pub = rt::now_ns();
@@ -137,6 +174,12 @@ int node_main(int argc, char **argv) {
                                latency_text(inputs.sensor_latency, command_latency));
     };
     hooks.tele = [&](int64_t now) {
+      if (dleg) {
+        poll_dds();
+        if (const auto m = Side::produce(node, in(), now)) dleg->send(*m);
+        dleg->spin(now);
+        return;
+      }
       if (const auto m = Side::produce(node, in(), now)) leg.send(*m, now);
     };
     hooks.next_arrival = [&] { return leg.next_arrival_ns(); };
@@ -150,8 +193,8 @@ int node_main(int argc, char **argv) {
                  "controller_faults={} teleop_received={} teleop_invalid={} teleop_late={} teleop_timeouts={} "
                  "teleop_sent={} teleop_lost={} deadline_misses={} jitter_p99_us={:.0f}{}",
                  rt::stop_signal(), c.steps, c.commands, c.holds, c.sensor_invalid, c.sensor_stale, c.arm_stale,
-                 c.controller_faults, c.teleop_received, c.teleop_invalid, c.teleop_late, c.teleop_timeouts, leg.sent(),
-                 leg.lost(), loop.deadline_misses(), 1e-3 * static_cast<double>(loop.jitter().percentile_ns(0.99)),
+                 c.controller_faults, c.teleop_received, c.teleop_invalid, c.teleop_late, c.teleop_timeouts,
+                 dleg ? dleg->sent() : leg.sent(), dleg ? dleg->write_errors() : leg.lost(), loop.deadline_misses(), 1e-3 * static_cast<double>(loop.jitter().percentile_ns(0.99)),
                  latency_text(inputs.sensor_latency, command_latency));
     if (!o.stats_path.empty()) {
       report.histogram("loop_jitter", loop.jitter());
