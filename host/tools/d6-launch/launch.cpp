@@ -74,7 +74,7 @@ LaunchFile parse_launch(const std::string &yaml_text) {
   } catch (const YAML::Exception &e) {
     throw LaunchError("YAML: " + std::string(e.what()));
   }
-  if (!root.IsMap()) throw LaunchError("expected a map with processes (and optional vars, post)");
+  if (!root.IsMap()) throw LaunchError("expected a map with processes (and optional vars, pre, post)");
   LaunchFile f;
   std::set<std::string> names;
   for (const auto &kv : root) {
@@ -82,16 +82,16 @@ LaunchFile parse_launch(const std::string &yaml_text) {
     if (k == "vars") {
       if (!kv.second.IsMap()) throw LaunchError("vars: expected a map name: value");
       for (const auto &v : kv.second) f.vars[v.first.as<std::string>()] = scalar(v.second, "vars." + v.first.as<std::string>());
-    } else if (k == "processes" || k == "post") {
+    } else if (k == "processes" || k == "pre" || k == "post") {
       if (!kv.second.IsSequence()) throw LaunchError(k + ": expected a list");
       for (size_t i = 0; i < kv.second.size(); ++i) {
         const std::string where = k + "[" + std::to_string(i) + "]";
-        ProcessSpec p = parse_spec(kv.second[i], where, k == "post", names);
+        ProcessSpec p = parse_spec(kv.second[i], where, k != "processes", names);
         if (!names.insert(p.name).second) throw LaunchError(where + ".name: '" + p.name + "' is used twice");
-        (k == "post" ? f.post : f.processes).push_back(std::move(p));
+        (k == "post" ? f.post : k == "pre" ? f.pre : f.processes).push_back(std::move(p));
       }
     } else {
-      throw LaunchError(k + ": unknown key (expected vars, processes, post)");
+      throw LaunchError(k + ": unknown key (expected vars, processes, pre, post)");
     }
   }
   if (f.processes.empty()) throw LaunchError("processes: missing or empty");
@@ -127,7 +127,7 @@ std::string substitute(const std::string &s, const std::map<std::string, std::st
 
 LaunchFile expand(const LaunchFile &f, const std::map<std::string, std::string> &vars) {
   LaunchFile g = f;
-  for (auto *list : {&g.processes, &g.post})
+  for (auto *list : {&g.pre, &g.processes, &g.post})
     for (auto &p : *list) {
       try {
         for (auto &a : p.argv) a = substitute(a, vars);

@@ -1,7 +1,8 @@
 #pragma once
 /// @file launch.hpp
 /// d6-launch's launch file: a YAML list of processes (name, argv, optional
-/// env, `after: NAME` + `delay_s`, `role: recorder`) and `post:` commands,
+/// env, `after: NAME` + `delay_s`, `role: recorder`), `pre:` commands (run in
+/// order before the processes start) and `post:` commands,
 /// with `${var}` substitution. Parsing and substitution are pure (tested on
 /// their own); running is in main.cpp.
 #include <map>
@@ -27,6 +28,7 @@ struct ProcessSpec {
 struct LaunchFile {
   std::map<std::string, std::string> vars;  ///< `vars:` defaults
   std::vector<ProcessSpec> processes;
+  std::vector<ProcessSpec> pre;   ///< run in order before the processes; one that fails stops the launch
   std::vector<ProcessSpec> post;  ///< run in order after a clean stop (name, argv, env)
 };
 

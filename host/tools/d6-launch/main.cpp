@@ -207,18 +207,19 @@ std::vector<std::string> stop_group(std::vector<Child> &all, const std::vector<C
   return killed;
 }
 
-int run_post(const ProcessSpec &spec, const std::string &log_dir, double timeout_s) {
+/// Runs one pre: or post: command to its end (bounded); 0 when it exited 0.
+int run_post(const ProcessSpec &spec, const std::string &log_dir, double timeout_s, const char *kind = "post") {
   std::vector<Child> one(1);
   one[0].spec = spec;
   spawn(one[0], log_dir);
-  spdlog::info("event=post_start name={} pid={}", spec.name, one[0].pid);
+  spdlog::info("event={}_start name={} pid={}", kind, spec.name, one[0].pid);
   const int64_t until = rt::now_ns() + static_cast<int64_t>(timeout_s * 1e9);
   while (!one[0].exited && rt::now_ns() < until) {
     pump(one, 50, -1);
     reap(one);
   }
   if (!one[0].exited) {
-    spdlog::error("event=post_timeout name={} (stopping it)", spec.name);
+    spdlog::error("event={}_timeout name={} (stopping it)", kind, spec.name);
     std::vector<Child *> g{&one[0]};
     stop_group(one, g, 1.0, 1.0);
     std::fclose(one[0].log);
@@ -226,7 +227,7 @@ int run_post(const ProcessSpec &spec, const std::string &log_dir, double timeout
   }
   std::fclose(one[0].log);
   const bool ok = WIFEXITED(one[0].status) && WEXITSTATUS(one[0].status) == 0;
-  spdlog::log(ok ? spdlog::level::info : spdlog::level::err, "event=post_done name={} result=\"{}\"", spec.name,
+  spdlog::log(ok ? spdlog::level::info : spdlog::level::err, "event={}_done name={} result=\"{}\"", kind, spec.name,
               describe_status(one[0].status));
   return ok ? 0 : 1;
 }
@@ -237,7 +238,8 @@ int main(int argc, char **argv) {
   CLI::App app{
       "d6-launch: starts the processes of a launch file, keeps their logs (OUT/logs/NAME.log, and on stdout\n"
       "prefixed with the name), stops them all on SIGINT/SIGTERM, at --duration, or when one exits\n"
-      "unexpectedly (naming it and its exit status, exit 1), then runs the file's post: commands.\n"
+      "unexpectedly (naming it and its exit status, exit 1), then runs the file's post: commands. The file's\n"
+      "pre: commands run to their end before the processes start (one that fails: exit 1, nothing started).\n"
       "Variables in argv/env: ${out} ${net} ${duration} ${bin} (this binary's directory) ${lcm_url}\n"
       "${launch_dir} ${seed}, the file's vars: and --var NAME=VALUE.",
       "d6-launch"};
@@ -257,7 +259,7 @@ int main(int argc, char **argv) {
   app.add_option("--var", var_sets, "NAME=VALUE: set a variable (repeatable)");
   app.add_option("--stop-wait", int_wait_s, "seconds to wait after SIGINT before SIGTERM")->check(CLI::Range(0.1, 60.0));
   app.add_option("--term-wait", term_wait_s, "seconds to wait after SIGTERM before SIGKILL")->check(CLI::Range(0.1, 60.0));
-  app.add_option("--post-timeout", post_timeout_s, "seconds each post: command may take")->check(CLI::Range(1.0, 3600.0));
+  app.add_option("--post-timeout", post_timeout_s, "seconds each pre: or post: command may take")->check(CLI::Range(1.0, 3600.0));
   app.add_flag("--dry-run", dry_run, "print the expanded commands and exit");
   app.add_option("--log-level", log_level, "trace, debug, info, warn or error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
@@ -302,9 +304,9 @@ int main(int argc, char **argv) {
     return rt::kExitUsage;
   }
   if (dry_run) {
-    for (const auto *list : {&lf.processes, &lf.post})
+    for (const auto *list : {&lf.pre, &lf.processes, &lf.post})
       for (const auto &p : *list) {
-        std::printf("%s%s:", list == &lf.post ? "post " : "", p.name.c_str());
+        std::printf("%s%s:", list == &lf.post ? "post " : list == &lf.pre ? "pre " : "", p.name.c_str());
         for (const auto &e : p.env) std::printf(" %s=%s", e.first.c_str(), e.second.c_str());
         for (const auto &a : p.argv) std::printf(" %s", a.c_str());
         std::printf("\n");
@@ -321,6 +323,14 @@ int main(int argc, char **argv) {
   } catch (const std::exception &e) {
     spdlog::error("event=failure reason=\"{}\"", e.what());
     return rt::kExitFailure;
+  }
+  for (const auto &p : lf.pre) {
+    if (rt::stop_requested()) return rt::kExitOk;
+    if (run_post(p, log_dir, post_timeout_s, "pre") != 0) {
+      std::fprintf(stderr, "d6-launch: pre command %s failed (see %s/%s.log); nothing started\n", p.name.c_str(),
+                   log_dir.c_str(), p.name.c_str());
+      return rt::kExitFailure;
+    }
   }
   const int64_t t0 = rt::now_ns();
   for (size_t i = 0; i < cs.size(); ++i) {

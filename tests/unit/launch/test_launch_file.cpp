@@ -23,9 +23,12 @@ processes:
     delay_s: 0.25
     env: {K: "${a}"}
     argv: ["${bin}/d6sim", world]
+pre:
+  - {name: pk, argv: [echo, "${out}"]}
 post:
   - {name: m, argv: [echo, done]}
 )");
+  assert_int_equal(f.pre.size(), 1);
   assert_int_equal(f.processes.size(), 2);
   assert_true(f.processes[0].recorder);
   assert_false(f.processes[1].recorder);
@@ -36,6 +39,7 @@ post:
   assert_string_equal(g.processes[0].argv[1].c_str(), "/o/x");
   assert_string_equal(g.processes[1].argv[0].c_str(), "/b/d6sim");
   assert_string_equal(g.processes[1].env.at("K").c_str(), "1");
+  assert_string_equal(g.pre[0].argv[1].c_str(), "/o");
 }
 
 static void expect_error(const std::string &yaml, const std::string &needle) {
@@ -66,6 +70,8 @@ static void test_errors(void **) {
   expect_error("processes: [{name: a, argv: [x]}]\npost: [{name: a, argv: [y]}]", "used twice");
   expect_error("processes: [{name: a, argv: [x]}]\npost: [{name: p, argv: [y], after: a}]", "post[0].after: unknown key");
   expect_error("processes: [{name: a, argv: [x]}]\nextra: 1", "extra: unknown key");
+  expect_error("pre: [{name: a, argv: [y]}]\nprocesses: [{name: a, argv: [x]}]", "used twice");
+  expect_error("pre: [{name: p, argv: [y], delay_s: 1}]\nprocesses: [{name: a, argv: [x]}]", "pre[0].delay_s: unknown key");
   expect_error("processes: [{name: a, argv: [x]\n", "YAML");
   assert_string_equal(substitute("$$HOME ${x}$", {{"x", "1"}}).c_str(), "$HOME 1$");
   try {

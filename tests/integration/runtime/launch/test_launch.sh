@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # d6-launch with small shell processes: a clean stop at --duration (logs kept,
-# output prefixed, post: commands run), an unexpected exit (named with its
+# output prefixed, post: commands run), pre: commands (in order, before the
+# processes; a failing one starts nothing), an unexpected exit (named with its
 # status, the others stopped, exit 1), a process that ignores SIGINT/SIGTERM
 # (SIGKILL after the bounded waits, its whole process group, exit 1), SIGINT
 # to the launcher (clean stop, exit 0), launch-file errors naming the key
@@ -55,6 +56,31 @@ Y
 [ $rc -eq 1 ] || no "unexpected exit: launcher exited $rc, want 1"
 tail -1 "$t/err2" | grep -q 'crasher exited unexpectedly (exit status 3)' || no "last line does not name crasher: $(tail -1 "$t/err2")"
 [ -e "$t/o2/logs/never.log" ] && no "post ran after a failure"
+
+# 2b. pre: commands run to their end, in order, before any process; a failing one starts nothing.
+cat >"$t/pre.yaml" <<'Y'
+pre:
+  - name: mk
+    argv: [sh, -c, 'mkdir -p "${out}/made" && echo one >"${out}/made/order"']
+  - name: mk2
+    argv: [sh, -c, 'echo two >>"${out}/made/order"']
+processes:
+  - name: user
+    argv: [sh, -c, 'cat "${out}/made/order"; trap "exit 0" INT; while :; do sleep 0.05; done']
+Y
+"$bin" "$t/pre.yaml" --out "$t/o2b" --duration 0.3 >"$t/out2b" 2>"$t/err2b"; rc=$?
+[ $rc -eq 0 ] || no "pre: launcher exited $rc: $(cat "$t/err2b")"
+[ "$(cat "$t/o2b/logs/user.log" 2>/dev/null | head -2 | tr '\n' ' ')" = "one two " ] || no "pre: commands did not run in order before the process"
+cat >"$t/prebad.yaml" <<'Y'
+pre:
+  - {name: broken, argv: [sh, -c, 'exit 4']}
+processes:
+  - {name: never, argv: [sh, -c, 'echo started']}
+Y
+"$bin" "$t/prebad.yaml" --out "$t/o2c" --duration 0.3 >/dev/null 2>"$t/err2c"; rc=$?
+[ $rc -eq 1 ] || no "failing pre: launcher exited $rc, want 1"
+grep -q 'pre command broken failed' "$t/err2c" || no "failing pre: not named: $(tail -1 "$t/err2c")"
+[ -e "$t/o2c/logs/never.log" ] && no "a process started after a failing pre: command"
 
 # 3. A process that ignores SIGINT and SIGTERM, with a grandchild: SIGKILL to the group.
 cat >"$t/stuck.yaml" <<'Y'
