@@ -23,3 +23,26 @@ d6_add_script_test(NAME dds_netns
   TIMEOUT 120 LABELS integration dds)
 d6_add_script_test(NAME d6-server-cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server_cli.sh $<TARGET_FILE:d6-server>
   TIMEOUT 30 LABELS integration dds)
+
+# The real nodes with --teleop dds: the whole simulated bilateral run through
+# the secured server (sim/launch/bilateral-dds.yaml, a short one), and the
+# server killed and restarted under the running nodes. Own DDS domains
+# (110-111; 130-131 in the sanitizer build) and their own LCM ports.
+set(_domain 110)
+if(D6_SANITIZE)
+  set(_domain 130)
+endif()
+d6_add_script_test(NAME dds_bilateral_launch
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bilateral_dds_launch.sh ${D6_BIN_DIR} ${CMAKE_SOURCE_DIR} ${_domain}
+  TIMEOUT 180 LABELS integration dds)
+math(EXPR _domain "${_domain} + 1")
+d6_add_script_test(NAME dds_nodes_server_restart
+  COMMAND ${D6_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/nodes_restart.py ${D6_BIN_DIR} ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/work/nodes_restart ${_domain}
+  TIMEOUT 240 LABELS integration dds)
+# The bilateral run across three network namespaces (sim/launch/bilateral-dds-netns.yaml;
+# root only, skipped with the reason elsewhere).
+d6_add_script_test(NAME dds_netns_bilateral
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_bilateral.sh ${D6_BIN_DIR} ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/work/netns_bilateral 12
+  TIMEOUT 300 LABELS integration dds)
