@@ -77,7 +77,7 @@ def main():
         for n, v, u in runtime_figures.figures(mp_dir):
             lines.append(f"| {label} | `{n}` | {v} {u} |")
     lines.append("")
-    lines.append(f"Overall: {'every check agrees' if ok_all else 'a check FAILED (see the table).}.\n")
+    lines.append(f"Overall: {'every check agrees' if ok_all else 'a check FAILED (see the table)'}.\n")
     with open(report, "a") as out:
         out.write("\n".join(lines) + "\n")
     print(f"runtime_report: appended '{title}' to {report}: {'ok' if ok_all else 'FAILED'}")
