@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # d6-leader / d6-follower command lines: --help, --print-config (the paper's
 # defaults), config errors naming the key (exit 2), a bad --config file, and
-# an LCM URL that does not open (exit 1 with a one-line reason).
+# an LCM URL that does not open (exit 1 with a one-line reason), and the DDS
+# teleop leg's options (--teleop dds: no role XML, a node network model, a bad
+# session or domain -> exit 2; an unreadable XML -> exit 1).
 set -u
 leader=$1
 follower=$2
@@ -33,6 +35,15 @@ for b in "$leader" "$follower"; do
   printf 'teleop:\n  net: poor\n' >"$tmp/ok.yaml"
   "$b" --config "$tmp/ok.yaml" --print-config | grep -q "net: poor" || fail "$n --config overlay"
   expect_rc 1 "event=failure" "$b" --no-realtime --lcm-url "udpm://999.1.1.1:1?ttl=0"
+  # The teleop leg over DDS (--teleop dds): security on by default, the server's network model.
+  expect_rc 2 "teleop.dds.xml" "$b" --teleop dds
+  expect_rc 2 "teleop.net" "$b" --teleop dds --insecure --net poor
+  expect_rc 2 "teleop.dds.session" "$b" --teleop dds --insecure --session a-b
+  expect_rc 2 "teleop.transport" "$b" --set teleop.transport=pigeon
+  expect_rc 2 "" "$b" --teleop pigeon
+  expect_rc 2 "" "$b" --teleop dds --insecure --dds-domain 231
+  expect_rc 1 "missing.xml" "$b" --no-realtime --teleop dds --dds-xml "$tmp/missing.xml"
+  "$b" --teleop dds --insecure --print-config | grep -q "transport: dds" || fail "$n --teleop dds: teleop.transport"
 done
 expect_rc 2 "leader.B" "$leader" --set "leader.B=[1,2,3]"
 expect_rc 2 "leader.B" "$leader" --set "leader.B=[60,60,-1,0.3,0.3,0.2]"
