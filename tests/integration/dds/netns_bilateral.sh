@@ -38,9 +38,11 @@ timeout -s INT $(( duration + 120 )) "$bin/d6-launch" "$src/sim/launch/bilateral
 rc=$?
 r=$work/run
 [ $rc -eq 0 ] || { no "d6-launch exited $rc"; tail -20 "$work/launch.err"; tail -30 "$work/launch.out"; }
-for n in d6srv d6lead d6fol; do
-  ip netns list | grep -q "^$n-$tag\b" && no "namespace $n-$tag left behind"
-done
+if [ $rc -eq 0 ]; then  # the launch file's post: removes them (after a failure: this script's trap)
+  for n in d6srv d6lead d6fol; do
+    ip netns list | grep -q "^$n-$tag\b" && no "namespace $n-$tag left behind"
+  done
+fi
 grep -q "session=s1 state=active" "$r/logs/server.log" 2>/dev/null || no "the server never paired session s1"
 grep -q "paired=true" "$r/logs/d6-follower.log" 2>/dev/null || no "the follower never saw its session paired"
 [ -s "$r/sessions/s1.lcmlog" ] || no "no server session log"

@@ -3,3 +3,5 @@ d6_add_script_test(NAME test_launch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tes
                    ${CMAKE_SOURCE_DIR} TIMEOUT 120)
 d6_add_script_test(NAME test_bilateral_launch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bilateral_launch.sh ${D6_BIN_DIR}
                    ${CMAKE_SOURCE_DIR} TIMEOUT 180)
+# One full-stack run at a time (tests/integration/dds has the others).
+set_tests_properties(test_bilateral_launch PROPERTIES RESOURCE_LOCK d6_full_stack)
