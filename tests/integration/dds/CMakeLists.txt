@@ -29,22 +29,24 @@ d6_add_script_test(NAME d6-server-cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/s
 # server killed and restarted under the running nodes. Own DDS domains
 # (110-111; 130-131 in the sanitizer build) and their own LCM ports.
 set(_domain 110)
+set(_build normal)
 if(D6_SANITIZE)
   set(_domain 130)
+  set(_build sanitize)
 endif()
 d6_add_script_test(NAME dds_bilateral_launch
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bilateral_dds_launch.sh ${D6_BIN_DIR} ${CMAKE_SOURCE_DIR} ${_domain}
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bilateral_dds_launch.sh ${D6_BIN_DIR} ${CMAKE_SOURCE_DIR} ${_domain} ${_build}
   TIMEOUT 180 LABELS integration dds)
 math(EXPR _domain "${_domain} + 1")
 d6_add_script_test(NAME dds_nodes_server_restart
   COMMAND ${D6_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/nodes_restart.py ${D6_BIN_DIR} ${CMAKE_SOURCE_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/work/nodes_restart ${_domain}
+          ${CMAKE_CURRENT_BINARY_DIR}/work/nodes_restart ${_domain} ${_build}
   TIMEOUT 240 LABELS integration dds)
 # The bilateral run across three network namespaces (sim/launch/bilateral-dds-netns.yaml;
 # root only, skipped with the reason elsewhere).
 d6_add_script_test(NAME dds_netns_bilateral
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_bilateral.sh ${D6_BIN_DIR} ${CMAKE_SOURCE_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/work/netns_bilateral 12
+          ${CMAKE_CURRENT_BINARY_DIR}/work/netns_bilateral 12 ${_build}
   TIMEOUT 300 LABELS integration dds)
 # Each full-stack run brings up ~12 processes, several SCHED_FIFO at 150 Hz-1 kHz:
 # two at once on a 2-core machine starve the SCHED_OTHER ones (a server still

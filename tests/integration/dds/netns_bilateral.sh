@@ -9,9 +9,14 @@
 # server relayed both directions into its session log; the namespaces are gone
 # afterwards. Needs root and `ip netns` (skipped with the reason otherwise).
 #
-#   netns_bilateral.sh BIN_DIR SOURCE_DIR WORKDIR [DURATION_S]
+#   netns_bilateral.sh BIN_DIR SOURCE_DIR WORKDIR [DURATION_S [sanitize]]
 set -u
-bin=$(cd "$1" && pwd) src=$(cd "$2" && pwd) work=$3 duration=${4:-12}
+bin=$(cd "$1" && pwd) src=$(cd "$2" && pwd) work=$3 duration=${4:-12} build=${5:-normal}
+if [ "$build" = sanitize ]; then
+  echo "SKIP: in the sanitizer build the full stack runs its 1 kHz sensor path at 69-84 Hz on this 2-core machine" \
+       "(the metrics would say nothing); the normal build runs it, dds_bilateral_launch runs every process sanitized"
+  exit 77
+fi
 [ "$(id -u)" = 0 ] || { echo "SKIP: network namespaces need root"; exit 77; }
 command -v ip >/dev/null || { echo "SKIP: no ip (iproute2)"; exit 77; }
 command -v openssl >/dev/null || { echo "SKIP: no openssl for scripts/pki"; exit 77; }

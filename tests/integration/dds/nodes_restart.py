@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The real nodes over DDS through d6-server, and a server restart mid-run.
 
-Usage: nodes_restart.py BIN_DIR SOURCE_DIR WORKDIR DOMAIN
+Usage: nodes_restart.py BIN_DIR SOURCE_DIR WORKDIR DOMAIN [sanitize]
 
 Runs the processes of sim/launch/bilateral-dds.yaml (as `d6-launch --dry-run`
 expands them, with this test's own LCM URL, CAN buses, UDP ports and DDS
@@ -124,6 +124,11 @@ def csv_rows(bin_dir, log, channel, out):
 
 
 def main():
+    if len(sys.argv) == 6 and sys.argv[5] == "sanitize":
+        print("SKIP: timing-bound (the watchdog within 0.25 s + 0.5 s): in the sanitizer build the 1 kHz sensor "
+              "path runs at 69-84 Hz on this 2-core machine and the nodes hold on stale inputs; the normal build "
+              "runs it, dds_bilateral_launch runs every process under the sanitizers")
+        return 77
     if len(sys.argv) != 5:
         print(__doc__.split("\n\n")[1], file=sys.stderr)
         return 2
