@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The real nodes over DDS through d6-server, and a server restart mid-run.
 
-Usage: nodes_restart.py BIN_DIR SOURCE_DIR WORKDIR DOMAIN [sanitize]
+Usage: nodes_restart.py BIN_DIR SOURCE_DIR WORKDIR DOMAIN [normal|sanitize]
 
 Runs the processes of sim/launch/bilateral-dds.yaml (as `d6-launch --dry-run`
 expands them, with this test's own LCM URL, CAN buses, UDP ports and DDS
@@ -12,8 +12,8 @@ and d6-follower with --teleop dds, d6-server, lcm-logger. Checks:
     and feedback cross the secured server);
   - kill -9 of the server: within the watchdog timeout (plus a margin for a
     loaded machine) the follower holds its target and the leader zeroes its
-    reference (their logs and HEALTH say so); the follower's commands stay put
-    while the server is gone;
+    reference (their logs and HEALTH say so); the follower's commands stay
+    within 5 mm while the server is gone (its compliance to the contact force);
   - a new server: the session pairs again and both streams turn fresh;
   - neither arm steps more than armd's limit (guard.max_step_m per armd
     cycle, from ARM_STATE) at any time, the outage and the resume included;
@@ -32,6 +32,7 @@ import time
 WATCHDOG_S = 0.25   # teleop.watchdog_timeout_s of the nodes (their default)
 MARGIN_S = 0.5      # scheduling margin on a loaded machine
 MAX_STEP_M = 0.002  # armd guard.max_step_m (its default)
+HOLD_SPAN_M = 0.005  # the held follower's commands: only its compliance to the contact force moves them
 
 
 class Fail(Exception):
@@ -129,7 +130,7 @@ def main():
               "path runs at 69-84 Hz on this 2-core machine and the nodes hold on stale inputs; the normal build "
               "runs it, dds_bilateral_launch runs every process under the sanitizers")
         return 77
-    if len(sys.argv) != 5:
+    if len(sys.argv) not in (5, 6):
         print(__doc__.split("\n\n")[1], file=sys.stderr)
         return 2
     bin_dir, src, work, domain = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2]), sys.argv[3], int(sys.argv[4])
@@ -219,7 +220,10 @@ def main():
                 held = [x for t, x in xyz if t_f + 0.05 < t < t_restart]
                 span = max(max(c) - min(c) for c in zip(*held)) if held else 0.0
                 print(f"  F: {len(held)} commands while the server was gone, span {1e3 * span:.3f} mm")
-                check(len(held) > 50 and span < 1e-3, "the follower holds while the server is gone")
+                # Its target is held; what moves is the impedance's compliance to the contact force
+                # (|dW| / K: 1.5 mm for 0.5 N at K_x = 300 N/m), never the teleop reference.
+                check(len(held) > 50 and span < HOLD_SPAN_M,
+                      f"the follower holds while the server is gone (span < {1e3 * HOLD_SPAN_M:.0f} mm)")
         health = csv_rows(bin_dir, log, "F.HEALTH", os.path.join(work, "health-F.csv"))
         # F.HEALTH carries every follower-side process's health: the node's has hold=... teleop=...
         during = [r for r in health
