@@ -53,11 +53,15 @@ Verdict StreamGate::finish(bool in_range, int64_t seq, int64_t source_ns, int64_
     v = Verdict::kInvalid;
   } else if (now_ns - source_ns > timeout_ns_ || source_ns - now_ns > timeout_ns_) {
     v = Verdict::kLate;
-  } else if (seq <= last_seq_) {
+  } else if (seq <= last_seq_ && !(now_ns - last_accept_ns_ > timeout_ns_ && source_ns > last_source_ns_)) {
     v = Verdict::kStaleSeq;
   } else {
+    // Newer seq; or a restarted sender: quiet for longer than the timeout, then
+    // a lower seq with a newer source time (a reordered old one has an older one).
     v = Verdict::kAccepted;
     last_seq_ = seq;
+    last_source_ns_ = source_ns;
+    last_accept_ns_ = now_ns;
   }
   c_.count(v);
   return v;

@@ -4,7 +4,11 @@
 /// nodes): a sample with a non-finite or out-of-range value, a source time
 /// older than the watchdog timeout (or later than now by as much), or a seq
 /// that is a duplicate of or older than the last accepted one is dropped and
-/// counted, never acted on. Pure: time passed in (ns), no I/O.
+/// counted, never acted on. A sender that restarted (the stream quiet for
+/// longer than the timeout, then a seq not above the last one but with a newer
+/// source time) starts its seq anew, as the nodes' own teleop rule does. Pure:
+/// time passed in (ns), no I/O.
+#include <climits>
 #include <cstdint>
 
 #include "d6lcm/teleop_feedback_t.hpp"
@@ -64,6 +68,8 @@ class StreamGate {
   int64_t timeout_ns_;
   Limits lim_;
   int64_t last_seq_ = 0;
+  int64_t last_source_ns_ = INT64_MIN;  ///< of the last accepted sample
+  int64_t last_accept_ns_ = INT64_MAX;  ///< when it was accepted (INT64_MAX: none yet)
   StreamCounters c_;
 };
 

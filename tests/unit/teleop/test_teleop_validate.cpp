@@ -142,6 +142,29 @@ void test_age_and_order(void **) {
   assert_int_equal(static_cast<int>(g.check(m, kNow)), static_cast<int>(Verdict::kAccepted));
 }
 
+void test_restarted_sender(void **) {
+  // Quiet for longer than the timeout, then seq 1 with a newer source time: a
+  // restarted sender, accepted; a lower seq within the timeout stays stale.
+  uint64_t s = 11;
+  const Limits lim;
+  StreamGate g(kTimeout, lim);
+  d6lcm::teleop_setpoint_t m = random_setpoint(&s, 500, lim);
+  m.source_time_ns = kNow;
+  assert_int_equal(static_cast<int>(g.check(m, kNow)), static_cast<int>(Verdict::kAccepted));
+  m.seq = 1;
+  m.source_time_ns = kNow + kTimeout / 2;
+  assert_int_equal(static_cast<int>(g.check(m, kNow + kTimeout / 2)), static_cast<int>(Verdict::kStaleSeq));
+  const int64_t later = kNow + 2 * kTimeout;
+  m.source_time_ns = later;
+  assert_int_equal(static_cast<int>(g.check(m, later)), static_cast<int>(Verdict::kAccepted));
+  assert_int_equal(g.last_seq(), 1);
+  m.seq = 2;
+  m.source_time_ns = later + 1;
+  assert_int_equal(static_cast<int>(g.check(m, later + 1)), static_cast<int>(Verdict::kAccepted));
+  m.seq = 1;  // the restarted sender's duplicate
+  assert_int_equal(static_cast<int>(g.check(m, later + 2)), static_cast<int>(Verdict::kStaleSeq));
+}
+
 void test_random_order_never_goes_back(void **) {
   // Shuffled seqs: the accepted ones are strictly increasing, every other one is counted.
   uint64_t s = 99;
@@ -204,6 +227,7 @@ int main(void) {
       cmocka_unit_test(test_setpoints_in_range_accepted_bad_dropped),
       cmocka_unit_test(test_feedback_in_range_accepted_bad_dropped),
       cmocka_unit_test(test_age_and_order),
+      cmocka_unit_test(test_restarted_sender),
       cmocka_unit_test(test_random_order_never_goes_back),
       cmocka_unit_test(test_convert_round_trip),
       cmocka_unit_test(test_session_names),
