@@ -8,6 +8,8 @@
 // the neutral pose is stored in the flash file and survives a restart; QUERY
 // reports the stored record's CRC. Last, real time: counts as UDP datagrams at
 // a 200 Hz stream rate, the 10 Hz heartbeat, and a clean exit on SIGTERM.
+// Between two sensor processes the test reads what the exited one left unread
+// (drain), and a process counts as up at its own first sample (counter 0).
 //
 // Exit 77 (skipped) when the UDP bus cannot be opened here (no multicast
 // route on loopback: scripts/setup adds it). With a CAN URI as its argument
@@ -192,6 +194,35 @@ int main(int argc, char **argv) {
     last = s;
     ++delivered;
   });
+
+  // Between two sensor processes: read what the one that exited left unread.
+  // The test stops reading once it has the sample it waits for, so frames of
+  // the old process (samples fed after it, heartbeats) can still wait in the
+  // client's socket; read as the new process's, they answer "is it up?"
+  // before it has opened its CAN port (a command sent then is lost: no ACK)
+  // and give its first sample the old process's values. On the udp: bus each
+  // process is a sender of its own; SocketCAN names no sender, so only the
+  // order tells them apart: everything the old process sent is read here,
+  // until the bus has been quiet for longer than kQuietRestartNs (so that the
+  // client takes the next counter 0 for a restart even without the boot
+  // heartbeat).
+  const auto drain = [&] {
+    const int quiet_ms = static_cast<int>(d6::can::SensorClient::kQuietRestartNs / 1000000) + 10;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (client.poll(quiet_ms) > 0 && std::chrono::steady_clock::now() < deadline) {
+    }
+    client.flush();
+    last.reset();
+  };
+  // The first sample of a process just started: its own (counter at 0), which
+  // also says that it listens to commands now.
+  const auto first_sample = [&](VirtualSensor &vs, const std::string &line) {
+    vs.line(line);
+    auto s = wait_any(client, last);
+    CHECK(s.has_value());
+    if (s) CHECK(s->wire_seq == 0u);
+    return s;
+  };
 
   d6_params_t p;
   d6_params_default(&p);
@@ -401,15 +432,16 @@ int main(int argc, char **argv) {
       CHECK(s_rb->wire_seq <= 1u);
       CHECK(s_rb->status == 0);  // zero offsets came back from the flash file
     }
+    // Samples the client does not read before the process exits: the next
+    // section's start must not take them for the new process's (drain).
+    for (int k = 0; k < 3; ++k) vs.line(counts_line(zero));
     CHECK(vs.finish() == 0);  // end of input: clean exit
   }
   // 6. Restart from the flash file: zeroed at once, neutral reads zero wrench.
   {
-    last.reset();
+    drain();
     VirtualSensor vs(bin, can, flash);
-    vs.line(counts_line(zero));
-    auto s = wait_any(client, last);
-    CHECK(s.has_value());
+    auto s = first_sample(vs, counts_line(zero));
     if (s) {
       CHECK(s->status == 0);
       CHECK(near(s->pose[2], 0.167301, 2e-6));
@@ -452,11 +484,9 @@ int main(int argc, char **argv) {
   }
   // 6c. Restart after SAVE: the saved stream (FD, all content, 300 Hz) from the first sample.
   {
-    last.reset();
+    drain();
     VirtualSensor vs(bin, can, flash);
-    vs.line(counts_line(zero));
-    auto s = wait_any(client, last);
-    CHECK(s.has_value());
+    auto s = first_sample(vs, counts_line(zero));
     if (s) {
       CHECK(s->layout == D6_CAN_LAYOUT_FD);
       CHECK(s->parts == D6_CAN_CONTENT_ALL);
@@ -477,6 +507,7 @@ int main(int argc, char **argv) {
   // 7. Real time: counts as UDP datagrams, 200 Hz stream, 10 Hz heartbeat,
   //    SIGTERM ends it cleanly.
   {
+    drain();  // before the free port is picked: the sensor binds it right after
     int probe = socket(AF_INET, SOCK_DGRAM, 0);
     sockaddr_in a{};
     a.sin_family = AF_INET;
@@ -521,7 +552,7 @@ int main(int argc, char **argv) {
   //    sample followed by a NUL byte, are one input error each, whole; the
   //    next line is the first sample. At exit stdin's O_NONBLOCK is undone.
   {
-    last.reset();
+    drain();  // section 7's process streamed until SIGTERM, unzeroed (flash2)
     VirtualSensor vs(bin, can, flash);
     std::array<uint16_t, 6> moved = zero;
     moved[0] = static_cast<uint16_t>((zero[0] + 300) % 16384);
@@ -531,9 +562,7 @@ int main(int argc, char **argv) {
     with_nul += '\0';
     with_nul += " 1";
     vs.line(with_nul);
-    vs.line(counts_line(zero));
-    const auto s = wait_any(client, last);
-    CHECK(s.has_value());
+    const auto s = first_sample(vs, counts_line(zero));
     if (s) {
       CHECK(s->valid);
       for (int i = 0; i < 6; ++i) CHECK(std::fabs(s->wrench[i]) < 1e-3);  // the zero line, not `moved`

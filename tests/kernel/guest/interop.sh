@@ -7,10 +7,15 @@
 #  3. cansend: a tare command, a too-short command, one with a reserved byte
 #     set and one with an unknown opcode; candump shows the ACK / NACKs;
 #  4. `ip link set vcan0 down` mid-stream and up again: d6cat reports it and
-#     goes on by itself, and so does the sensor.
+#     goes on by itself, and so does the sensor;
+#  5. delta6d on socketcan:vcan0 beside them, LCM on the guest's loopback:
+#     delta6d-probe sees its samples, gets a tare request answered and
+#     follows its health through a second vcan0 outage (not OK, then OK).
 # Files left in $D6_GUEST_OUT go back to the host (check_interop.py).
-# Needs $D6_BIN_DIR/{delta6-virtual,d6cat}, candump, cansend.
+# Needs $D6_BIN_DIR/{delta6-virtual,d6cat,delta6d}, candump, cansend;
+# $1: delta6d-probe (tests/kernel/delta6d_probe.cpp).
 bin=$D6_BIN_DIR
+probe=$1
 out=$D6_GUEST_OUT
 can=socketcan:vcan0
 fails=0
@@ -130,17 +135,76 @@ awk '/ seq=/ { t = $1 + 0; if (n && t - last > gap) { gap = t - last; at = n } l
   "$out/d6cat-linkdown.txt" || fail "samples do not stop during the outage and resume after it"
 kill -0 "$vs_pid" 2>/dev/null || fail "delta6-virtual did not survive the outage"
 
-# ---- delta6d (the runtime's daemon, another branch) ----------------------
-# Once $bin/delta6d exists: start `delta6d --can socketcan:vcan0` here (LCM
-# on the guest's loopback, e.g. udpm://239.255.76.67:7667?ttl=0), check that
-# it publishes the samples d6cat sees above, reports the vcan0 outage and
-# recovers, then stop it by its PID. Until then this says so.
-if [ -x "$bin/delta6d" ]; then
-  echo "NOTE: delta6d exists but its socketcan:vcan0 check is not written yet (here)"
-else
-  echo "delta6d: not built in this tree; its socketcan:vcan0 check is not run"
-fi
-# ---------------------------------------------------------------------------
+echo "== delta6d on socketcan:vcan0, LCM on the guest's loopback =="
+# The same sensor through the runtime's daemon: delta6d-probe (LCM) sees the
+# samples, sends a tare request and gets its reply, and follows delta6d's
+# HEALTH while vcan0 goes down for 2 s and comes back. LCM's udpm provider
+# sends to a multicast group: the guest's loopback needs the route that
+# scripts/setup adds on the host.
+ip route add 239.0.0.0/8 dev lo src 127.0.0.1 2>/dev/null
+ip route show 239.0.0.0/8 | grep -q 'dev lo' || fail "no multicast route on lo"
+lcm_url="udpm://239.255.76.67:7667?ttl=0"
+# 20 Hz (80 frames/s): an ASan delta6d in the emulated guest does not keep up
+# with 400 frames/s (the kernel drops what overflows its socket: real loss).
+d6 --layout classic --rate 20 >/tmp/cmd5.txt 2>&1 || fail "d6cat --rate 20: exit $?"
+has /tmp/cmd5.txt "ack set-stream rate=20 "
+"$bin/delta6d" --can $can --lcm-url "$lcm_url" --no-realtime >"$out/delta6d.log" 2>&1 &
+dd_pid=$!
+pids="$pids $dd_pid"
+: >"$out/delta6d-probe.txt"
+"$probe" --lcm-url "$lcm_url" --seconds 240 --tare-at 0.5 >"$out/delta6d-probe.txt" 2>&1 &
+pr_pid=$!
+pids="$pids $pr_pid"
+# The steps follow the probe's output, not the clock: under TCG (and more so
+# with ASan) delta6d and the probe take seconds to start. Each wait is bounded.
+probe_says() {  # probe_says SECONDS AWK-CONDITION: until the probe's output meets it
+  n=0
+  until awk "$2"' { found = 1 } END { exit !found }' "$out/delta6d-probe.txt"; do
+    n=$((n + 1))
+    [ $n -le $(($1 * 10)) ] || return 1
+    usleep 100000
+  done
+}
+probe_says 90 '/^reply id=[0-9]+ ok=1 /' || fail "delta6d: no ok reply to the tare request in 90 s"
+probe_says 30 '/^health .* state=1 received=[1-9]/' || fail "delta6d: no OK health with samples in 30 s"
+sleep 1
+h0=$(grep -c '^health ' "$out/delta6d-probe.txt")
+ip link set vcan0 down || fail "ip link set vcan0 down"
+echo "vcan0 down"
+sleep 2
+ip link set vcan0 up || fail "ip link set vcan0 up"
+echo "vcan0 up"
+# Reported and recovered by itself: since the outage began, a health that is
+# not OK (FAULT "port down", or DEGRADED "no samples"), then OK again.
+probe_says 60 '/^health / && ++h > '"$h0"' { if ($3 != "state=1") f = 1; else if (f) ok = 1 } ok' ||
+  fail "delta6d: health not down and OK again within 60 s of the outage"
+sleep 3
+kill "$pr_pid"
+wait "$pr_pid" || fail "delta6d-probe: exit $?"
+kill "$dd_pid"
+wait "$dd_pid" || fail "delta6d: exit $? on SIGTERM"
+cat "$out/delta6d-probe.txt"
+grep -E 'event=(start|port|stream|heartbeat|samples|request|stop)' "$out/delta6d.log"
+# The tare is answered and the samples after it are flagged tared.
+grep -qE '^reply id=[0-9]+ ok=1 error_code=0 ' "$out/delta6d-probe.txt" || fail "delta6d: no ok reply to the tare request"
+has "$out/delta6d.log" "event=port state=failed uri=$can reason=\"socketcan: vcan0 is down (ENETDOWN)\""
+has "$out/delta6d.log" "event=stop"
+# Every sample after the reply flagged tared; samples before, none during the
+# outage, and again after it, by themselves; health OK at the end (1 OK,
+# 2 DEGRADED, 3 FAULT). Counts are loose (20 Hz, and TCG stalls).
+awk '/^summary / {
+       for (i = 2; i <= NF; i++) { split($i, kv, "="); v[kv[1]] = kv[2] }
+       n = split(v["states"], st, ",")
+       ok = v["samples"] > 50 && v["seq_backwards"] == 0 && v["after_reply"] > 20 &&
+            v["tared_after_reply"] == v["after_reply"] &&
+            v["longest_gap_s"] > 1.5 && v["longest_gap_s"] < 8 &&
+            v["samples_after_gap"] > 20 && v["valid"] + 3 >= v["samples"] && st[n] == 1
+       found = 1 }
+     END { exit !(found && ok) }' "$out/delta6d-probe.txt" ||
+  fail "delta6d: samples, tare, outage or recovery not as expected (summary above)"
+# The outage is not sequence loss: the last health says lost=0.
+tail_health=$(grep '^health ' "$out/delta6d-probe.txt" | tail -n 1)
+echo "$tail_health" | grep -q ' state=1 .* lost=0 ' || fail "delta6d: last health not OK with lost=0: $tail_health"
 
 stop_all
 echo "interop (guest side): $fails failure(s)"
