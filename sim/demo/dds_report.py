@@ -21,6 +21,40 @@ import runtime_figures  # noqa: E402
 from runtime_report import E_TOL_J, TOL_N, f, metrics  # noqa: E402
 
 
+def video_lines(report, runs):
+    """The camera relay of each DDS run: d6-camera (synthetic scene with its pixel
+    timecode) -> d6-server -> d6-view --headless; latency read from the pixels shown."""
+    out = ["### Video: the follower's camera on the leader's side\n",
+           "`d6-camera` (the synthetic scene, 640x480 JPEG at 30 Hz, with its pixel timecode) on the follower's "
+           "side, relayed by the server in the same session, shown by `d6-view --headless` on the leader's side. "
+           "Glass-to-glass latency is read from the timecode in the pixels shown against the clock right after "
+           "showing (one machine, one clock); the network emulation applies to the video too.\n",
+           "| network | frames captured / shown | latency p50 / p99 | bandwidth | encode / decode p50 |",
+           "|---|---|---|---|---|"]
+    shots = []
+    for label, _, _, dds_dir in runs:
+        vd = os.path.join(dds_dir, "video")
+        try:
+            with open(os.path.join(vd, "view.json")) as fh:
+                v = json.load(fh)
+            with open(os.path.join(vd, "camera.json")) as fh:
+                c = json.load(fh)
+        except (OSError, ValueError):
+            out.append(f"| {label} | n/a | n/a | n/a | n/a |")
+            continue
+        out.append(f"| {label} | {c.get('captured', 'n/a')} / {v.get('shown', 'n/a')} | "
+                   f"{f(v.get('latency_ms_p50'), 1)} / {f(v.get('latency_ms_p99'), 1)} ms | "
+                   f"{f(v.get('kbit_per_s'), 0)} kbit/s | {f(c.get('encode_ms_p50'))} / {f(v.get('decode_ms_p50'))} ms |")
+        png = os.path.join(vd, "shown.png")
+        if os.path.exists(png):
+            shots.append((label, os.path.relpath(png, os.path.dirname(os.path.abspath(report)))))
+    out.append("")
+    for label, rel in shots:
+        out.append(f"The last frame `d6-view` showed, {label}: the image with its band (contact force from the "
+                   f"feedback stream, network profile, latency):\n\n![{label}]({rel})\n")
+    return out
+
+
 def main():
     if len(sys.argv) < 6 or (len(sys.argv) - 2) % 4:
         print(__doc__, file=sys.stderr)
@@ -75,6 +109,7 @@ def main():
         for n, v, u in runtime_figures.figures(dds_dir):
             lines.append(f"| {label} | `{n}` | {v} {u} |")
     lines.append("")
+    lines += video_lines(report, runs)
     lines.append(f"Overall: {'every check agrees' if ok_all else 'a check FAILED (see the table)'}.\n")
     with open(report, "a") as out:
         out.write("\n".join(lines) + "\n")

@@ -39,9 +39,11 @@ processes:
 
   - name: logger-L
     role: recorder
+    rt_priority: 20
     argv: [ip, netns, exec, "d6lead-${tag}", lcm-logger, "--lcm-url=${logger_url}", --quiet, --force, "${out}/leader.lcmlog"]
   - name: logger-F
     role: recorder
+    rt_priority: 20
     argv: [ip, netns, exec, "d6fol-${tag}", lcm-logger, "--lcm-url=${logger_url}", --quiet, --force, "${out}/follower.lcmlog"]
 
   - name: world-L
@@ -59,9 +61,11 @@ processes:
 
   - name: sensor-L
     after: world-L
+    rt_priority: 75
     argv: [ip, netns, exec, "d6lead-${tag}", "${bin}/delta6-virtual", --can, "${can}", --counts, "udp:127.0.0.1:${counts}", --quiet]
   - name: sensor-F
     after: world-F
+    rt_priority: 75
     argv: [ip, netns, exec, "d6fol-${tag}", "${bin}/delta6-virtual", --can, "${can}", --counts, "udp:127.0.0.1:${counts}", --quiet]
 
   - name: delta6d-L

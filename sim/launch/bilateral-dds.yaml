@@ -7,7 +7,8 @@
 # d6-server (DDS Security on), which emulates the network (--net is the
 # server's; the nodes' own network model stays local). The pre: step makes
 # the PKI in DIR/pki (scripts/pki); the server writes its session log to
-# DIR/sessions/SESSION.lcmlog. Use your own DDS domain with --var domain=N.
+# DIR/sessions/SESSION.lcmlog. The follower's camera is relayed to a headless
+# viewer (DIR/video/). Use your own DDS domain with --var domain=N.
 vars:
   domain: "7"
   session: "s1"
@@ -27,6 +28,8 @@ vars:
 pre:
   - name: pki
     argv: ["${launch_dir}/../../scripts/pki", --out, "${pki}", --sessions, "${session}"]
+  - name: video-dir
+    argv: [mkdir, -p, "${out}/video"]
 
 processes:
   - name: server
@@ -35,6 +38,7 @@ processes:
 
   - name: logger
     role: recorder
+    rt_priority: 20
     argv: [lcm-logger, "--lcm-url=${logger_url}", --quiet, --force, "${out}/run.lcmlog"]
 
   - name: world-L
@@ -50,9 +54,11 @@ processes:
 
   - name: sensor-L
     after: world-L
+    rt_priority: 75
     argv: ["${bin}/delta6-virtual", --can, "${can_l}", --counts, "udp:127.0.0.1:${counts_l}", --quiet]
   - name: sensor-F
     after: world-F
+    rt_priority: 75
     argv: ["${bin}/delta6-virtual", --can, "${can_f}", --counts, "udp:127.0.0.1:${counts_f}", --quiet]
 
   - name: delta6d-L
@@ -83,6 +89,22 @@ processes:
     delay_s: 0.5
     argv: ["${bin}/d6-leader", --teleop, dds, --session, "${session}", --dds-xml, "${pki}/leader.${session}/cyclone.xml",
            --dds-domain, "${domain}", --lcm-url, "${lcm_url}", --set, lcm.prefix=L., --stats, "${out}/stats/d6-leader.json"]
+
+  # The follower's camera (the synthetic scene with its pixel timecode) relayed
+  # by the server to a headless viewer on the leader's side: the frames it
+  # shows go to video/shown.avi, the last one to video/shown.png, its latency
+  # figures to video/view.json. SCHED_OTHER: the control processes come first.
+  - name: camera
+    after: server
+    delay_s: 0.5
+    argv: ["${bin}/d6-camera", --xml, "${pki}/follower.${session}/cyclone.xml", --session, "${session}",
+           --domain, "${domain}", --source, synthetic, --json, "${out}/video/camera.json"]
+  - name: view
+    after: server
+    delay_s: 0.5
+    argv: ["${bin}/d6-view", --xml, "${pki}/leader.${session}/cyclone.xml", --session, "${session}",
+           --domain, "${domain}", --headless, --out, "${out}/video/shown.avi", --snapshot, "${out}/video/shown.png",
+           --json, "${out}/video/view.json"]
 
 post:
   - name: metrics

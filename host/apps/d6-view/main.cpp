@@ -16,6 +16,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/highgui.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <vector>
@@ -54,7 +55,7 @@ void compose(const cv::Mat &pic, cv::Mat &out, const std::string &l1, const std:
 
 int main(int argc, char **argv) {
   CLI::App app{"d6-view: the follower's camera with force / network / latency overlay (d6_video_down)"};
-  std::string session = "s1", xml, json_path, out_path, log_level = "info", title = "d6-view";
+  std::string session = "s1", xml, json_path, out_path, snapshot_path, log_level = "info", title = "d6-view";
   unsigned domain = 0;
   double duration_s = 0, no_video_s = 0.3;
   bool insecure = false, headless = false;
@@ -64,6 +65,7 @@ int main(int argc, char **argv) {
   app.add_flag("--insecure", insecure, "no DDS Security (closed lab LAN only)");
   app.add_flag("--headless", headless, "no window: write the frames it would show to --out");
   app.add_option("--out", out_path, "--headless: the MJPG AVI of the shown frames (\"\" = none)");
+  app.add_option("--snapshot", snapshot_path, "at exit, write the last video frame shown (with its band) to this image file (PNG)");
   app.add_option("--title", title, "window title");
   app.add_option("--duration", duration_s, "seconds to run (0: until SIGINT/SIGTERM)")->check(CLI::Range(0.0, 86400.0));
   app.add_option("--no-video-after", no_video_s, "seconds without a frame before the view says NO VIDEO")
@@ -119,7 +121,7 @@ int main(int argc, char **argv) {
   const int64_t end = duration_s > 0 ? t0 + static_cast<int64_t>(duration_s * 1e9) : INT64_MAX;
   int64_t last_shown_ns = t0, last_nv_draw = 0;
   bool no_video = false;
-  cv::Mat pic, disp, last_pic(480, 640, CV_8UC3, cv::Scalar::all(0));
+  cv::Mat pic, disp, snapshot, last_pic(480, 640, CV_8UC3, cv::Scalar::all(0));
   Frame f;
   double last_lat_ms = -1;
   while (!d6::rt::stop_requested()) {
@@ -222,6 +224,12 @@ int main(int argc, char **argv) {
   out["latency_t_s"] = lat_t_s;
   spdlog::info("received={} shown={} corrupt={} skipped={} no_video_events={} latency p50={:.1f} p99={:.1f} ms",
                received, shown, corrupt, skipped, no_video_events, quantile(lat_ms, 0.5), quantile(lat_ms, 0.99));
+  if (!snapshot_path.empty()) {
+    if (snapshot.empty())
+      spdlog::warn("no frame was shown: no snapshot written to '{}'", snapshot_path);
+    else if (!cv::imwrite(snapshot_path, snapshot))
+      spdlog::error("cannot write the snapshot '{}'", snapshot_path);
+  }
   if (!json_path.empty()) std::ofstream(json_path) << out.dump(1) << "\n";
   if (!headless) cv::destroyAllWindows();
   return d6::rt::kExitOk;
