@@ -1,6 +1,8 @@
 #include "arm/fr3_driver.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 extern "C" {
 #include "se3/se3.h"
@@ -44,7 +46,14 @@ Fr3Driver::Fr3Driver(const Fr3DriverParams &p) : p_(p) {
   if (!(p.limit_fraction > 0 && p.limit_fraction <= 0.9)) throw std::invalid_argument("limit_fraction not in (0, 0.9]");
 }
 
-Fr3Driver::~Fr3Driver() { stop_loop(); }
+Fr3Driver::~Fr3Driver() {
+  // armd's clean stop: bring the motion to rest and end it (motion
+  // generation finished), so the robot does not see a vanished client
+  // (communication_constraints_violation). Bounded; not after a fault.
+  const bool running = run_;
+  stop_loop();
+  if (running && motion_ && motion_->active() && !motion_->faulted()) motion_->finish(1000);
+}
 
 void Fr3Driver::set_fault(int32_t code, const std::string &text) {
   std::lock_guard<std::mutex> g(mu_);
@@ -58,8 +67,118 @@ void Fr3Driver::stop_loop() {
   if (thread_.joinable()) thread_.join();
 }
 
+void Fr3Driver::hand_fault(int32_t code, const std::string &text) {
+  hand_fault_ = code;
+  hand_fault_text_ = text;
+}
+
+void Fr3Driver::hand_connect(int timeout_ms) {
+  if (p_.hand_port <= 0) return;
+  hand_inflight_ = 0;
+  hand_sent_kind_ = -1;
+  hand_have_state_ = false;
+  fr3::Status s = hand_.connect(p_.host, static_cast<uint16_t>(p_.hand_port), timeout_ms);
+  if (!s.ok) {
+    hand_fault(kHandFaultLink, "fr3 hand: " + s.error);
+    return;
+  }
+  hand_fault(kHandFaultNone, "");
+  if (p_.hand_homing) {
+    s = hand_.send_homing(hand_inflight_);
+    hand_inflight_cmd_ = static_cast<uint16_t>(fr3::HandCommand::kHoming);
+    if (!s.ok) hand_fault(kHandFaultLink, "fr3 hand: " + s.error);
+    ++hand_sent_;
+  }
+}
+
+void Fr3Driver::hand_cycle(int64_t now_ns, const GripperTarget *g) {
+  if (p_.hand_port <= 0) return;
+  if (!hand_.connected()) {
+    if (now_ns - hand_last_try_ns_ >= 1000000000LL) {
+      hand_last_try_ns_ = now_ns;
+      hand_connect(std::min(p_.timeout_ms, 50));  // armd's thread: keep the cycle short
+    }
+    if (!hand_.connected()) return;
+  }
+  std::vector<fr3::HandResponse> rs;
+  fr3::Status s = hand_.poll(0, rs);
+  if (!s.ok) {  // the client has closed the connection: retried in a second
+    hand_last_try_ns_ = now_ns;
+    hand_fault(s.error.find("closed") != std::string::npos ? kHandFaultLink : kHandFaultProtocol, "fr3 hand: " + s.error);
+    return;
+  }
+  for (const auto &r : rs) {
+    if (r.command_id != hand_inflight_) continue;  // an answer to a command we no longer wait for (Stop)
+    hand_inflight_ = 0;
+    if (r.status == fr3::kHandSuccess || (r.status == fr3::kHandUnsuccessful && r.command == 2)) {
+      // A grasp that closed on nothing ran correctly: nothing held, no fault.
+      if (hand_fault_ == kHandFaultCommand) hand_fault(kHandFaultNone, "");
+    } else {
+      hand_fault(kHandFaultCommand, std::string("fr3 hand: ") + fr3::hand_command_name(r.command) + " " +
+                                        fr3::hand_status_name(r.status));
+      // Not retried: the next target that differs from this one is sent.
+    }
+  }
+  fr3::Status err;
+  fr3::HandState st;
+  int got = hand_.receive_state(st, err);
+  if (got < 0) {
+    hand_.close();
+    hand_last_try_ns_ = now_ns;
+    hand_fault(kHandFaultProtocol, "fr3 hand: " + err.error);
+    return;
+  }
+  if (got == 1) {
+    hand_state_ = st;
+    hand_have_state_ = true;
+  }
+  if (!g || hand_estop_ || hand_inflight_ || !hand_have_state_) return;
+  const double wmax = hand_state_.max_width_m;
+  int kind = 0;  // 0 move, 1 grasp
+  double width = 0, force = 0;
+  if (g->mode == 2) {
+    force = std::min(std::max(g->force_n, 0.0), fr3::kHandMaxForceN);
+    kind = force > 0 ? 1 : 0;
+    width = kind ? 0.0 : wmax;
+  } else {
+    width = std::min(std::max(g->position_m, 0.0), wmax);
+    if (g->force_limit_n > 0 && width < hand_state_.width_m - p_.hand_deadband_m) {
+      kind = 1;
+      force = std::min(g->force_limit_n, fr3::kHandMaxForceN);
+    }
+  }
+  if (kind == hand_sent_kind_ && std::fabs(width - hand_sent_width_) < p_.hand_deadband_m &&
+      std::fabs(force - hand_sent_force_) < 1.0)
+    return;
+  if (kind == 1) {
+    fr3::HandGrasp gr;
+    gr.width_m = width;
+    gr.epsilon_inner_m = width;             // anywhere between closed ...
+    gr.epsilon_outer_m = wmax - width;      // ... and open counts as a grasp
+    gr.speed_mps = p_.hand_speed_mps;
+    gr.force_n = force;
+    s = hand_.send_grasp(gr, hand_inflight_);
+    hand_inflight_cmd_ = static_cast<uint16_t>(fr3::HandCommand::kGrasp);
+  } else {
+    s = hand_.send_move(width, p_.hand_speed_mps, hand_inflight_);
+    hand_inflight_cmd_ = static_cast<uint16_t>(fr3::HandCommand::kMove);
+  }
+  if (!s.ok) {
+    hand_inflight_ = 0;
+    hand_last_try_ns_ = now_ns;
+    hand_fault(kHandFaultLink, "fr3 hand: " + s.error);
+    return;
+  }
+  ++hand_sent_;
+  hand_sent_kind_ = kind;
+  hand_sent_width_ = width;
+  hand_sent_force_ = force;
+  hand_force_now_ = force;
+}
+
 bool Fr3Driver::connect() {
   stop_loop();
+  if (p_.hand_port > 0 && !hand_.connected()) hand_connect(p_.timeout_ms);
   fr3::ClientParams cp;
   cp.host = p_.host;
   cp.port = static_cast<uint16_t>(p_.port);
@@ -129,7 +248,7 @@ void Fr3Driver::loop() {
 }
 
 bool Fr3Driver::cycle(int64_t now_ns, const ArmTarget *arm, const GripperTarget *gripper, ArmReading &out) {
-  (void)gripper;  // the Franka Hand (TCP 1338) is not driven by this driver yet
+  hand_cycle(now_ns, gripper);
   bool down;
   {
     std::lock_guard<std::mutex> g(mu_);
@@ -155,19 +274,31 @@ bool Fr3Driver::cycle(int64_t now_ns, const ArmTarget *arm, const GripperTarget 
     out.flange_pose = pose_from_iso(fr3::pose_from_column_major(state_.O_T_EE));
     for (int i = 0; i < 6; ++i) out.flange_twist[i] = state_.O_dP_EE_c[static_cast<size_t>(i)];
     out.command_seq_applied = applied_seq_;
-    out.has_gripper = false;
     fresh_ = false;
   }
+  out.has_gripper = p_.hand_port > 0;
+  out.gripper_position_m = hand_have_state_ ? hand_state_.width_m : 0.0;
+  out.gripper_force_n = hand_have_state_ && hand_state_.is_grasped ? hand_force_now_ : 0.0;
+  out.gripper_fault = hand_fault_;
   return true;
 }
 
 void Fr3Driver::estop() {
+  if (hand_.connected() && !hand_estop_) {
+    uint32_t id = 0;
+    if (hand_.send_stop(id).ok) ++hand_sent_;
+    hand_inflight_ = 0;  // the Stop preempts; the answer to the stopped command is not waited for
+    hand_sent_kind_ = -1;
+  }
+  hand_estop_ = true;
   std::lock_guard<std::mutex> g(mu_);
   estopped_ = true;
   have_target_ = false;
 }
 
 bool Fr3Driver::reset() {
+  hand_estop_ = false;
+  if (hand_fault_ == kHandFaultCommand) hand_fault(kHandFaultNone, "");
   {
     std::lock_guard<std::mutex> g(mu_);
     estopped_ = false;

@@ -8,7 +8,22 @@
 /// FR3 limits scaled by driver.fr3.limit_fraction. A reflex/error in the
 /// state, a malformed (NaN) state or a lost link: kFaultArm / kFaultProtocol /
 /// kFaultLinkError with the robot's error names, no further command; reset()
-/// runs automatic error recovery and starts a new motion.
+/// runs automatic error recovery and starts a new motion. Destroying the
+/// driver (armd's clean stop) brings a running motion to rest and ends it.
+///
+/// The gripper channel drives the Franka Hand (TCP hand_port, fr3/hand.hpp)
+/// from armd's thread, never waiting: the hand runs one command at a time, so
+/// cycle() sends the newest gripper target when the previous command has been
+/// answered and the target differs from the last one sent (by more than
+/// hand_deadband_m / 1 N). Position mode: a Move to the width, or, closing
+/// with force_limit_n > 0, a Grasp with that force (the squeeze bound,
+/// at most 70 N) that succeeds at any width. Force mode: a Grasp at that force
+/// (force > 0) or a Move to the open width. The reading carries the measured
+/// width, the grasp force while the hand reports a grasp (the hand measures no
+/// force), and gripper_fault: kHandFaultCommand when a command failed or was
+/// aborted (cleared by the next success), kHandFaultProtocol for a malformed
+/// hand message, kHandFaultLink when the hand is not connected (retried once a
+/// second). E-stop sends Stop and no further hand command until reset().
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -18,6 +33,7 @@
 
 #include "arm/driver.hpp"
 #include "arm/fr3/client.hpp"
+#include "arm/fr3/hand.hpp"
 
 namespace d6::arm {
 
@@ -25,10 +41,20 @@ struct Fr3DriverParams {
   std::string host = "172.16.0.2";
   int port = 1337;
   int timeout_ms = 2000;         ///< connect / each TCP response
-  double limit_fraction = 0.5;   ///< of the FR3 Cartesian limits table
+  /// Of the FR3 Cartesian limits table. 0.15 (1.35 m/s², 675 m/s³): the
+  /// robot also judges the joint trajectory its IK makes of the poses, and at
+  /// 0.3 a 5 cm move already exceeds joint 4's 10 rad/s² (franka-sim).
+  double limit_fraction = 0.15;
   double budget_us = 300.0;      ///< per-cycle computation budget (overruns counted)
   int link_timeout_ms = 50;      ///< no state for this long: link fault
+  int hand_port = 1338;          ///< the Franka Hand's command port (0: no hand)
+  bool hand_homing = true;       ///< home the hand after it connects (the real hand needs it after power-on)
+  double hand_speed_mps = 0.1;   ///< finger speed of Move / Grasp
+  double hand_deadband_m = 0.002;  ///< a width change smaller than this sends no new command
 };
+
+/// gripper_fault codes of the Franka Hand.
+enum HandFault : int32_t { kHandFaultNone = 0, kHandFaultLink = 1, kHandFaultCommand = 2, kHandFaultProtocol = 3 };
 
 class Fr3Driver : public ArmDriver {
  public:
@@ -46,11 +72,17 @@ class Fr3Driver : public ArmDriver {
 
   /// Loop figures so far (cycles, lost, overruns, peaks).
   fr3::MotionStats stats() const;
+  /// Hand commands sent so far, and the text of the last hand fault ("" when none).
+  uint64_t hand_commands() const { return hand_sent_; }
+  const std::string &hand_fault_text() const { return hand_fault_text_; }
 
  private:
   void loop();
   void stop_loop();
   void set_fault(int32_t code, const std::string &text);
+  void hand_connect(int timeout_ms);
+  void hand_cycle(int64_t now_ns, const GripperTarget *g);
+  void hand_fault(int32_t code, const std::string &text);
 
   Fr3DriverParams p_;
   fr3::FciClient client_;
@@ -68,6 +100,18 @@ class Fr3Driver : public ArmDriver {
   DriverStatus status_;
   fr3::MotionStats stats_;
   int64_t last_connect_ns_ = INT64_MIN / 2;
+  // The hand (armd's thread only).
+  fr3::HandClient hand_;
+  fr3::HandState hand_state_;
+  bool hand_have_state_ = false, hand_estop_ = false;
+  uint32_t hand_inflight_ = 0;  ///< command_id awaiting its answer (0: none)
+  uint16_t hand_inflight_cmd_ = 0;
+  int hand_sent_kind_ = -1;     ///< last command sent: 0 move, 1 grasp (-1: none)
+  double hand_sent_width_ = 0, hand_sent_force_ = 0, hand_force_now_ = 0;
+  int32_t hand_fault_ = kHandFaultLink;
+  std::string hand_fault_text_ = "hand not connected";
+  int64_t hand_last_try_ns_ = INT64_MIN / 2;
+  uint64_t hand_sent_ = 0;
 };
 
 }  // namespace d6::arm

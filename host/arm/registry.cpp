@@ -32,6 +32,10 @@ std::unique_ptr<ArmDriver> make_fr3(const rt::Config &cfg) {
   p.limit_fraction = cfg.num_in("driver.fr3.limit_fraction", 0.01, 0.9);
   p.budget_us = cfg.num_in("driver.fr3.budget_us", 10, 1000);
   p.link_timeout_ms = static_cast<int>(cfg.integer("driver.fr3.link_timeout_ms", 5, 10000));
+  p.hand_port = static_cast<int>(cfg.integer("driver.fr3.hand_port", 0, 65535));
+  p.hand_homing = cfg.flag("driver.fr3.hand_homing");
+  p.hand_speed_mps = cfg.num_in("driver.fr3.hand_speed_mps", 0.005, 0.2);
+  p.hand_deadband_m = cfg.num_in("driver.fr3.hand_deadband_m", 0.0, 0.02);
   try {
     return std::make_unique<Fr3Driver>(p);
   } catch (const std::invalid_argument &e) {
@@ -59,9 +63,13 @@ const std::vector<DriverInfo> &drivers() {
         "host: 172.16.0.2      # the robot's FCI address\n"
         "port: 1337            # FCI command port\n"
         "timeout_ms: 2000      # connect and each command response\n"
-        "limit_fraction: 0.5   # of the FR3 Cartesian velocity/acceleration/jerk limits\n"
+        "limit_fraction: 0.15  # of the FR3 Cartesian velocity/acceleration/jerk limits (the joint-side check binds first)\n"
         "budget_us: 300        # per-cycle computation budget; cycles over it are counted\n"
-        "link_timeout_ms: 50   # no robot state for this long: link fault\n",
+        "link_timeout_ms: 50   # no robot state for this long: link fault\n"
+        "hand_port: 1338       # the Franka Hand's command port on the same host (0: no hand)\n"
+        "hand_homing: true     # home the hand once connected\n"
+        "hand_speed_mps: 0.1   # finger speed of Move / Grasp\n"
+        "hand_deadband_m: 0.002  # a smaller width change sends no new hand command\n",
         {},
         make_fr3});
     std::sort(v.begin(), v.end(), [](const DriverInfo &a, const DriverInfo &b) { return a.name < b.name; });

@@ -7,6 +7,12 @@
 # TELEOP_FEEDBACK, no prefix) goes through the nodes' network model (--net).
 # Each side has its own CAN bus (group/port) and its own UDP ports; override
 # any of them with --var NAME=VALUE (tests use their own).
+#
+# --arms emulated (d6-launch): the leader's armd uses the real Lite6 driver
+# against lite6-emu (the controller protocol on lite6_host, ports lite6_cmd /
+# lite6_report), whose arm is world-L's arm (--world-arm): armd --driver lite6
+# -> TCP -> lite6-emu -> the world's arm link -> world-L. The follower is as
+# in the default run.
 vars:
   params: "${launch_dir}/../config/params.yaml"
   can_l: "udp:239.255.6.6:7611"
@@ -15,6 +21,9 @@ vars:
   counts_f: "7622"
   arm_l: "7631"
   arm_f: "7632"
+  lite6_host: "127.0.0.1"
+  lite6_cmd: "7641"
+  lite6_report: "7642"
   # The recorder takes every channel (~5000 messages/s): a larger socket
   # receive buffer than the default (capped by net.core.rmem_max), so bursts
   # do not overflow it. lcm_url must already carry an option (?ttl=0).
@@ -52,7 +61,22 @@ processes:
     delay_s: 0.2
     argv: ["${bin}/delta6d", --can, "${can_f}", --lcm-url, "${lcm_url}", --set, lcm.prefix=F., --stats, "${out}/stats/delta6d-F.json"]
 
+  - name: lite6-emu-L
+    arms: emulated
+    after: world-L
+    delay_s: 0.2
+    argv: ["${bin}/lite6-emu", --bind, "${lite6_host}", --cmd-port, "${lite6_cmd}", --real-port, "${lite6_report}",
+           --normal-port, "-1", --rich-port, "-1", --world-arm, "${arm_l}", --params, "${params}",
+           --summary, "${out}/stats/lite6-emu-L.txt"]
   - name: armd-L
+    arms: emulated
+    after: lite6-emu-L
+    delay_s: 0.3
+    argv: ["${bin}/armd", --driver, lite6, --host, "${lite6_host}", --set, "driver.lite6.cmd_port=${lite6_cmd}",
+           --set, "driver.lite6.report_port=${lite6_report}", --lcm-url, "${lcm_url}", --set, lcm.prefix=L.,
+           --stats, "${out}/stats/armd-L.json"]
+  - name: armd-L
+    arms: sim
     after: world-L
     delay_s: 0.2
     argv: ["${bin}/armd", --driver, sim, --sim-port, "${arm_l}", --lcm-url, "${lcm_url}", --set, lcm.prefix=L., --stats, "${out}/stats/armd-L.json"]

@@ -1,5 +1,6 @@
 #include "lite6-emu/emulator.hpp"
 
+#include "arm/sim_driver.hpp"
 #include "lite6/frames.hpp"
 #include "lite6/protocol.hpp"
 
@@ -8,6 +9,7 @@
 #include <netinet/tcp.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -61,6 +63,77 @@ int listen_on(const std::string &addr, int port, int *bound) {
   return fd;
 }
 
+/// The emulated arm: the servo model, or the simulated world's arm through
+/// its arm link (WorldArm below) when --world-arm is given.
+class EmuArm {
+ public:
+  EmuArm(const ArmProfile &profile, const Vec6 &pose0, int world_port, double wait_s)
+      : servo_(profile, pose0), pose_(pose0), rate_(Vec6::Zero()), cmd_(pose0) {
+    if (world_port <= 0) return;
+    d6::arm::SimDriverParams p;
+    p.port = world_port;
+    p.link_timeout_ms = 100;
+    world_ = std::make_unique<d6::arm::SimDriver>(p);
+    world_->connect();
+    d6::arm::ArmReading r;
+    for (int64_t end = now_ns() + static_cast<int64_t>(wait_s * 1e9); now_ns() < end;) {
+      if (world_->cycle(now_ns(), nullptr, nullptr, r)) {
+        pose_ = cmd_ = r.flange_pose;
+        return;
+      }
+      struct timespec ts {0, 4000000};
+      nanosleep(&ts, nullptr);
+    }
+    throw std::runtime_error("--world-arm " + std::to_string(world_port) + ": no reply from the world's arm link in " +
+                             std::to_string(wait_s) + " s");
+  }
+  bool world() const { return world_ != nullptr; }
+  const Vec6 &pose() const { return world_ ? pose_ : servo_.pose(); }
+  const Vec6 &reported_pose() const { return world_ ? pose_ : servo_.reported_pose(); }
+  const Vec6 &rate() const { return world_ ? rate_ : servo_.rate(); }
+  void command(const Vec6 &m, uint64_t seq = 0) {
+    if (!world_) {
+      servo_.command(m, seq);
+      return;
+    }
+    cmd_ = m;
+    seq_ = static_cast<int64_t>(seq);
+    has_cmd_ = true;
+  }
+  void step(int64_t t_ns, double dt_s) {
+    if (!world_) {
+      servo_.step(t_ns, dt_s);
+      return;
+    }
+    d6::arm::ArmTarget t;
+    t.flange_pose = cmd_;
+    t.seq = seq_;
+    d6::arm::ArmReading r;
+    r.flange_pose = pose_;
+    if (world_->cycle(now_ns(), has_cmd_ ? &t : nullptr, nullptr, r)) {
+      pose_ = r.flange_pose;
+      rate_ = r.flange_twist;
+      link_ok_ = true;
+    } else if (link_ok_) {
+      link_ok_ = false;
+      std::fprintf(stderr, "lite6-emu: the world's arm link: %s (the arm holds)\n", world_->status().fault_text.c_str());
+      rate_ = Vec6::Zero();
+    }
+  }
+
+ private:
+  static int64_t now_ns() {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return static_cast<int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+  }
+  ArmServo servo_;
+  std::unique_ptr<d6::arm::SimDriver> world_;
+  Vec6 pose_, rate_, cmd_;
+  int64_t seq_ = 0;
+  bool has_cmd_ = false, link_ok_ = true;
+};
+
 struct Conn {
   int fd = -1;
   std::vector<uint8_t> rx;
@@ -79,7 +152,8 @@ struct ReportPort {
 
 class Emu {
  public:
-  Emu(const Lite6EmuOptions &o, const ArmProfile &arm) : o_(o), arm_(arm, pose0()) {
+  Emu(const Lite6EmuOptions &o, const ArmProfile &arm)
+      : o_(o), arm_(arm, pose0(), o.world_arm_port, o.world_wait_s) {
     if (o_.bind.rfind("127.", 0) != 0)
       throw std::runtime_error("--bind " + o_.bind + ": the emulator serves loopback (127.0.0.0/8) only");
     std::string why;
@@ -452,6 +526,8 @@ class Emu {
 
   void write_summary() const {
     if (o_.summary_file.empty()) return;
+    const size_t slash = o_.summary_file.rfind('/');
+    if (slash != std::string::npos && slash > 0) ::mkdir(o_.summary_file.substr(0, slash).c_str(), 0755);  // one level
     std::ofstream f(o_.summary_file);
     const auto pr = pose_report();
     f << "requests " << requests_ << "\n"
@@ -470,7 +546,7 @@ class Emu {
   }
 
   Lite6EmuOptions o_;
-  ArmServo arm_;
+  EmuArm arm_;
   int64_t period_ns_ = 4000000;
   int64_t t_ns_ = 0, t0_ns_ = 0;
   int cmd_listen_ = -1, cmd_port_ = -1;

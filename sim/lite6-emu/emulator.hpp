@@ -30,8 +30,15 @@ struct Lite6EmuOptions {
   std::string report_fault_port = "real";  ///< real | normal | rich
   int report_fault_after = 0;         ///< packets sent on that port before the fault
   double duration_s = 0.0;            ///< 0: until SIGINT/SIGTERM
+  int world_arm_port = 0;             ///< > 0: the arm is `d6sim world`'s, through its arm link on 127.0.0.1
+  double world_wait_s = 10.0;         ///< wait this long for the world's first reply before serving
 };
 
+/// With world_arm_port the emulated arm is the simulated world's (the arm link
+/// armd's sim driver speaks, d6::arm::SimDriver): each f_c step forwards the
+/// newest accepted servo target and takes the world's pose, so the
+/// controller protocol runs in front of the bilateral simulation's arm.
+///
 /// Runs the emulator until stop() returns true or the duration ends.
 /// Throws std::runtime_error (bind failure, bad option) before serving.
 int run_lite6_emulator(const Lite6EmuOptions &o, const ArmProfile &arm, bool (*stop)());

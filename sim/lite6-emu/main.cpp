@@ -33,6 +33,11 @@ int main(int argc, char **argv) {
   app.add_option("--report-fault-after", o.report_fault_after, "report packets before the bad one")
       ->capture_default_str();
   app.add_option("--duration", o.duration_s, "seconds to serve (0: until SIGINT/SIGTERM)");
+  app.add_option("--world-arm", o.world_arm_port,
+                 "the arm is d6sim world's: its --arm-port on 127.0.0.1 (the sim driver's link); 0: the servo model")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--world-wait", o.world_wait_s, "seconds to wait for the world's first reply")
+      ->check(CLI::Range(0.1, 120.0));
   CLI11_PARSE(app, argc, argv);
   try {
     const d6sim::Params p = d6sim::Params::load_file(params);

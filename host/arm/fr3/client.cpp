@@ -8,6 +8,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -132,7 +133,10 @@ Status FciClient::connect(const ClientParams &p) {
 
 Status FciClient::read_tcp_message(int timeout_ms, Header &h, std::vector<uint8_t> &payload) {
   int64_t deadline = now_ns() + int64_t(timeout_ms) * 1000000;
-  for (;;) {
+  // At least one poll (timeout 0: only that one). The wait is rounded up to
+  // whole ms, and it ends at the deadline: a timeout of 0 once spun here for
+  // a whole millisecond (the integer ms left truncated to 0), every cycle.
+  for (bool first = true;; first = false) {
     if (rx_.size() >= kHeaderBytes) {
       Status s = decode_header(rx_.data(), rx_.size(), h);
       if (!s.ok) return s;
@@ -142,10 +146,10 @@ Status FciClient::read_tcp_message(int timeout_ms, Header &h, std::vector<uint8_
         return {};
       }
     }
-    int left_ms = static_cast<int>((deadline - now_ns()) / 1000000);
-    if (left_ms < 0) return Status::fail("no response in " + std::to_string(timeout_ms) + " ms");
+    const int64_t left_ns = deadline - now_ns();
+    if (left_ns <= 0 && !first) return Status::fail("no response in " + std::to_string(timeout_ms) + " ms");
     pollfd pf{tcp_, POLLIN, 0};
-    int r = ::poll(&pf, 1, left_ms);
+    int r = ::poll(&pf, 1, left_ns > 0 ? static_cast<int>((left_ns + 999999) / 1000000) : 0);
     if (r < 0 && errno != EINTR) return Status::fail(sys_error("poll"));
     if (r <= 0) continue;
     uint8_t buf[4096];
@@ -365,8 +369,14 @@ int Fr3Motion::cycle(int timeout_us) {
   if (!active_) return 0;
   if (st.message_id > last_id_ + 1) stats_.lost += st.message_id - last_id_ - 1;
   if (st.message_id <= last_id_) return 0;
+  // The trajectory runs on the robot's clock: after states we never saw
+  // (the robot extrapolated those cycles), advance by as many 1 ms steps, so
+  // the robot's backward-Euler derivatives see no slowdown-and-catch-up.
+  // Bounded: 20 lost cycles abort the motion anyway.
+  const uint64_t steps = last_id_ ? std::min<uint64_t>(st.message_id - last_id_, 20) : 1;
   last_id_ = st.message_id;
   Eigen::Isometry3d T = interp_.step();
+  for (uint64_t k = 1; k < steps; ++k) T = interp_.step();
   RobotCommand cmd;
   cmd.message_id = st.message_id;
   cmd.O_T_EE_c = column_major_from_pose(T);

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <map>
 #include <set>
 
 namespace d6::launch {
@@ -52,6 +53,9 @@ ProcessSpec parse_spec(const YAML::Node &n, const std::string &where, bool post,
       }
       if (!(d >= 0 && d <= 3600)) throw LaunchError(w + ": expected seconds in [0, 3600]");
       p.delay_s = d;
+    } else if (k == "arms") {
+      p.arms = scalar(kv.second, w);
+      if (p.arms != "sim" && p.arms != "emulated") throw LaunchError(w + ": expected sim or emulated, got '" + p.arms + "'");
     } else if (k == "role" && !post) {
       const std::string r = scalar(kv.second, w);
       if (r != "recorder" && r != "process") throw LaunchError(w + ": expected recorder or process, got '" + r + "'");
@@ -77,6 +81,7 @@ LaunchFile parse_launch(const std::string &yaml_text) {
   if (!root.IsMap()) throw LaunchError("expected a map with processes (and optional vars, post)");
   LaunchFile f;
   std::set<std::string> names;
+  std::map<std::string, std::set<std::string>> modes;  // name -> its arms values ("" = always)
   for (const auto &kv : root) {
     const std::string k = kv.first.as<std::string>();
     if (k == "vars") {
@@ -87,7 +92,11 @@ LaunchFile parse_launch(const std::string &yaml_text) {
       for (size_t i = 0; i < kv.second.size(); ++i) {
         const std::string where = k + "[" + std::to_string(i) + "]";
         ProcessSpec p = parse_spec(kv.second[i], where, k == "post", names);
-        if (!names.insert(p.name).second) throw LaunchError(where + ".name: '" + p.name + "' is used twice");
+        std::set<std::string> &m = modes[p.name];
+        if (!m.empty() && (p.arms.empty() || m.count("") || m.count(p.arms)))
+          throw LaunchError(where + ".name: '" + p.name + "' is used twice");
+        m.insert(p.arms);
+        names.insert(p.name);
         (k == "post" ? f.post : f.processes).push_back(std::move(p));
       }
     } else {
@@ -96,6 +105,23 @@ LaunchFile parse_launch(const std::string &yaml_text) {
   }
   if (f.processes.empty()) throw LaunchError("processes: missing or empty");
   return f;
+}
+
+LaunchFile select_arms(const LaunchFile &f, const std::string &mode) {
+  if (mode != "sim" && mode != "emulated") throw LaunchError("--arms: expected sim or emulated, got '" + mode + "'");
+  LaunchFile out;
+  out.vars = f.vars;
+  std::set<std::string> kept;
+  for (const auto *list : {&f.processes, &f.post})
+    for (const auto &p : *list) {
+      if (!p.arms.empty() && p.arms != mode) continue;
+      if (!p.after.empty() && !kept.count(p.after))
+        throw LaunchError(p.name + ".after: '" + p.after + "' is not a process of --arms " + mode);
+      kept.insert(p.name);
+      (list == &f.post ? out.post : out.processes).push_back(p);
+    }
+  if (out.processes.empty()) throw LaunchError("no process for --arms " + mode);
+  return out;
 }
 
 std::string substitute(const std::string &s, const std::map<std::string, std::string> &vars) {

@@ -22,6 +22,7 @@ struct ProcessSpec {
   std::string after;     ///< start this long (delay_s) after that process started ("" = after the launch)
   double delay_s = 0.0;
   bool recorder = false;  ///< role: recorder: stopped last, after every other process
+  std::string arms;       ///< `arms: sim|emulated`: only in that arms mode (d6-launch --arms); "" = always
 };
 
 struct LaunchFile {
@@ -37,6 +38,12 @@ LaunchFile parse_launch(const std::string &yaml_text);
 /// Replaces every ${name} in s from vars; "$$" is a literal "$". An unknown
 /// name or an unclosed ${ is a LaunchError naming it.
 std::string substitute(const std::string &s, const std::map<std::string, std::string> &vars);
+
+/// The processes and post commands of one arms mode ("sim" or "emulated",
+/// d6-launch --arms): those without `arms:` and those whose `arms:` is the
+/// mode. A name may appear twice in a file only for two different modes.
+/// An `after:` that names a process of the other mode only is a LaunchError.
+LaunchFile select_arms(const LaunchFile &f, const std::string &mode);
 
 /// Substitutes argv, env values of every process and post command.
 LaunchFile expand(const LaunchFile &f, const std::map<std::string, std::string> &vars);

@@ -239,8 +239,10 @@ int main(int argc, char **argv) {
       "prefixed with the name), stops them all on SIGINT/SIGTERM, at --duration, or when one exits\n"
       "unexpectedly (naming it and its exit status, exit 1), then runs the file's post: commands.\n"
       "Variables in argv/env: ${out} ${net} ${duration} ${bin} (this binary's directory) ${lcm_url}\n"
-      "${launch_dir} ${seed}, the file's vars: and --var NAME=VALUE.",
+      "${launch_dir} ${seed} ${arms}, the file's vars: and --var NAME=VALUE. --arms picks the processes\n"
+      "marked `arms: sim` (default) or `arms: emulated` (the leader's arm through the Lite6 driver and lite6-emu).",
       "d6-launch"};
+  std::string arms = "sim";
   std::string file, out = "out/launch", net = "local", lcm_url = rt::kDefaultLcmUrl, log_level = "info";
   double duration_s = 0, int_wait_s = 5.0, term_wait_s = 3.0, post_timeout_s = 120.0;
   unsigned long seed = 1;
@@ -254,6 +256,8 @@ int main(int argc, char **argv) {
       ->check(CLI::Range(0.0, 86400.0));
   auto *url_opt = app.add_option("--lcm-url", lcm_url, "${lcm_url}: the LCM URL the processes share (default: the file's vars.lcm_url, else the runtime's default)");
   app.add_option("--seed", seed, "${seed}");
+  app.add_option("--arms", arms, "${arms}: sim (the simulated arms) or emulated (processes marked arms: emulated)")
+      ->check(CLI::IsMember({"sim", "emulated"}));
   app.add_option("--var", var_sets, "NAME=VALUE: set a variable (repeatable)");
   app.add_option("--stop-wait", int_wait_s, "seconds to wait after SIGINT before SIGTERM")->check(CLI::Range(0.1, 60.0));
   app.add_option("--term-wait", term_wait_s, "seconds to wait after SIGTERM before SIGKILL")->check(CLI::Range(0.1, 60.0));
@@ -272,7 +276,7 @@ int main(int argc, char **argv) {
     std::ifstream in(file);
     std::stringstream ss;
     ss << in.rdbuf();
-    lf = d6::launch::parse_launch(ss.str());
+    lf = d6::launch::select_arms(d6::launch::parse_launch(ss.str()), arms);
     char fmt[32];
     std::snprintf(fmt, sizeof fmt, "%g", duration_s);
     std::map<std::string, std::string> builtin = {{"out", out},
@@ -281,7 +285,8 @@ int main(int argc, char **argv) {
                                                   {"bin", exe_dir()},
                                                   {"lcm_url", lcm_url},
                                                   {"launch_dir", abs_dir_of(file)},
-                                                  {"seed", std::to_string(seed)}};
+                                                  {"seed", std::to_string(seed)},
+                                                  {"arms", arms}};
     vars = builtin;
     // A file may give its own lcm_url (a side's own bus); --lcm-url still wins.
     if (lf.vars.count("lcm_url") && url_opt->count() == 0) builtin["lcm_url"] = lf.vars["lcm_url"];

@@ -82,6 +82,37 @@ static void test_errors(void **) {
   }
 }
 
+// `arms:` (d6-launch --arms): a name twice only for two modes; select_arms
+// keeps the unmarked entries and the mode's, in file order.
+static void test_arms(void **) {
+  const LaunchFile f = parse_launch(R"(
+processes:
+  - {name: w, argv: [world]}
+  - {name: emu, arms: emulated, after: w, argv: [lite6-emu]}
+  - {name: armd, arms: sim, after: w, argv: [armd, sim]}
+  - {name: armd, arms: emulated, after: emu, argv: [armd, lite6]}
+  - {name: node, after: w, argv: [node]}
+)");
+  const LaunchFile s = select_arms(f, "sim"), e = select_arms(f, "emulated");
+  assert_int_equal(s.processes.size(), 3);
+  assert_string_equal(s.processes[1].argv[1].c_str(), "sim");
+  assert_int_equal(e.processes.size(), 4);
+  assert_string_equal(e.processes[1].name.c_str(), "emu");
+  assert_string_equal(e.processes[2].argv[1].c_str(), "lite6");
+  expect_error("processes: [{name: a, arms: real, argv: [x]}]", "processes[0].arms: expected sim or emulated");
+  expect_error("processes: [{name: a, argv: [x]}, {name: a, arms: sim, argv: [y]}]", "used twice");
+  expect_error("processes: [{name: a, arms: sim, argv: [x]}, {name: a, arms: sim, argv: [y]}]", "used twice");
+  const LaunchFile g = parse_launch(
+      "processes: [{name: e, arms: emulated, argv: [x]}, {name: b, after: e, argv: [y]}]");
+  bool threw = false;
+  try {
+    select_arms(g, "sim");
+  } catch (const LaunchError &err) {
+    threw = std::strstr(err.what(), "b.after: 'e' is not a process of --arms sim") != nullptr;
+  }
+  assert_true(threw);
+}
+
 static void test_substitute_round_trip(void **) {
   uint64_t s = 2026;
   const char *names[] = {"out", "net", "bin", "lcm_url", "x_1"};
@@ -119,6 +150,7 @@ int main(void) {
       cmocka_unit_test(test_parse),
       cmocka_unit_test(test_errors),
       cmocka_unit_test(test_substitute_round_trip),
+      cmocka_unit_test(test_arms),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
