@@ -75,6 +75,9 @@ class Fr3Driver : public ArmDriver {
   /// Hand commands sent so far, and the text of the last hand fault ("" when none).
   uint64_t hand_commands() const { return hand_sent_; }
   const std::string &hand_fault_text() const { return hand_fault_text_; }
+  /// The hand's newest state and gripper fault code (also while the arm is faulted).
+  const fr3::HandState &hand_state() const { return hand_state_; }
+  int32_t hand_fault_code() const { return hand_fault_; }
 
  private:
   void loop();
