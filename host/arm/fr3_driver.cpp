@@ -190,6 +190,7 @@ bool Fr3Driver::connect() {
   }
   motion_ = std::make_unique<fr3::Fr3Motion>(client_, fr3::scaled(fr3::fr3_cartesian_limits(), p_.limit_fraction),
                                              p_.budget_us);
+  motion_->record_compute = p_.record_compute;
   s = motion_->begin(p_.timeout_ms);
   if (!s.ok) {
     set_fault(motion_->faulted() ? kFaultArm : kFaultLinkError, "fr3: " + s.error);

@@ -51,6 +51,7 @@ struct Fr3DriverParams {
   bool hand_homing = true;       ///< home the hand after it connects (the real hand needs it after power-on)
   double hand_speed_mps = 0.1;   ///< finger speed of Move / Grasp
   double hand_deadband_m = 0.002;  ///< a width change smaller than this sends no new command
+  bool record_compute = false;   ///< keep every cycle's computation time in stats() (benchmarks)
 };
 
 /// gripper_fault codes of the Franka Hand.

@@ -120,7 +120,9 @@ int check_move(const std::string &host) {
 }
 
 int check_session(const std::string &host, double seconds) {
-  Fr3Driver d(params(host, false));
+  Fr3DriverParams dp = params(host, false);
+  dp.record_compute = true;
+  Fr3Driver d(dp);
   if (!open(d)) return fail("connect: " + d.status().fault_text);
   ArmReading r;
   if (!idle(d, 200, r)) return fail("cycle: " + d.status().fault_text);
@@ -152,6 +154,13 @@ int check_session(const std::string &host, double seconds) {
               static_cast<unsigned long long>(st.lost));
   std::printf("fr3_sim_cycle_overruns: %llu cycles (computation over the 300 us budget)\n",
               static_cast<unsigned long long>(st.overruns));
+  if (!st.compute_us.empty()) {
+    std::vector<float> c = st.compute_us;
+    std::sort(c.begin(), c.end());
+    std::printf("fr3_sim_cycle_compute_p50_us: %.1f us (state received -> command sent, the real loop: syscalls included)\n",
+                c[c.size() / 2]);
+    std::printf("fr3_sim_cycle_compute_p99_us: %.1f us (same run; goal <= 100)\n", c[c.size() * 99 / 100]);
+  }
   const fr3::MotionLimits lim = fr3::scaled(fr3::fr3_cartesian_limits(), params(host, false).limit_fraction);
   const char *ax[2] = {"trans", "rot"};
   const char *u[2][3] = {{"m/s", "m/s^2", "m/s^3"}, {"rad/s", "rad/s^2", "rad/s^3"}};
