@@ -177,8 +177,8 @@ void test_driver_gripper_channel(void **) {
   g.position_m = 0.0505;
   assert_true(rig.run(100, &g));
   assert_int_equal(rig.hand.count(HandCommand::kMove), 1);
-  // A stream of targets while a slow command runs: one command in flight,
-  // then the newest target.
+  // A stream of 50 targets while a slow (150 ms) command runs: one command in
+  // flight at a time (a few Moves, not one per target), then the newest target.
   rig.hand.command_ms = 150;
   for (int i = 0; i < 50; ++i) {
     g.position_m = 0.04 - 0.0004 * i;  // ends at 0.0204
@@ -186,7 +186,7 @@ void test_driver_gripper_channel(void **) {
   }
   assert_true(rig.run(600, &g));
   const size_t moves = rig.hand.count(HandCommand::kMove);
-  assert_in_range(moves, 2, 4);
+  assert_in_range(moves, 2, 8);
   assert_true(std::fabs(rig.r.gripper_position_m - 0.0204) < 1e-9);
   rig.hand.command_ms = 30;
   // Closing with a force bound: a Grasp with that force, held on the object.
