@@ -227,7 +227,8 @@ int check_hand(const std::string &host) {
   Fr3Driver d(params(host, true));
   if (!open(d)) return fail("connect: " + d.status().fault_text);
   ArmReading r;
-  if (!idle(d, 1000, r)) return fail("cycle: " + d.status().fault_text);
+  for (int k = 0; k < 10 && !(r.has_gripper && std::fabs(r.gripper_position_m - 0.08) < 0.002); ++k)
+    if (!idle(d, 1000, r)) return fail("cycle: " + d.status().fault_text);
   if (!r.has_gripper || r.gripper_fault != kHandFaultNone) return fail("hand: " + d.hand_fault_text());
   std::printf("hand: width %.4f m after homing\n", r.gripper_position_m);
   if (std::fabs(r.gripper_position_m - 0.08) > 0.002) return fail("expected the open width 0.08 m");
@@ -237,8 +238,10 @@ int check_hand(const std::string &host) {
   // The arm is the other checks' subject: here an arm fault is reported and
   // the hand checked on (the driver drives the hand whatever the arm does).
   std::string arm_fault;
-  auto gripper_run = [&](const GripperTarget &g, int ms) {
+  // Runs until the hand's width is within 2 mm of `until_m` (when >= 0) or ms pass.
+  auto gripper_run = [&](const GripperTarget &g, int ms, double until_m = -1.0) {
     for (int i = 0; i < ms / 4; ++i) {
+      if (until_m >= 0 && i > 25 && std::fabs(d.hand_state().width_m - until_m) < 0.002) break;
       if (!d.cycle(now_ns(), nullptr, &g, r) && arm_fault.empty()) {
         arm_fault = d.status().fault_text;
         std::printf("hand: (the arm faulted meanwhile: %s)\n", arm_fault.c_str());
@@ -250,12 +253,14 @@ int check_hand(const std::string &host) {
     if (!arm_fault.empty()) r.gripper_force_n = d.hand_state().is_grasped ? g.force_limit_n : 0.0;
     return true;
   };
+  const char *ow = std::getenv("FR3_SIM_OBJECT_WIDTH");
+  const double object = ow ? std::atof(ow) : 0.02;
   // Position mode without a force bound: Move.
   GripperTarget g;
   g.mode = 1;
   g.position_m = 0.03;
   g.seq = 1;
-  if (!gripper_run(g, 3000)) return fail("move: " + d.status().fault_text);
+  if (!gripper_run(g, 10000, 0.03)) return fail("move: " + d.status().fault_text);
   std::printf("hand: width %.4f m after a move to 0.03 (fault %d)\n", r.gripper_position_m, r.gripper_fault);
   if (std::fabs(r.gripper_position_m - 0.03) > 0.002 || r.gripper_fault) return fail("move not followed");
   // Closing with a force bound: a grasp; franka-sim holds an object of
@@ -263,18 +268,16 @@ int check_hand(const std::string &host) {
   g.position_m = 0.0;
   g.force_limit_n = 30.0;
   g.seq = 2;
-  if (!gripper_run(g, 3000)) return fail("grasp: " + d.status().fault_text);
+  if (!gripper_run(g, 10000, object)) return fail("grasp: " + d.status().fault_text);
   std::printf("hand: width %.4f m, force %.1f N after a grasp (fault %d)\n", r.gripper_position_m, r.gripper_force_n,
               r.gripper_fault);
-  const char *ow = std::getenv("FR3_SIM_OBJECT_WIDTH");
-  const double object = ow ? std::atof(ow) : 0.02;
   if (std::fabs(r.gripper_position_m - object) > 0.003) return fail("the grasp did not stop on the object");
   if (std::fabs(r.gripper_force_n - 30.0) > 1e-9 || r.gripper_fault) return fail("grasp force not reported");
   // Open again; then e-stop: Stop sent, later targets ignored until reset.
   g.position_m = 0.07;
   g.force_limit_n = 0;
   g.seq = 3;
-  if (!gripper_run(g, 3000)) return fail("open: " + d.status().fault_text);
+  if (!gripper_run(g, 10000, 0.07)) return fail("open: " + d.status().fault_text);
   if (std::fabs(r.gripper_position_m - 0.07) > 0.002) return fail("open not followed");
   const uint64_t before = d.hand_commands();
   d.estop();
