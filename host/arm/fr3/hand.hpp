@@ -107,7 +107,7 @@ class HandClient {
   Status send_message(const std::vector<uint8_t> &m);
   uint32_t next_id() { return next_id_++; }
   int tcp_ = -1, udp_ = -1;
-  uint32_t next_id_ = 1;
+  uint32_t next_id_ = 0;  ///< as libfranka: Connect is 0, then 1, 2, ... (the bytes equal pylibfranka's)
   std::vector<uint8_t> rx_;
 };
 

@@ -7,3 +7,7 @@ set_target_properties(fr3_sim_check PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE
 d6_add_script_test(NAME peer_franka_sim
   COMMAND ${D6_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_franka_sim.py --check $<TARGET_FILE:fr3_sim_check>
   LABELS arm TIMEOUT 300)
+# The Franka Hand's request bytes: ours equal those of Franka's own client (pylibfranka).
+d6_add_script_test(NAME peer_franka_hand_bytes
+  COMMAND ${D6_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_hand_bytes.py --check $<TARGET_FILE:fr3_sim_check>
+  LABELS arm TIMEOUT 120)

@@ -7,6 +7,7 @@
 //   fr3_sim_check stall   HOST   our FCI client leaves 25 states (25 ms) unanswered: the robot reports
 //                                communication_constraints_violation, surfaced by name
 //   fr3_sim_check hand    HOST   the Franka Hand (TCP 1338) through the driver's gripper channel
+//   fr3_sim_check hand-seq HOST  homing, move, grasp, stop through HandClient (check_hand_bytes.py)
 // Exit 0 when the check holds, 1 (with the reason on stderr) otherwise.
 #include <sched.h>
 
@@ -223,6 +224,34 @@ int check_stall(const std::string &host) {
   return 0;
 }
 
+/// The Franka Hand sequence of check_hand_bytes.py, through HandClient (the
+/// bytes are compared with pylibfranka's Gripper doing the same calls).
+int hand_seq(const std::string &host) {
+  fr3::HandClient c;
+  fr3::Status s = c.connect(host, fr3::kHandPort, 5000);
+  if (!s.ok) return fail("hand connect: " + s.error);
+  auto wait = [&](uint32_t id) {
+    for (int i = 0; i < 500; ++i) {
+      std::vector<fr3::HandResponse> rs;
+      if (!c.poll(10, rs).ok) return false;
+      for (const auto &r : rs)
+        if (r.command_id == id) return r.status == fr3::kHandSuccess;
+    }
+    return false;
+  };
+  uint32_t id = 0;
+  if (!c.send_homing(id).ok || !wait(id)) return fail("homing");
+  if (!c.send_move(0.03, 0.1, id).ok || !wait(id)) return fail("move");
+  fr3::HandGrasp g;
+  g.width_m = 0.02;
+  g.speed_mps = 0.1;
+  g.force_n = 30.0;
+  g.epsilon_inner_m = g.epsilon_outer_m = 0.005;
+  if (!c.send_grasp(g, id).ok || !wait(id)) return fail("grasp");
+  if (!c.send_stop(id).ok || !wait(id)) return fail("stop");
+  return 0;
+}
+
 int check_hand(const std::string &host) {
   Fr3Driver d(params(host, true));
   if (!open(d)) return fail("connect: " + d.status().fault_text);
@@ -313,6 +342,7 @@ int main(int argc, char **argv) {
   if (what == "session") return check_session(host, argc > 3 ? std::atof(argv[3]) : 30.0);
   if (what == "stall") return check_stall(host);
   if (what == "hand") return check_hand(host);
+  if (what == "hand-seq") return hand_seq(host);
   std::fprintf(stderr, "fr3_sim_check: unknown check '%s'\n", what.c_str());
   return 2;
 }
