@@ -1,12 +1,9 @@
 #pragma once
 /// @file launch.hpp
 /// d6-launch's launch file: a YAML list of processes (name, argv, optional
-<<<<<<< HEAD
 /// env, `after: NAME` + `delay_s`, `role: recorder`, `rt_priority`) and `post:` commands,
-=======
 /// env, `after: NAME` + `delay_s`, `role: recorder`), `pre:` commands (run in
 /// order before the processes start) and `post:` commands,
->>>>>>> main
 /// with `${var}` substitution. Parsing and substitution are pure (tested on
 /// their own); running is in main.cpp.
 #include <map>
@@ -28,6 +25,7 @@ struct ProcessSpec {
   double delay_s = 0.0;
   bool recorder = false;  ///< role: recorder: stopped last, after every other process
   int rt_priority = 0;    ///< rt_priority: SCHED_FIFO priority it is started with (0: inherited policy)
+  std::string arms;       ///< `arms: sim|emulated`: only in that arms mode (d6-launch --arms); "" = always
 };
 
 struct LaunchFile {
@@ -44,6 +42,12 @@ LaunchFile parse_launch(const std::string &yaml_text);
 /// Replaces every ${name} in s from vars; "$$" is a literal "$". An unknown
 /// name or an unclosed ${ is a LaunchError naming it.
 std::string substitute(const std::string &s, const std::map<std::string, std::string> &vars);
+
+/// The processes and post commands of one arms mode ("sim" or "emulated",
+/// d6-launch --arms): those without `arms:` and those whose `arms:` is the
+/// mode. A name may appear twice in a file only for two different modes.
+/// An `after:` that names a process of the other mode only is a LaunchError.
+LaunchFile select_arms(const LaunchFile &f, const std::string &mode);
 
 /// Substitutes argv, env values of every process and post command.
 LaunchFile expand(const LaunchFile &f, const std::map<std::string, std::string> &vars);
