@@ -124,6 +124,9 @@ class Daemon {
                    port_ ? port_->last_error() : std::string("closed"));
       close_port();
       next_open_ns_ = rt::now_ns() + backoff_ns_;
+      // An open that fails again before any frame came (e.g. SocketCAN on an
+      // interface that is down: ENETDOWN at the first read) backs off too.
+      backoff_ns_ = std::min(backoff_ns_ * 2, reopen_max_ns_);
     }
     if (bus_.handle(0) < 0) {
       spdlog::error("event=exit reason=\"LCM receive failed on {}\"", bus_.url());
@@ -184,6 +187,7 @@ class Daemon {
     }
     client_ = std::make_unique<can::SensorClient>(*port_, node_);
     client_->on_message([this](const d6_can_msg_t &m, int64_t t) {
+      backoff_ns_ = reopen_min_ns_;  // the port works: the next failure retries soon again
       const bool stream = m.type >= D6_CAN_MSG_FORCE && m.type <= D6_CAN_MSG_FD_RAW;
       if (stream && !in_sample_) {
         in_sample_ = true;
@@ -193,7 +197,6 @@ class Daemon {
     client_->on_sample([this](const can::Sample &s) { on_sample(s); });
     rebase_ = true;
     opened_ns_ = rt::now_ns();
-    backoff_ns_ = reopen_min_ns_;
     if (!first) ++t_.reopens;
     spdlog::info("event=port state=open uri={} node={} can_fd={}", uri_, node_, port_->fd_capable() ? "yes" : "no");
     return true;

@@ -2,38 +2,46 @@
 // one a library started before the call (as LCM's udpm receive thread is),
 // and threads started afterwards inherit it. Skipped (77) where SCHED_FIFO
 // is not permitted.
-#include <pthread.h>
 #include <sched.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cstdio>
 #include <thread>
 
-#include "cmocka.hpp"
 #include "runtime/process.hpp"
 
-static int policy_of(pthread_t t, int *prio) {
-  int policy = -1;
+#include "cmocka.hpp"  // last: its fail() macro breaks the standard headers
+
+// The kernel's view of one thread (glibc's pthread_getschedparam may answer
+// from its own cache).
+static int policy_of(pid_t tid, int *prio) {
   sched_param sp{};
-  if (pthread_getschedparam(t, &policy, &sp) != 0) return -1;
+  if (sched_getparam(tid, &sp) != 0) return -1;
   *prio = sp.sched_priority;
-  return policy;
+  return sched_getscheduler(tid);
 }
+
+static pid_t tid_self() { return static_cast<pid_t>(syscall(SYS_gettid)); }
 
 static void test_every_thread(void **) {
   std::atomic<bool> stop{false};
+  std::atomic<pid_t> before_tid{0};
   std::thread before([&] {
+    before_tid = tid_self();
     while (!stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   });
+  while (before_tid.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   int prio = 0;
-  assert_int_equal(policy_of(before.native_handle(), &prio), SCHED_OTHER);
+  assert_int_equal(policy_of(before_tid, &prio), SCHED_OTHER);
   (void)d6::rt::apply_realtime(7, true);  // false if mlockall is refused (e.g. under a sanitizer); the policy is what counts
-  assert_int_equal(policy_of(pthread_self(), &prio), SCHED_FIFO);
+  assert_int_equal(policy_of(tid_self(), &prio), SCHED_FIFO);
   assert_int_equal(prio, 7);
-  assert_int_equal(policy_of(before.native_handle(), &prio), SCHED_FIFO);  // started before the call
+  assert_int_equal(policy_of(before_tid, &prio), SCHED_FIFO);  // started before the call
   assert_int_equal(prio, 7);
   int after_policy = -1, after_prio = 0;
-  std::thread after([&] { after_policy = policy_of(pthread_self(), &after_prio); });
+  std::thread after([&] { after_policy = policy_of(tid_self(), &after_prio); });
   after.join();
   assert_int_equal(after_policy, SCHED_FIFO);  // inherited
   assert_int_equal(after_prio, 7);

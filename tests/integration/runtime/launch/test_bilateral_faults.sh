@@ -10,7 +10,8 @@
 #                 control period after its sensor timeout, its feedback
 #                 stops and the leader's watchdog zeroes its reference; after
 #                 the restart the run resumes (samples, commands, feedback)
-#                 and armd never has to clamp or refuse a step.
+#                 with no command step above armd's step limit and no target
+#                 refused (speed clamps while catching up are reported).
 #   kill_world    the follower's world: armd-F reports MODE_FAULT and FAULT
 #                 health and stays there, the follower node stops moving its
 #                 command, the leader side runs on.
