@@ -2,8 +2,9 @@
 /// @file bus.hpp
 /// The intra-host LCM bus of one process: one lcm::LCM per URL, typed
 /// publish, and typed subscriptions that decode themselves so that a
-/// garbage, truncated or wrongly typed message (LCM's fingerprint) is dropped
-/// and counted per channel instead of reaching a handler.
+/// garbage, truncated or wrongly typed message (LCM's fingerprint), or one
+/// that is not its type's own encoding (decode_exact, lcm_decode.hpp), is
+/// dropped and counted per channel instead of reaching a handler.
 #include <lcm/lcm-cpp.hpp>
 
 #include <cstdint>
@@ -13,6 +14,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "runtime/lcm_decode.hpp"
 
 namespace d6::rt {
 
@@ -90,8 +93,7 @@ class Bus {
       int64_t t = rx_now_ns();
       T msg;
       ChannelStats &st = bus->stats_[chan];
-      if (rbuf->data_size > INT32_MAX ||
-          msg.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) != static_cast<int>(rbuf->data_size)) {
+      if (!decode_exact(msg, rbuf->data, rbuf->data_size, scratch)) {
         ++st.malformed;
         return;
       }
@@ -105,6 +107,7 @@ class Bus {
     Bus *bus;
     std::string channel;
     std::function<void(const T &, const RxMeta &)> fn;
+    std::vector<uint8_t> scratch;  ///< decode_exact's re-encoding
   };
   static int64_t rx_now_ns();
 
