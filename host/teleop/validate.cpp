@@ -27,6 +27,14 @@ void StreamCounters::count(Verdict v) {
 namespace {
 bool within(double v, double lim) { return std::isfinite(v) && std::fabs(v) <= lim; }
 bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+// |a - b| > limit for any int64 times (a source time off the wire can be
+// anything: a - b itself would overflow).
+bool apart_more_than(int64_t a, int64_t b, int64_t limit) {
+  if (limit < 0) return true;
+  const uint64_t d = a >= b ? static_cast<uint64_t>(a) - static_cast<uint64_t>(b)
+                            : static_cast<uint64_t>(b) - static_cast<uint64_t>(a);
+  return d > static_cast<uint64_t>(limit);
+}
 }  // namespace
 
 bool setpoint_in_range(const d6lcm::teleop_setpoint_t &m, const Limits &lim) {
@@ -51,7 +59,7 @@ Verdict StreamGate::finish(bool in_range, int64_t seq, int64_t source_ns, int64_
   Verdict v;
   if (!in_range || seq <= 0) {
     v = Verdict::kInvalid;
-  } else if (now_ns - source_ns > timeout_ns_ || source_ns - now_ns > timeout_ns_) {
+  } else if (apart_more_than(now_ns, source_ns, timeout_ns_)) {
     v = Verdict::kLate;
   } else if (seq <= last_seq_) {
     v = Verdict::kStaleSeq;
