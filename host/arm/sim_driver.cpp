@@ -15,6 +15,7 @@
 #include "d6lcm/sim_arm_reply_t.hpp"
 #include "d6lcm/sim_arm_request_t.hpp"
 #include "runtime/clock.hpp"
+#include "runtime/lcm_decode.hpp"
 
 namespace d6::arm {
 
@@ -76,7 +77,7 @@ void SimDriver::receive(int64_t want, int wait_ms) {
       continue;
     }
     d6lcm::sim_arm_reply_t r;
-    if (r.decode(buf.data(), 0, static_cast<int>(n)) != static_cast<int>(n)) {
+    if (!rt::decode_exact(r, buf.data(), static_cast<size_t>(n))) {
       ++bad_replies_;
       continue;
     }

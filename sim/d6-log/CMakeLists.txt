@@ -13,6 +13,6 @@ add_custom_command(
   VERBATIM)
 add_library(d6_log STATIC log_reader.cpp bilateral_metrics.cpp ${_d6log_gen})
 target_include_directories(d6_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} "${CMAKE_CURRENT_BINARY_DIR}/gen")
-target_link_libraries(d6_log PUBLIC d6_lcm_types d6sim_core nlohmann_json::nlohmann_json)
+target_link_libraries(d6_log PUBLIC d6_lcm_types d6_runtime d6sim_core nlohmann_json::nlohmann_json)
 add_executable(d6-log main.cpp)
 target_link_libraries(d6-log PRIVATE d6_log d6_runtime)

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "runtime/lcm_decode.hpp"
+
 namespace d6log {
 
 struct LogError : std::runtime_error {
@@ -45,11 +47,12 @@ int64_t fingerprint(const std::vector<uint8_t> &data);
 /// The d6lcm type with that fingerprint ("" if none).
 std::string type_name(int64_t fp);
 
-/// Decodes data as T when its fingerprint is T's and it decodes whole.
+/// Decodes data as T when its fingerprint is T's and it is one whole,
+/// canonical T (d6::rt::decode_exact: a corrupt string can't crash d6-log).
 template <class T>
 bool decode_as(const std::vector<uint8_t> &data, T &out) {
   if (fingerprint(data) != T::getHash()) return false;
-  return out.decode(data.data(), 0, static_cast<int>(data.size())) == static_cast<int>(data.size());
+  return d6::rt::decode_exact(out, data.data(), data.size());
 }
 
 }  // namespace d6log

@@ -29,6 +29,7 @@
 #include "runtime/bus.hpp"
 #include "runtime/clock.hpp"
 #include "runtime/health.hpp"
+#include "runtime/lcm_decode.hpp"
 #include "runtime/loop.hpp"
 #include "runtime/process.hpp"
 #include "runtime/report.hpp"
@@ -264,7 +265,7 @@ class SideWorld {
       const ssize_t n = recvfrom(arm_sock_.fd, buf, sizeof buf, 0, reinterpret_cast<sockaddr *>(&from), &fl);
       if (n < 0) break;  // EAGAIN: nothing more this tick
       d6lcm::sim_arm_request_t rq{};
-      if (rq.decode(buf, 0, static_cast<int>(n)) != static_cast<int>(n)) {
+      if (!d6::rt::decode_exact(rq, buf, static_cast<size_t>(n))) {
         ++invalid_;
         continue;
       }
