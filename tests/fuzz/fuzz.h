@@ -54,6 +54,7 @@ static inline uint32_t d6_fuzz_u32(d6_fuzz_in_t *in) {
 /// Copies up to n bytes (the rest of dst zero); returns how many were copied.
 static inline size_t d6_fuzz_take(d6_fuzz_in_t *in, void *dst, size_t n) {
   const size_t k = in->n < n ? in->n : n;
+  if (n == 0) return 0;  /* dst may be NULL then (an empty vector's data()) */
   memset(dst, 0, n);
   if (k > 0) memcpy(dst, in->p, k);
   in->p += k;

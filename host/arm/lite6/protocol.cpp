@@ -272,7 +272,9 @@ ReportError decode_report(const uint8_t *buf, size_t len, ReportKind kind, size_
   if (size != len)
     return fail(ReportError::kSize,
                 "report size field " + std::to_string(size) + " != packet length " + std::to_string(len));
-  if (expected_size ? size != expected_size : !report_size_valid(kind, size))
+  // A size this kind never has is refused even when the caller expects it:
+  // the fields below are read up to that kind's size.
+  if ((expected_size != 0 && size != expected_size) || !report_size_valid(kind, size))
     return fail(ReportError::kSize, "report size field " + std::to_string(size) + " is not a valid size for port " +
                                         std::to_string(report_port(kind)) +
                                         (expected_size ? " (this stream's is " + std::to_string(expected_size) + ")"
