@@ -37,21 +37,17 @@ D6_CAN_INLINE void put_bits(uint8_t *d, uint32_t start, uint32_t bits, uint32_t 
   }
 }
 
-// Two's complement of a `bits`-wide field (bits < 32) without
-// implementation-defined conversions.
+// The signed value of a `bits`-wide two's complement field (bits < 32)
+// without implementation-defined conversions.
 D6_CAN_INLINE int32_t sext(uint32_t u, uint32_t bits) {
   const uint32_t sign = 1U << (bits - 1U);
   return (u & sign) != 0U ? (int32_t)((int64_t)u - ((int64_t)1 << bits)) : (int32_t)u;
-}
-D6_CAN_INLINE uint32_t twos(int32_t v, uint32_t bits) {
-  return (uint32_t)(v < 0 ? (int64_t)v + ((int64_t)1 << bits) : (int64_t)v);
 }
 
 // F names a signal of the generated tables: D6DBC_<F>_START, D6DBC_<F>_BITS.
 #define GET(d, F) get_bits((d), D6DBC_##F##_START, D6DBC_##F##_BITS)
 #define PUT(d, F, v) put_bits((d), D6DBC_##F##_START, D6DBC_##F##_BITS, (uint32_t)(v))
 #define GET_S(d, F) sext(GET(d, F), D6DBC_##F##_BITS)
-#define PUT_S(d, F, v) PUT(d, F, twos((v), D6DBC_##F##_BITS))
 // The status byte of a stream frame: bits Saturated..StatusReserved of M.
 #define GET_ST(d, M) get_bits((d), D6DBC_##M##_SATURATED_START, 8U)
 #define PUT_ST(d, M, v) put_bits((d), D6DBC_##M##_SATURATED_START, 8U, (uint32_t)(v))

@@ -472,9 +472,14 @@ bool Client::servo_cartesian(const std::array<double, 6> &target, StepResult *ou
     return c;
   };
   // (1) speed: from the previous target by at most v_max/f_c (w_max/f_c).
-  res.clamped_speed = clamp_trans(ref, L.v_max_mm_s / L.f_c_hz) | clamp_rot(ref, L.w_max_rad_s / L.f_c_hz);
+  // Both clamps run (translation and rotation), hence no || here.
+  const bool speed_t = clamp_trans(ref, L.v_max_mm_s / L.f_c_hz);
+  const bool speed_r = clamp_rot(ref, L.w_max_rad_s / L.f_c_hz);
+  res.clamped_speed = speed_t || speed_r;
   // (2) distance from the reported pose (the controller's servo step limit).
-  res.clamped_step = clamp_trans(cur, L.max_step_mm) | clamp_rot(cur, L.max_rot_step_rad);
+  const bool step_t = clamp_trans(cur, L.max_step_mm);
+  const bool step_r = clamp_rot(cur, L.max_rot_step_rad);
+  res.clamped_step = step_t || step_r;
   std::array<float, 6> f{};
   for (size_t i = 0; i < 6; ++i) f[i] = static_cast<float>(p[i]);
   Response r;
