@@ -1,5 +1,6 @@
 # LCM message types (proto/lcm/*.lcm) -> C++ headers generated at build time
-# with lcm-gen --cpp into the build tree; never committed. Targets link
+# with lcm-gen --cpp into the build tree; never committed. lcm_harden.cmake
+# then adds the lower bound lcm-gen's string decoder lacks. Targets link
 # d6_lcm_types (include path + liblcm) and include "d6lcm/<type>.hpp".
 find_program(LCM_GEN lcm-gen REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -16,7 +17,8 @@ add_custom_command(
   OUTPUT ${_lcm_headers}
   COMMAND ${CMAKE_COMMAND} -E make_directory "${_lcm_out}"
   COMMAND ${LCM_GEN} --cpp --cpp-hpath "${_lcm_out}" ${D6_LCM_FILES}
-  DEPENDS ${D6_LCM_FILES}
+  COMMAND ${CMAKE_COMMAND} -DDIR=${_lcm_out} -P ${CMAKE_CURRENT_SOURCE_DIR}/lcm_harden.cmake
+  DEPENDS ${D6_LCM_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/lcm_harden.cmake
   COMMENT "lcm-gen: proto/lcm/*.lcm -> C++ headers"
   VERBATIM)
 add_custom_target(d6_lcm_gen DEPENDS ${_lcm_headers})

@@ -5,7 +5,9 @@
 /// lcm-gen's C++ decoders (LCM 1.3) are not safe on garbage by themselves:
 /// a string whose length field is 0 or negative is assigned with a length of
 /// SIZE_MAX (std::length_error escapes the decoder, and through LCM's C
-/// callback it terminates the process), and a string holding a NUL, or whose
+/// callback it terminates the process; INT32_MIN even overflows to a 2 GB
+/// read, which proto/lcm_harden.cmake now refuses in the generated code),
+/// and a string holding a NUL, or whose
 /// last byte is not the NUL, decodes to a value that the encoder writes
 /// differently (it uses strlen), so the message a handler sees is not the one
 /// sent and re-publishing it sends bytes that do not decode. decode_exact
