@@ -139,11 +139,14 @@ static void print_cfg(const d6cfg_t *c, uint32_t crc) {
          (unsigned)c->node_id);
 }
 
-int main(int argc, char **argv) {
-  const char *print = NULL, *out = NULL, *from = NULL;
-  d6cfg_t c;
-  d6cfg_default(&c);
-  /* First pass: check the options, find the files. */
+/* The files named on the command line. */
+typedef struct {
+  const char *print, *out, *from;
+} files_t;
+
+/* First pass: checks every option and finds the files. Returns -1 to go on,
+ * else the exit status (0 after --help, 2 on a usage error). */
+static int scan_options(int argc, char **argv, files_t *fl) {
   for (int i = 1; i < argc; ++i) {
     const char *a = argv[i];
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -154,103 +157,140 @@ int main(int argc, char **argv) {
     if (i + 1 >= argc) return fail("option needs a value (see --help)", a);
     const char *v = argv[++i];
     if (strcmp(a, "--print") == 0) {
-      print = v;
+      fl->print = v;
     } else if (strcmp(a, "--out") == 0) {
-      out = v;
+      fl->out = v;
     } else if (strcmp(a, "--from") == 0) {
-      from = v;
+      fl->from = v;
     } else if (strcmp(a, "--zero") != 0 && strcmp(a, "--signs") != 0 &&
                strcmp(a, "--variant") != 0 && strcmp(a, "--rate") != 0 &&
                strcmp(a, "--content") != 0 && strcmp(a, "--node") != 0) {
       return fail("unknown option (see --help)", a);
     }
   }
-  if (print != NULL && out != NULL) return fail("--print and --out exclude each other (see --help)", NULL);
-  if (print != NULL && from != NULL) return fail("--from goes with --out, not --print (see --help)", NULL);
-  if (print != NULL) {
-    uint8_t img[D6CFG_IMAGE_BYTES];
-    if (read_image(print, img) != 0) return 1;
-    const d6cfg_status_t st = d6cfg_decode(img, sizeof img, &c);
-    if (st != D6CFG_OK) {
-      fprintf(stderr, "delta6-cfg: %s: %s (the sensor would boot with defaults)\n", print,
-              d6cfg_status_str(st));
-      return 1;
-    }
-    print_cfg(&c, d6cfg_record_crc(&c));
-    return 0;
+  if (fl->print != NULL && fl->out != NULL)
+    return fail("--print and --out exclude each other (see --help)", NULL);
+  if (fl->print != NULL && fl->from != NULL)
+    return fail("--from goes with --out, not --print (see --help)", NULL);
+  if (fl->print == NULL && fl->out == NULL)
+    return fail("--out FILE or --print FILE is required (see --help)", NULL);
+  return -1;
+}
+
+/* --print FILE: 0 printed, 1 the file does not load. */
+static int print_file(const char *path) {
+  uint8_t img[D6CFG_IMAGE_BYTES];
+  d6cfg_t c;
+  d6cfg_default(&c);
+  if (read_image(path, img) != 0) return 1;
+  const d6cfg_status_t st = d6cfg_decode(img, sizeof img, &c);
+  if (st != D6CFG_OK) {
+    fprintf(stderr, "delta6-cfg: %s: %s (the sensor would boot with defaults)\n", path, d6cfg_status_str(st));
+    return 1;
   }
-  if (out == NULL) return fail("--out FILE or --print FILE is required (see --help)", NULL);
-  if (from != NULL) {
-    uint8_t img[D6CFG_IMAGE_BYTES];
-    if (read_image(from, img) != 0) return 1;
-    const d6cfg_status_t st = d6cfg_decode(img, sizeof img, &c);
-    if (st != D6CFG_OK) {
-      fprintf(stderr, "delta6-cfg: %s: %s\n", from, d6cfg_status_str(st));
-      return 1;
-    }
+  print_cfg(&c, d6cfg_record_crc(&c));
+  return 0;
+}
+
+/* --from FILE: the record to start from; 0 loaded, 1 it does not load. */
+static int load_from(const char *path, d6cfg_t *c) {
+  uint8_t img[D6CFG_IMAGE_BYTES];
+  if (read_image(path, img) != 0) return 1;
+  const d6cfg_status_t st = d6cfg_decode(img, sizeof img, c);
+  if (st != D6CFG_OK) {
+    fprintf(stderr, "delta6-cfg: %s: %s\n", path, d6cfg_status_str(st));
+    return 1;
   }
-  /* Second pass: apply the settings in order. */
+  return 0;
+}
+
+/* --content's names: the stream mask, or 0 for an unknown name. */
+static uint8_t content_mask(const char *v) {
+  if (strcmp(v, "all") == 0) return D6CFG_STREAM_WRENCH | D6CFG_STREAM_POSE | D6CFG_STREAM_RAW;
+  if (strcmp(v, "wrench+pose") == 0) return D6CFG_STREAM_WRENCH | D6CFG_STREAM_POSE;
+  if (strcmp(v, "wrench") == 0) return D6CFG_STREAM_WRENCH;
+  if (strcmp(v, "pose") == 0) return D6CFG_STREAM_POSE;
+  if (strcmp(v, "raw") == 0) return D6CFG_STREAM_RAW;
+  return 0;
+}
+
+/* One setting with its value (a, v) applied to c: 0, or 2 with the message.
+ * Options that are not settings (--out, --from) are left alone. */
+static int apply_setting(const char *a, const char *v, d6cfg_t *c) {
+  long six[6];
+  int ok = 1;
+  if (strcmp(a, "--zero") == 0) {
+    if (parse6(v, 0, 16383, six) != 0) return fail("--zero: six counts 0..16383, comma-separated", v);
+    for (int k = 0; k < 6; ++k) c->zero_counts[k] = (uint16_t)six[k];
+    c->zeroed = 1;
+  } else if (strcmp(a, "--signs") == 0) {
+    if (parse6(v, -1, 1, six) != 0) return fail("--signs: six of +1/-1, comma-separated", v);
+    for (int k = 0; k < 6; ++k) {
+      if (six[k] == 0) return fail("--signs: a sign is +1 or -1", v);
+      c->joint_sign[k] = (int8_t)six[k];
+    }
+  } else if (strcmp(a, "--variant") == 0) {
+    if (strcmp(v, "original") == 0)
+      c->variant = 0;
+    else if (strcmp(v, "double-springs-roll-pitch") == 0)
+      c->variant = 1;
+    else
+      return fail("--variant: original or double-springs-roll-pitch", v);
+  } else if (strcmp(a, "--rate") == 0) {
+    c->rate_hz = (uint16_t)parse_long(v, D6CFG_RATE_MIN_HZ, D6CFG_RATE_MAX_HZ, &ok);
+    if (!ok) return fail("--rate: 1..5000", v);
+  } else if (strcmp(a, "--node") == 0) {
+    c->node_id = (uint8_t)parse_long(v, 0, 15, &ok);
+    if (!ok) return fail("--node: 0..15", v);
+  } else if (strcmp(a, "--content") == 0) {
+    const uint8_t m = content_mask(v);
+    if (m == 0) return fail("--content: wrench, pose, raw, wrench+pose or all", v);
+    c->stream_mask = m;
+  }
+  return 0;
+}
+
+/* Second pass: the settings in command-line order (scan_options checked
+ * that each option has its value). 0, or 2 for a bad value. */
+static int apply_settings(int argc, char **argv, d6cfg_t *c) {
   for (int i = 1; i < argc; ++i) {
     const char *a = argv[i];
     if (strcmp(a, "--fd") == 0) {
-      c.can_fd = 1;
+      c->can_fd = 1;
       continue;
     }
     if (strcmp(a, "--classic") == 0) {
-      c.can_fd = 0;
+      c->can_fd = 0;
       continue;
     }
-    const char *v = argv[++i];
-    long six[6];
-    int ok = 1;
-    if (strcmp(a, "--zero") == 0) {
-      if (parse6(v, 0, 16383, six) != 0)
-        return fail("--zero: six counts 0..16383, comma-separated", v);
-      for (int k = 0; k < 6; ++k) c.zero_counts[k] = (uint16_t)six[k];
-      c.zeroed = 1;
-    } else if (strcmp(a, "--signs") == 0) {
-      if (parse6(v, -1, 1, six) != 0) return fail("--signs: six of +1/-1, comma-separated", v);
-      for (int k = 0; k < 6; ++k) {
-        if (six[k] == 0) return fail("--signs: a sign is +1 or -1", v);
-        c.joint_sign[k] = (int8_t)six[k];
-      }
-    } else if (strcmp(a, "--variant") == 0) {
-      if (strcmp(v, "original") == 0)
-        c.variant = 0;
-      else if (strcmp(v, "double-springs-roll-pitch") == 0)
-        c.variant = 1;
-      else
-        return fail("--variant: original or double-springs-roll-pitch", v);
-    } else if (strcmp(a, "--rate") == 0) {
-      c.rate_hz = (uint16_t)parse_long(v, D6CFG_RATE_MIN_HZ, D6CFG_RATE_MAX_HZ, &ok);
-      if (!ok) return fail("--rate: 1..5000", v);
-    } else if (strcmp(a, "--node") == 0) {
-      c.node_id = (uint8_t)parse_long(v, 0, 15, &ok);
-      if (!ok) return fail("--node: 0..15", v);
-    } else if (strcmp(a, "--content") == 0) {
-      uint8_t m = 0;
-      if (strcmp(v, "all") == 0)
-        m = D6CFG_STREAM_WRENCH | D6CFG_STREAM_POSE | D6CFG_STREAM_RAW;
-      else if (strcmp(v, "wrench+pose") == 0)
-        m = D6CFG_STREAM_WRENCH | D6CFG_STREAM_POSE;
-      else if (strcmp(v, "wrench") == 0)
-        m = D6CFG_STREAM_WRENCH;
-      else if (strcmp(v, "pose") == 0)
-        m = D6CFG_STREAM_POSE;
-      else if (strcmp(v, "raw") == 0)
-        m = D6CFG_STREAM_RAW;
-      else
-        return fail("--content: wrench, pose, raw, wrench+pose or all", v);
-      c.stream_mask = m;
-    }
+    const int rc = apply_setting(a, argv[++i], c);
+    if (rc != 0) return rc;
   }
+  return 0;
+}
+
+/* --out FILE: encodes c, writes it and prints it; 0, or 1 on failure. */
+static int write_record(const char *path, const d6cfg_t *c) {
   uint8_t img[D6CFG_IMAGE_BYTES];
-  const d6cfg_status_t st = d6cfg_encode(&c, img, sizeof img);
+  const d6cfg_status_t st = d6cfg_encode(c, img, sizeof img);
   if (st != D6CFG_OK) {
     fprintf(stderr, "delta6-cfg: %s\n", d6cfg_status_str(st));
     return 1;
   }
-  if (write_image(out, img) != 0) return 1;
-  print_cfg(&c, d6cfg_record_crc(&c));
+  if (write_image(path, img) != 0) return 1;
+  print_cfg(c, d6cfg_record_crc(c));
   return 0;
+}
+
+int main(int argc, char **argv) {
+  files_t fl = {NULL, NULL, NULL};
+  const int rc = scan_options(argc, argv, &fl);
+  if (rc >= 0) return rc;
+  if (fl.print != NULL) return print_file(fl.print);
+  d6cfg_t c;
+  d6cfg_default(&c);
+  if (fl.from != NULL && load_from(fl.from, &c) != 0) return 1;
+  const int bad = apply_settings(argc, argv, &c);
+  if (bad != 0) return bad;
+  return write_record(fl.out, &c);
 }
