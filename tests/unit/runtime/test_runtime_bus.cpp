@@ -1,6 +1,7 @@
 // The LCM bus: a typed subscription hands over only messages that decode as
 // its type; garbage, truncated and other-typed messages are dropped and
-// counted per channel. Runs on a private multicast port (skipped, with the
+// counted per channel, and so are messages whose strings are not their
+// type's own encoding (decode_exact). Runs on a private multicast port (skipped, with the
 // reason, when udpm can't start: no loopback multicast route).
 #include <unistd.h>
 
@@ -57,6 +58,43 @@ static void test_typed_and_counted(void **state) {
   assert_int_equal(bus->malformed_total(), 5);
 }
 
+// A string field whose bytes are not what its type's encoder writes: a
+// length of 0 or less (lcm-gen's decoder throws std::length_error on it, which
+// ended the process), a NUL inside, no NUL at the end. Each is dropped and
+// counted; the canonical message around them is delivered.
+static void test_bad_strings_dropped(void **state) {
+  auto *bus = static_cast<d6::rt::Bus *>(*state);
+  std::vector<std::string> got;
+  bus->subscribe<d6lcm::arm_state_t>("T.ARM_STATE", [&](const d6lcm::arm_state_t &m, const d6::rt::RxMeta &) {
+    got.push_back(m.fault_text);
+  });
+  d6lcm::arm_state_t s{};
+  s.fault_code = 3;
+  s.fault_text = "abcd";
+  std::vector<uint8_t> good(static_cast<size_t>(s.getEncodedSize()));
+  assert_int_equal(s.encode(good.data(), 0, static_cast<int>(good.size())), static_cast<int>(good.size()));
+  // fault_text is the last field: int32 length (5, big-endian) then "abcd\0".
+  const size_t len_at = good.size() - 4 - 5;
+  assert_int_equal(good[len_at + 3], 5);
+  for (int32_t bad_len : {0, -1, -2147483647 - 1}) {
+    std::vector<uint8_t> b(good.begin(), good.begin() + static_cast<long>(len_at));
+    for (int k = 3; k >= 0; --k) b.push_back(static_cast<uint8_t>(static_cast<uint32_t>(bad_len) >> (8 * k)));
+    bus->publish_raw("T.ARM_STATE", b.data(), static_cast<unsigned>(b.size()));
+  }
+  std::vector<uint8_t> nul = good;
+  nul[len_at + 4 + 1] = 0;  // "a\0cd\0"
+  bus->publish_raw("T.ARM_STATE", nul.data(), static_cast<unsigned>(nul.size()));
+  std::vector<uint8_t> unterminated = good;
+  unterminated.back() = 'e';  // "abcde" without its NUL
+  bus->publish_raw("T.ARM_STATE", unterminated.data(), static_cast<unsigned>(unterminated.size()));
+  bus->publish("T.ARM_STATE", s);
+  pump(*bus, 300);
+  assert_int_equal(got.size(), 1);
+  assert_string_equal(got[0].c_str(), "abcd");
+  assert_int_equal(bus->stats("T.ARM_STATE").received, 1);
+  assert_int_equal(bus->stats("T.ARM_STATE").malformed, 5);
+}
+
 static int setup(void **state) {
   try {
     *state = new d6::rt::Bus(url());
@@ -72,6 +110,7 @@ static int teardown(void **state) {
 }
 
 int main(void) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(test_typed_and_counted)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_typed_and_counted),
+                                     cmocka_unit_test(test_bad_strings_dropped)};
   return cmocka_run_group_tests(tests, setup, teardown);
 }
