@@ -18,6 +18,6 @@ if(D6_ARM_GCC)
     COMMENT "Cross-building the firmware image and FIL harnesses (arm-none-eabi)"
     USES_TERMINAL VERBATIM)
 endif()
-d6_add_script_test(NAME fil-fw-update
+d6_add_script_test(NAME fil_fw_update
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh ${D6_FW_CROSS_DIR} $<TARGET_FILE:fil-update-host>
   TIMEOUT 60 LABELS fil)

@@ -3,11 +3,11 @@
 # sim arm link in place of the world).
 d6_add_test(NAME test_delta6d SOURCES test_delta6d.cpp LIBS d6_can_host d6_runtime LABELS integration TIMEOUT 90)
 add_dependencies(test_delta6d delta6d delta6-virtual)
-d6_add_script_test(NAME delta6d-cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/delta6d_cli.sh $<TARGET_FILE:delta6d>
+d6_add_script_test(NAME test_delta6d_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/delta6d_cli.sh $<TARGET_FILE:delta6d>
   TIMEOUT 60 LABELS integration)
 d6_add_test(NAME test_armd SOURCES test_armd.cpp LIBS d6_runtime LABELS integration TIMEOUT 90)
 add_dependencies(test_armd armd)
-d6_add_script_test(NAME armd-cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/armd_cli.sh $<TARGET_FILE:armd>
+d6_add_script_test(NAME test_armd_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/armd_cli.sh $<TARGET_FILE:armd>
   TIMEOUT 60 LABELS integration)
 
 # The node processes (d6-leader, d6-follower) on a private LCM URL each, fed
