@@ -439,6 +439,11 @@ static void d6_zxy_from_rot(double R[3][3], double th456[3]) {
  * Public kinematics
  * ------------------------------------------------------------------------- */
 
+d6_status_t d6_neutral_pose(const d6_params_t *p, double pose[6]) {
+  static const double zero[D6_JOINTS] = {0, 0, 0, 0, 0, 0};
+  return d6_fk(p, zero, pose);
+}
+
 d6_status_t d6_fk(const d6_params_t *p, const double theta_rad[D6_JOINTS], double pose[6]) {
   if (d6_params_validate(p) != D6_OK || theta_rad == NULL || pose == NULL) {
     return D6_ERR_PARAM;

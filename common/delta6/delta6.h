@@ -86,6 +86,11 @@ d6_status_t d6_check_range(const d6_params_t *p, const double theta_rad[D6_JOINT
 /// Forward kinematics (closed form): θ → TCP pose. Does not apply the range
 /// check (the SDK does not); D6_ERR_UNREACHABLE when the spheres don't meet.
 d6_status_t d6_fk(const d6_params_t *p, const double theta_rad[D6_JOINTS], double pose[6]);
+/// The neutral pose: the TCP pose at θ = 0 (where the zero offsets are
+/// taken; the rest pose of an unloaded sensor), i.e. d6_fk at zero angles.
+/// D6_ERR_PARAM for invalid parameters or a NULL pose, D6_ERR_UNREACHABLE
+/// when the geometry has no neutral pose; pose is untouched then.
+d6_status_t d6_neutral_pose(const d6_params_t *p, double pose[6]);
 /// Inverse kinematics (closed form): TCP pose → θ. D6_ERR_UNREACHABLE when a
 /// leg cannot reach the target.
 d6_status_t d6_ik(const d6_params_t *p, const double pose[6], double theta_rad[D6_JOINTS]);

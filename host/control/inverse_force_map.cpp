@@ -25,9 +25,8 @@ ParamError InverseForceMapParams::validate() const {
 ParamError InverseForceMap::configure(const InverseForceMapParams &p) {
   ParamError e = p.validate();
   if (!e.ok()) return e;
-  double zero[6] = {0, 0, 0, 0, 0, 0};
   Vec6 pose;
-  if (d6_fk(&p.delta6, zero, pose.data()) != D6_OK || !all_finite(pose))
+  if (d6_neutral_pose(&p.delta6, pose.data()) != D6_OK || !all_finite(pose))
     return ParamError::bad("delta6", "forward kinematics fails at the neutral pose");
   params_ = p;
   neutral_pose_ = pose;

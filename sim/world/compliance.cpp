@@ -21,9 +21,8 @@ SpringState spring_state(const d6_params_t &p, const double rel_pose[6]) {
 }
 
 Vec6 neutral_pose(const d6_params_t &p) {
-  const double zero[D6_JOINTS] = {0, 0, 0, 0, 0, 0};
   double pose[6];
-  if (d6_fk(&p, zero, pose) != D6_OK) throw std::runtime_error("delta6: FK(0) failed");
+  if (d6_neutral_pose(&p, pose) != D6_OK) throw std::runtime_error("delta6: no neutral pose (FK(0) failed)");
   Vec6 v;
   for (int i = 0; i < 6; ++i) v[i] = pose[i];
   return v;

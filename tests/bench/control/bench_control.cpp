@@ -23,9 +23,8 @@ constexpr int kBatch = 1000, kRepeats = 201;
 Vec6 neutral_pose() {
   d6_params_t m;
   d6_params_default(&m);
-  double zero[6] = {0};
   Vec6 n;
-  d6_fk(&m, zero, n.data());
+  if (d6_neutral_pose(&m, n.data()) != D6_OK) std::abort();
   return n;
 }
 

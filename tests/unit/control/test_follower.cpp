@@ -17,9 +17,8 @@ d6_params_t model() {
 
 Vec6 neutral_pose() {
   const d6_params_t m = model();
-  double zero[6] = {0};
   Vec6 n;
-  d6_fk(&m, zero, n.data());
+  assert_int_equal(d6_neutral_pose(&m, n.data()), D6_OK);
   return n;
 }
 

@@ -26,9 +26,8 @@ LeaderController active_leader(const Vec6 &flange_pose, LeaderParams p = {}) {
   LeaderController c;
   assert_true(c.configure(p).ok());
   const d6_params_t m = model();
-  double zero[6] = {0};
   Vec6 neutral;
-  d6_fk(&m, zero, neutral.data());
+  assert_int_equal(d6_neutral_pose(&m, neutral.data()), D6_OK);
   assert_true(c.activate(FrameState::at(flange_pose), FrameState::at(neutral)));
   return c;
 }

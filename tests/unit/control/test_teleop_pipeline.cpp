@@ -38,9 +38,8 @@ struct Result {
 Result run(const netem::Profile &prof, double duration_s, double cut_at_s) {
   d6_params_t m;
   d6_params_default(&m);
-  double zero[6] = {0};
   Vec6 neutral;
-  d6_fk(&m, zero, neutral.data());
+  assert_int_equal(d6_neutral_pose(&m, neutral.data()), D6_OK);
 
   const Vec6 xl0 = vec6(0.25, 0.1, 0.3, kPi, 0.0, 0.0);
   const Vec6 flange0 = vec6(0.5, -0.1, 0.4, kPi, 0.0, 0.5);

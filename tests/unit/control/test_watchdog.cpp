@@ -90,9 +90,8 @@ static void rejects_old_and_duplicate_sequence_numbers(void **) {
 static void follower_holds_pose_target_on_timeout(void **) {
   d6_params_t m;
   d6_params_default(&m);
-  double zero[6] = {0};
   Vec6 neutral;
-  d6_fk(&m, zero, neutral.data());
+  assert_int_equal(d6_neutral_pose(&m, neutral.data()), D6_OK);
   FollowerController c;
   assert_true(c.configure(FollowerParams{}).ok());
   assert_true(c.activate(FrameState::at(Vec6::Zero()), FrameState::at(neutral)));
@@ -132,9 +131,8 @@ static void follower_holds_pose_target_on_timeout(void **) {
 static void leader_zeroes_reference_on_timeout(void **) {
   d6_params_t m;
   d6_params_default(&m);
-  double zero[6] = {0};
   Vec6 neutral;
-  d6_fk(&m, zero, neutral.data());
+  assert_int_equal(d6_neutral_pose(&m, neutral.data()), D6_OK);
   LeaderController c;
   assert_true(c.configure(LeaderParams{}).ok());
   assert_true(c.activate(FrameState::at(Vec6::Zero()), FrameState::at(neutral)));

@@ -251,6 +251,42 @@ static void test_unreachable_and_nonfinite(void **state) {
   assert_int_equal(d6_wrench(&q, zero, out, NULL), D6_ERR_UNREACHABLE);
 }
 
+/// d6_neutral_pose is FK at θ = 0 for any valid geometry (random, fixed seed),
+/// and refuses what d6_fk refuses without writing the pose.
+static void test_neutral_pose(void **state) {
+  (void)state;
+  d6_params_t p;
+  d6_params_default(&p);
+  const double zero[6] = {0};
+  double n[6], f[6];
+  assert_int_equal(d6_neutral_pose(&p, n), D6_OK);
+  assert_int_equal(d6_fk(&p, zero, f), D6_OK);
+  assert_memory_equal(n, f, sizeof n);
+  uint64_t rng = 0x6e657574ULL;
+  for (int k = 0; k < 200; ++k) {
+    d6_params_t q = p;
+    q.f_mm *= 0.8 + 0.4 * rnd(&rng);
+    q.re_mm *= 0.8 + 0.4 * rnd(&rng);
+    q.rf_mm *= 0.8 + 0.4 * rnd(&rng);
+    const d6_status_t sf = d6_fk(&q, zero, f);
+    for (int i = 0; i < 6; ++i) n[i] = -7.0;
+    const d6_status_t sn = d6_neutral_pose(&q, n);
+    assert_int_equal(sn, sf);
+    if (sn == D6_OK) {
+      assert_memory_equal(n, f, sizeof n);
+    } else {
+      for (int i = 0; i < 6; ++i) assert_true(n[i] == -7.0);
+    }
+  }
+  d6_params_t bad = p;
+  bad.re_mm = 50.0;  // the spheres do not meet
+  for (int i = 0; i < 6; ++i) n[i] = -7.0;
+  assert_int_equal(d6_neutral_pose(&bad, n), D6_ERR_UNREACHABLE);
+  assert_true(n[0] == -7.0 && n[5] == -7.0);
+  assert_int_equal(d6_neutral_pose(&p, NULL), D6_ERR_PARAM);
+  assert_int_equal(d6_neutral_pose(NULL, n), D6_ERR_PARAM);
+}
+
 /// Central finite differences of f at x (h per column), n outputs.
 typedef d6_status_t (*vecfn)(const d6_params_t *p, const double x[6], double y[6]);
 static d6_status_t wrench_fn(const d6_params_t *p, const double x[6], double y[6]) {
@@ -562,6 +598,7 @@ int main(void) {
       cmocka_unit_test(test_inverse_wrench_identity),
       cmocka_unit_test(test_inverse_wrench_status),
       cmocka_unit_test(test_range_matches_published),
+      cmocka_unit_test(test_neutral_pose),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
