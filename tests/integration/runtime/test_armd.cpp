@@ -25,9 +25,7 @@
 #include "d6lcm/node_health_t.hpp"
 #include "daemon_test_util.hpp"
 #include "sim_arm_peer.hpp"
-extern "C" {
-#include <cmocka.h>
-}
+#include "cmocka.hpp"
 
 namespace {
 

@@ -26,9 +26,7 @@
 #include "d6lcm/sensor_reply_t.hpp"
 #include "d6lcm/sensor_request_t.hpp"
 #include "daemon_test_util.hpp"
-extern "C" {
-#include <cmocka.h>
-}
+#include "cmocka.hpp"
 
 namespace {
 

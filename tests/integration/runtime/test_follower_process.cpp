@@ -23,7 +23,7 @@
 #include "d6lcm/teleop_setpoint_t.hpp"
 #include "node_proc.hpp"
 // CMocka last: its fail() macro clashes with the standard library headers.
-#include "../../unit/sim/cmocka_cxx.hpp"
+#include "cmocka.hpp"
 
 static const char *g_bin = nullptr;
 

@@ -5,7 +5,7 @@
 
 #include "sim_test_util.hpp"
 // CMocka last: its fail() macro clashes with the standard library headers.
-#include "../../unit/sim/cmocka_cxx.hpp"
+#include "cmocka.hpp"
 
 using d6sim::Metrics;
 

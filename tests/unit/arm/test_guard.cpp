@@ -13,9 +13,7 @@
 
 #include "arm/guard.hpp"
 #include "d6_splitmix.h"
-extern "C" {
-#include <cmocka.h>
-}
+#include "cmocka.hpp"
 
 using namespace d6::arm;
 

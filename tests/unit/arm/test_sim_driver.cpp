@@ -25,9 +25,7 @@
 #include "d6lcm/sim_arm_reply_t.hpp"
 #include "d6lcm/sim_arm_request_t.hpp"
 #include "runtime/clock.hpp"
-extern "C" {
-#include <cmocka.h>
-}
+#include "cmocka.hpp"
 
 using namespace d6::arm;
 

@@ -24,9 +24,7 @@
 #include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
-extern "C" {
-#include <cmocka.h>
-}
+#include "cmocka.hpp"
 
 #include <cstdio>
 #include <cstdlib>

@@ -9,9 +9,7 @@
 #include <stdint.h>
 #include <sys/wait.h>
 #include <unistd.h>
-extern "C" {
-#include <cmocka.h>
-}
+#include "cmocka.hpp"
 
 #include <chrono>
 #include <cstdlib>

@@ -22,9 +22,7 @@
 #include "control/pid.hpp"
 #include "control/types.hpp"
 #include "control/watchdog.hpp"
-extern "C" {
-#include <cmocka.h>
-}
+#include "cmocka.hpp"
 
 namespace t {
 

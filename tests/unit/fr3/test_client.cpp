@@ -26,9 +26,7 @@
 #include <vector>
 
 #include "arm/fr3/client.hpp"
-extern "C" {
-#include <cmocka.h>
-}
+#include "cmocka.hpp"
 #include "fci_peer.hpp"  // uses cmocka asserts
 
 using namespace d6::fr3;

@@ -14,9 +14,7 @@
 #include <thread>
 
 #include "arm/fr3_driver.hpp"
-extern "C" {
-#include <cmocka.h>
-}
+#include "cmocka.hpp"
 #include "fci_peer.hpp"  // uses cmocka asserts
 
 using namespace d6::arm;

@@ -14,9 +14,7 @@
 
 #include "arm/fr3/fci.hpp"
 #include "d6_splitmix.h"
-extern "C" {
-#include <cmocka.h>
-}
+#include "cmocka.hpp"
 
 using namespace d6::fr3;
 

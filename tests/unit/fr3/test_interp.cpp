@@ -16,9 +16,7 @@
 
 #include "arm/fr3/interp.hpp"
 #include "d6_splitmix.h"
-extern "C" {
-#include <cmocka.h>
-}
+#include "cmocka.hpp"
 
 using namespace d6::fr3;
 using Eigen::Isometry3d;

@@ -11,7 +11,7 @@
 #include "../../util/d6_splitmix.h"
 #include "geometry/pose.hpp"
 // CMocka last: its fail() macro clashes with the standard library headers.
-#include "../sim/cmocka_cxx.hpp"
+#include "cmocka.hpp"
 
 using namespace d6::geometry;
 

@@ -1,3 +1,2 @@
 # d6-launch's launch-file parser and variable substitution.
 d6_add_test(NAME test_launch_file SOURCES test_launch_file.cpp LIBS d6_launch)
-target_include_directories(test_launch_file PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit/sim)

@@ -9,7 +9,7 @@
 #include "d6_splitmix.h"
 #include "launch.hpp"
 // CMocka last: its fail() macro clashes with the standard library headers.
-#include "cmocka_cxx.hpp"
+#include "cmocka.hpp"
 
 using namespace d6::launch;
 

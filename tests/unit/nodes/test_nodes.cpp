@@ -7,7 +7,7 @@
 #include "nodes/follower.hpp"
 #include "nodes/leader.hpp"
 // CMocka last: its fail() macro clashes with the standard library headers.
-#include "../sim/cmocka_cxx.hpp"
+#include "cmocka.hpp"
 
 using namespace d6::nodes;
 using d6::geometry::vec6;

@@ -14,7 +14,7 @@
 #include "../util/d6_splitmix.h"
 #include "d6sim/analysis.hpp"
 // CMocka last: its fail() macro clashes with the standard library headers.
-#include "cmocka_cxx.hpp"
+#include "cmocka.hpp"
 
 using d6sim::BodePoint;
 using cplx = std::complex<double>;

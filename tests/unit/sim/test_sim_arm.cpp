@@ -7,7 +7,7 @@
 
 #include "world/arm_model.hpp"
 // CMocka last: its fail() macro clashes with the standard library headers.
-#include "cmocka_cxx.hpp"
+#include "cmocka.hpp"
 
 using d6sim::ArmProfile;
 using d6sim::ArmServo;

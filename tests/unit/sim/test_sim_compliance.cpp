@@ -10,7 +10,7 @@
 #include "world/hand.hpp"
 #include "world/world.hpp"
 // CMocka last: its fail() macro clashes with the standard library headers.
-#include "cmocka_cxx.hpp"
+#include "cmocka.hpp"
 
 using namespace d6sim;
 

@@ -9,7 +9,7 @@
 #include "d6sim/session.hpp"
 #include "netem/netem.hpp"
 // CMocka last: its fail() macro clashes with the standard library headers.
-#include "cmocka_cxx.hpp"
+#include "cmocka.hpp"
 
 using d6sim::ConfigError;
 using d6sim::Params;

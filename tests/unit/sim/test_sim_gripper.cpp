@@ -10,7 +10,7 @@
 #include "d6_splitmix.h"
 #include "world/gripper.hpp"
 // CMocka last: its fail() macro clashes with the standard library headers.
-#include "cmocka_cxx.hpp"
+#include "cmocka.hpp"
 
 using namespace d6sim;
 

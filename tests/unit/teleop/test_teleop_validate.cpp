@@ -15,9 +15,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
-extern "C" {
-#include <cmocka.h>
-}
+#include "cmocka.hpp"
 
 using namespace d6::teleop;
 

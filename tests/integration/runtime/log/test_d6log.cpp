@@ -28,7 +28,7 @@
 #include "d6lcm/sim_truth_t.hpp"
 #include "log_reader.hpp"
 // CMocka last: its fail() macro clashes with the standard library headers.
-#include "cmocka_cxx.hpp"
+#include "cmocka.hpp"
 
 namespace {
 

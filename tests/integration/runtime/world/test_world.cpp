@@ -37,7 +37,7 @@
 #include "runtime/bus.hpp"
 #include "runtime/clock.hpp"
 // CMocka last: its fail() macro clashes with the standard library headers.
-#include "cmocka_cxx.hpp"
+#include "cmocka.hpp"
 
 extern char **environ;
 
