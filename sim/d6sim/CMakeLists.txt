@@ -11,7 +11,8 @@ add_library(d6sim_config STATIC config.cpp)
 target_include_directories(d6sim_config PUBLIC ${CMAKE_SOURCE_DIR}/sim)
 target_link_libraries(d6sim_config PUBLIC PkgConfig::YAMLCPP Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_definitions(d6sim_config PUBLIC D6SIM_DEFAULT_PARAMS="${CMAKE_SOURCE_DIR}/sim/config/params.yaml")
-add_library(d6sim_core STATIC analysis.cpp output.cpp session.cpp experiments.cpp)
+add_library(d6sim_core STATIC analysis.cpp output.cpp session.cpp experiments.cpp experiment_common.cpp
+            exp_leader_bode.cpp exp_follower_bode.cpp exp_collision.cpp exp_bilateral.cpp exp_calibrate_leader.cpp)
 target_include_directories(d6sim_core PUBLIC ${CMAKE_SOURCE_DIR}/sim)
 target_link_libraries(d6sim_core PUBLIC d6sim_config sim_world d6_nodes d6_control d6_netem)
 
