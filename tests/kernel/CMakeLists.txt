@@ -4,7 +4,7 @@
 # is registered with its sources (tests/unit/can_host).
 include(${CMAKE_CURRENT_SOURCE_DIR}/guest.cmake)
 
-d6_add_guest_test(NAME kernel-virtual-sensor SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/guest/virtual-sensor.sh
+d6_add_guest_test(NAME kernel_virtual_sensor SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/guest/virtual-sensor.sh
   BINS $<TARGET_FILE:test-virtual-sensor> $<TARGET_FILE:delta6-virtual>
   ARGS $<TARGET_FILE:test-virtual-sensor> LABELS integration TIMEOUT 600)
 
@@ -12,14 +12,14 @@ d6_add_guest_test(NAME kernel-virtual-sensor SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/
 # on the host to d6cat's values; cansend's commands are ACKed / NACKed; vcan0
 # goes down mid-stream and d6cat recovers; delta6d on the same bus publishes
 # on LCM (the guest's loopback), answers a tare and recovers from an outage.
-d6_add_guest_test(NAME kernel-interop SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/guest/interop.sh
+d6_add_guest_test(NAME kernel_interop SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/guest/interop.sh
   BINS $<TARGET_FILE:d6cat> $<TARGET_FILE:delta6-virtual> $<TARGET_FILE:delta6d> $<TARGET_FILE:delta6d-probe>
        /usr/bin/candump /usr/bin/cansend
   ARGS $<TARGET_FILE:delta6d-probe>
   CHECK "${D6_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_interop.py \"$D6_GUEST_OUT\" --dbc ${CMAKE_SOURCE_DIR}/proto/delta6.dbc"
   LABELS integration TIMEOUT 600)
 
-# The LCM side of delta6d in kernel-interop: samples, a tare request, health.
+# The LCM side of delta6d in kernel_interop: samples, a tare request, health.
 add_executable(delta6d-probe delta6d_probe.cpp)
 target_link_libraries(delta6d-probe PRIVATE d6_runtime)
 set_target_properties(delta6d-probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
@@ -35,7 +35,7 @@ set_target_properties(socketcan-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMA
 # Three boots of shell scripts that do not depend on the build: in the normal
 # build only (the ASan build runs the same harness through the tests above).
 if(NOT D6_SANITIZE)
-  d6_add_script_test(NAME kernel-harness COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/harness_test.sh
+  d6_add_script_test(NAME kernel_harness COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/harness_test.sh
     LABELS kernel TIMEOUT 600)
-  set_tests_properties(kernel-harness PROPERTIES RESOURCE_LOCK qemu-guest)
+  set_tests_properties(kernel_harness PROPERTIES RESOURCE_LOCK qemu-guest)
 endif()

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Host side of kernel-interop: the guest's `candump -L` log of vcan0, decoded
+"""Host side of kernel_interop: the guest's `candump -L` log of vcan0, decoded
 by the cantools command line (`cantools decode --single-line proto/delta6.dbc`,
 as a user would), gives the same physical values d6cat printed for the same
 samples, in the classic and the FD layout; and the log holds the ACK / NACKs

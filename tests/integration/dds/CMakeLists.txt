@@ -21,7 +21,7 @@ endforeach()
 d6_add_script_test(NAME dds_netns
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns.sh ${D6_BIN_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work/netns 6
   TIMEOUT 120 LABELS integration dds)
-d6_add_script_test(NAME d6-server-cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server_cli.sh $<TARGET_FILE:d6-server>
+d6_add_script_test(NAME dds_server_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server_cli.sh $<TARGET_FILE:d6-server>
   TIMEOUT 30 LABELS integration dds)
 
 # The real nodes with --teleop dds: the whole simulated bilateral run through

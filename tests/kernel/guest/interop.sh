@@ -1,4 +1,4 @@
-# Guest side of kernel-interop (busybox sh, root, vcan0 = CAN FD):
+# Guest side of kernel_interop (busybox sh, root, vcan0 = CAN FD):
 #  1. delta6-virtual streams on socketcan:vcan0 in real time, its counts
 #     changing every few ms (a feeder loop), while `candump -L` records vcan0;
 #  2. d6cat on socketcan:vcan0: commands with ACKs (zero, query, tare,

@@ -9,9 +9,8 @@ import subprocess
 import sys
 
 SCHEME = re.compile(r"^(test|peer|fil|fuzz_replay|kernel|dds|video)_[a-z0-9]+(_[a-z0-9]+)*$")
-# Tests in folders other work owns at the time of writing, renamed with it:
-# tests/kernel (kernel-*) and tests/integration/dds (d6-server-cli).
-PENDING = {"kernel-virtual-sensor", "kernel-interop", "kernel-harness", "d6-server-cli"}
+# Names off the scheme kept on purpose (none now; a rename waits here with its reason).
+PENDING = set()
 
 
 def main():
