@@ -15,11 +15,19 @@
 #   kill_world    the follower's world: armd-F reports MODE_FAULT and FAULT
 #                 health and stays there, the follower node stops moving its
 #                 command, the leader side runs on.
-# Usage: test_bilateral_faults.sh BIN_DIR SRC_DIR CASE
+# Usage: test_bilateral_faults.sh BIN_DIR SRC_DIR CASE [normal|sanitize]
+# In the sanitizer build it is skipped: its checks are bound to the control
+# period and the sensor timeout (20 ms), and under ASan the 1 kHz sensor path
+# runs far slower; test_bilateral_launch runs every process under the
+# sanitizers.
 # D6_KEEP=1 keeps the run's directory. Skipped (77) when a process of another component is not built or the
 # loopback multicast route is missing.
 set -u
 bin=$(readlink -f "$1") src=$(readlink -f "$2") case=$3
+if [ "${4:-normal}" = sanitize ]; then
+  echo "skipped: timing-bound (hold within one 6.7 ms period after a 20 ms timeout); the sanitizer build runs the sensor path too slowly, test_bilateral_launch covers it"
+  exit 77
+fi
 for b in d6sim delta6-virtual delta6d armd d6-leader d6-follower d6-log d6-launch; do
   [ -x "$bin/$b" ] || { echo "skipped: $bin/$b is not built"; exit 77; }
 done
