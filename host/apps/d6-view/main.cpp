@@ -161,6 +161,7 @@ int main(int argc, char **argv) {
             std::snprintf(l3, sizeof l3, "latency -  frame %lld", static_cast<long long>(f.frame_number));
           compose(pic, disp, force, l2, l3);
           show(disp);
+          if (!snapshot_path.empty()) disp.copyTo(snapshot);
           const int64_t t_shown = d6::rt::now_ns();
           ++shown;
           if (no_video) {

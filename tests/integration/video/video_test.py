@@ -89,7 +89,8 @@ def video_records(path):
 def case_relay(h, pki):
     h.sides(pki, 9)
     h.wait_paired()
-    v = h.view("view", pki, ["--headless", "--out", os.path.join(h.work, "shown.avi"), "--duration", "6"])
+    v = h.view("view", pki, ["--headless", "--out", os.path.join(h.work, "shown.avi"), "--duration", "6",
+                             "--snapshot", os.path.join(h.work, "shown.png")])
     time.sleep(0.5)
     c = h.camera("camera", pki, ["--duration", "4"])
     h.wait(c, 20)
@@ -104,6 +105,9 @@ def case_relay(h, pki):
     check(len(view["latency_ms"]) == view["shown"], "a latency for every shown frame")
     check(0 < view["latency_ms_p50"] < 200, "latency read from the pixels is positive and bounded")
     check(os.path.getsize(os.path.join(h.work, "shown.avi")) > 10000, "--headless wrote the shown frames")
+    with open(os.path.join(h.work, "shown.png"), "rb") as fh:
+        png = fh.read()
+    check(png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10000, "--snapshot wrote the last shown frame as a PNG")
     h.stop(h.procs[0])
     recs = video_records(os.path.join(h.work, "sessions", "s1.lcmlog"))
     fwd = [r for r in recs if r[0] == 0]
