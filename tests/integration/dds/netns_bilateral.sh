@@ -76,8 +76,11 @@ moved = max(z) - min(z) if z else 0.0
 print(f"follower flange z range {moved * 1e3:.1f} mm over {len(z)} states")
 if moved < 0.005: bad.append(f"the follower moved only {moved * 1e3:.2f} mm")
 for s in "LF":
-    modes = {int(r["mode"]) for r in rows(f"{w}/arm-{s}.csv")}
-    if 3 in modes or 4 in modes: bad.append(f"{s} arm in e-stop/fault mode")
+    # From the first POSITION state on: before it armd may report its link to a
+    # world that is still starting (MODE_FAULT "no reply yet"), as on a loaded machine.
+    ms = [int(r["mode"]) for r in rows(f"{w}/arm-{s}.csv")]
+    modes = set(ms[ms.index(1):]) if 1 in ms else set(ms)
+    if 3 in modes or 4 in modes: bad.append(f"{s} arm in e-stop/fault mode after it started following")
     states = [int(r["state"]) for r in rows(f"{w}/health-{s}.csv")]
     if any(st == 3 for st in states): bad.append(f"{s} node reported FAULT")
 for b in bad: print("FAIL:", b)
