@@ -37,5 +37,5 @@ set_target_properties(socketcan-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMA
 if(NOT D6_SANITIZE)
   d6_add_script_test(NAME kernel_harness COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/harness_test.sh
     LABELS kernel TIMEOUT 600)
-  set_tests_properties(kernel_harness PROPERTIES RESOURCE_LOCK qemu-guest)
+  set_tests_properties(kernel_harness PROPERTIES RESOURCE_LOCK qemu-guest RUN_SERIAL TRUE)
 endif()

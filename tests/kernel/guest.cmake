@@ -33,5 +33,7 @@ function(d6_add_guest_test)
   endforeach()
   d6_add_script_test(NAME ${T_NAME} COMMAND ${_cmd} -- ${T_SCRIPT} ${T_ARGS}
     LABELS kernel ${T_LABELS} TIMEOUT ${T_TIMEOUT})
-  set_tests_properties(${T_NAME} PROPERTIES RESOURCE_LOCK qemu-guest)
+  # RUN_SERIAL: TCG takes a whole core; beside another test on 2 cores the guest
+  # drops CAN frames (the sanitizer build most of all).
+  set_tests_properties(${T_NAME} PROPERTIES RESOURCE_LOCK qemu-guest RUN_SERIAL TRUE)
 endfunction()

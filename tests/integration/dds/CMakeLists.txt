@@ -51,4 +51,4 @@ d6_add_script_test(NAME dds_netns_bilateral
 # Each full-stack run brings up ~12 processes, several SCHED_FIFO at 150 Hz-1 kHz:
 # two at once on a 2-core machine starve the SCHED_OTHER ones (a server still
 # loading its libraries when the run ends). One at a time (with test_bilateral_launch).
-set_tests_properties(dds_bilateral_launch dds_nodes_server_restart dds_netns_bilateral PROPERTIES RESOURCE_LOCK d6_full_stack)
+set_tests_properties(dds_bilateral_launch dds_nodes_server_restart dds_netns_bilateral PROPERTIES RESOURCE_LOCK d6_full_stack RUN_SERIAL TRUE)

@@ -11,3 +11,5 @@ endif()
 d6_add_script_test(NAME test_bilateral_emulated
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bilateral_emulated.sh ${D6_BIN_DIR} ${CMAKE_SOURCE_DIR}
   LABELS integration arm TIMEOUT 180)
+# A whole bilateral run (~14 processes, several SCHED_FIFO): alone, like the others.
+set_tests_properties(test_bilateral_emulated PROPERTIES RESOURCE_LOCK d6_full_stack RUN_SERIAL TRUE)

@@ -11,3 +11,8 @@ d6_add_script_test(NAME peer_franka_sim
 d6_add_script_test(NAME peer_franka_hand_bytes
   COMMAND ${D6_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_hand_bytes.py --check $<TARGET_FILE:fr3_sim_check>
   LABELS arm TIMEOUT 120)
+# franka-sim (MuJoCo) takes about a core at 0.5x real time: alone, so that the
+# timing-bound tests beside it are not starved, and it is not either.
+if(TEST peer_franka_sim)
+  set_tests_properties(peer_franka_sim PROPERTIES RUN_SERIAL TRUE)
+endif()

@@ -12,6 +12,6 @@ foreach(_case kill_delta6d kill_world)
   d6_add_script_test(NAME test_bilateral_${_case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bilateral_faults.sh
                      ${D6_BIN_DIR} ${CMAKE_SOURCE_DIR} ${_case} ${_build} TIMEOUT 180)
 endforeach()
-# One full-stack run at a time (tests/integration/dds has the others).
+# One full-stack run at a time and alone (tests/integration/dds and lite6 have the others).
 set_tests_properties(test_bilateral_launch test_bilateral_kill_delta6d test_bilateral_kill_world
-                     PROPERTIES RESOURCE_LOCK d6_full_stack)
+                     PROPERTIES RESOURCE_LOCK d6_full_stack RUN_SERIAL TRUE)
