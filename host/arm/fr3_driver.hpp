@@ -41,12 +41,13 @@ struct Fr3DriverParams {
   std::string host = "172.16.0.2";
   int port = 1337;
   int timeout_ms = 2000;         ///< connect / each TCP response
-  /// Of the FR3 Cartesian limits table. 0.15 (1.35 m/s², 675 m/s³): the
+  /// Of the FR3 Cartesian limits table. 0.1 (0.9 m/s², 450 m/s³): the
   /// robot also judges the joint trajectory its IK makes of the poses; at
   /// 0.5, against franka-sim, a 30 s session with steps exceeded joint 7's
   /// 10 rad/s² (10.6) and a 5 cm move joint 4's (10.1); 0.3 ran the move
-  /// clean; 0.15 leaves a margin.
-  double limit_fraction = 0.15;
+  /// clean; at 0.15 a session once hit joint 6's jerk limit (5007 of 5000
+  /// rad/s³); 0.1 leaves a margin.
+  double limit_fraction = 0.1;
   double budget_us = 300.0;      ///< per-cycle computation budget (overruns counted)
   int link_timeout_ms = 50;      ///< no state for this long: link fault
   int hand_port = 1338;          ///< the Franka Hand's command port (0: no hand)

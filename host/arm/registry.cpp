@@ -63,7 +63,7 @@ const std::vector<DriverInfo> &drivers() {
         "host: 172.16.0.2      # the robot's FCI address\n"
         "port: 1337            # FCI command port\n"
         "timeout_ms: 2000      # connect and each command response\n"
-        "limit_fraction: 0.15  # of the FR3 Cartesian velocity/acceleration/jerk limits (the joint-side IK check binds first)\n"
+        "limit_fraction: 0.1   # of the FR3 Cartesian velocity/acceleration/jerk limits (the joint-side IK check binds first)\n"
         "budget_us: 300        # per-cycle computation budget; cycles over it are counted\n"
         "link_timeout_ms: 50   # no robot state for this long: link fault\n"
         "hand_port: 1338       # the Franka Hand's command port on the same host (0: no hand)\n"

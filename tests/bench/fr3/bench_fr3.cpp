@@ -5,7 +5,7 @@
 // interpolator, encode the 371-byte command. The robot side (encode the
 // state, differentiate the commanded poses by backward Euler at 1 ms as the
 // FR3 does) is outside the timing. Peaks are against the driver's limits
-// (the FR3 table x 0.15, the driver's default) and the table itself.
+// (the FR3 table x 0.1, the driver's default) and the table itself.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -21,7 +21,7 @@ using namespace d6::fr3;
 
 int main() {
   const MotionLimits table = fr3_cartesian_limits();
-  const MotionLimits lim = scaled(table, 0.15);  // the fr3 driver's default limit_fraction
+  const MotionLimits lim = scaled(table, 0.1);  // the fr3 driver's default limit_fraction
   PoseInterpolator ip(lim);
   Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
   start.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
