@@ -18,7 +18,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import runtime_figures  # noqa: E402
-from runtime_report import E_TOL_J, TOL_N, f, metrics  # noqa: E402
+from runtime_report import TOL_N, agreement, f, metrics  # noqa: E402
 
 
 def video_lines(report, runs):
@@ -75,16 +75,8 @@ def main():
         for key, nd in (("E_sum_min_j", 3), ("E_sum_final_j", 3), ("contact_force_mean_n", 2),
                         ("force_tracking_rmse_n", 2), ("contact_samples", 0)):
             va, vl, vd = a.get(key), l.get(key), d.get(key)
-            diff = (vd - va) if isinstance(va, (int, float)) and isinstance(vd, (int, float)) else None
-            agrees = ""
-            if key == "E_sum_min_j":
-                good = va is not None and vd is not None and va >= -E_TOL_J and vd >= -E_TOL_J
-                agrees = "yes" if good else "NO"
-                ok_all &= good
-            elif key in ("contact_force_mean_n", "force_tracking_rmse_n"):
-                good = diff is not None and abs(diff) <= TOL_N
-                agrees = "yes" if good else "NO"
-                ok_all &= good
+            diff, agrees, good = agreement(key, va, vd)
+            ok_all &= good
             lines.append(f"| {label} | {key} | {f(va, nd)} | {f(vl, nd)} | {f(vd, nd)} | {f(diff, nd)} | {agrees} |")
     lines.append("")
     lines.append("What the server relayed in each DDS run (its session log `sessions/s1.lcmlog`, one "

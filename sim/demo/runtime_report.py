@@ -30,6 +30,20 @@ def metrics(d):
         return {}
 
 
+def agreement(key, va, vb):
+    """(vb - va or None, "yes"/"NO"/"" for the table, whether the check holds) of
+    one metric of run b against the in-process run a: E_sum >= 0 in both, contact
+    force and RMSE within TOL_N; the other keys are shown, not checked."""
+    diff = (vb - va) if isinstance(va, (int, float)) and isinstance(vb, (int, float)) else None
+    if key == "E_sum_min_j":
+        good = va is not None and vb is not None and va >= -E_TOL_J and vb >= -E_TOL_J
+    elif key in ("contact_force_mean_n", "force_tracking_rmse_n"):
+        good = diff is not None and abs(diff) <= TOL_N
+    else:
+        return diff, "", True
+    return diff, "yes" if good else "NO", good
+
+
 def f(v, nd=2):
     return "n/a" if v is None else (f"{v:.{nd}f}" if isinstance(v, (int, float)) else str(v))
 
@@ -57,16 +71,8 @@ def main():
         for key, nd in (("E_sum_min_j", 3), ("E_sum_final_j", 3), ("contact_force_mean_n", 2),
                         ("force_tracking_rmse_n", 2), ("contact_samples", 0), ("packets_lost", 0)):
             va, vb = a.get(key), b.get(key)
-            diff = (vb - va) if isinstance(va, (int, float)) and isinstance(vb, (int, float)) else None
-            agrees = ""
-            if key == "E_sum_min_j":
-                good = va is not None and vb is not None and va >= -E_TOL_J and vb >= -E_TOL_J
-                agrees = "yes" if good else "NO"
-                ok_all &= good
-            elif key in ("contact_force_mean_n", "force_tracking_rmse_n"):
-                good = diff is not None and abs(diff) <= TOL_N
-                agrees = "yes" if good else "NO"
-                ok_all &= good
+            diff, agrees, good = agreement(key, va, vb)
+            ok_all &= good
             lines.append(f"| {label} | {key} | {f(va, nd)} | {f(vb, nd)} | {f(diff, nd)} | {agrees} |")
     lines.append("")
     lines.append("Runtime figures of the multi-process runs (every process of a bilateral run up on this 2-core "
