@@ -8,15 +8,19 @@
 # LCM (the nodes' leg is DDS), the server's session log with both teleop streams
 # relayed, the nodes paired, and
 # metrics.json (d6-log, the post command) has the bilateral keys with
-# E_sum >= 0. Skipped (77) when a process of another component is not built.
+# E_sum >= 0 (normal build). Skipped (77) when a process of another component is not built.
 set -u
 bin=$(readlink -f "$1") src=$(readlink -f "$2") domain=$3 build=${4:-normal}
 # In the sanitizer build the 1 kHz sensor path runs far slower (69-84 Hz measured on the
 # loaded 2-core machine), so the nodes hold on stale inputs most of the time: there the
 # run is a memory-safety run of every process (each must exit 0 on SIGINT, the PKI made,
-# the session paired, metrics written) without the rate and freshness checks.
-timing=1
-[ "$build" = sanitize ] && timing=0
+# the session paired, metrics written) without the rate, freshness and passivity checks
+# (E_sum >= 0 holds for the loops at their rates; with the nodes holding on stale inputs
+# it went to -0.09 J in one loaded run). The secured handshake there takes 3-5 s of the
+# run before the session is active (once in CI it took all but the last moments of an
+# 8 s run, and no feedback was relayed), so the run is twice as long.
+timing=1 duration=8
+[ "$build" = sanitize ] && timing=0 duration=16
 for b in d6sim delta6-virtual delta6d armd d6-leader d6-follower d6-log d6-server; do
   [ -x "$bin/$b" ] || { echo "skipped: $bin/$b is not built"; exit 77; }
 done
@@ -25,7 +29,7 @@ command -v openssl >/dev/null || { echo "skipped: openssl (scripts/pki) not inst
 ip route get 239.255.76.67 2>/dev/null | grep -q 'dev lo' || { echo "skipped: no multicast route on lo (scripts/setup adds it)"; exit 77; }
 t=$(mktemp -d); trap 'rm -rf "$t"' EXIT
 p=$(( 30000 + ($$ % 3000) * 10 ))
-"$bin/d6-launch" "$src/sim/launch/bilateral-dds.yaml" --out "$t/run" --duration 8 --net good --var domain="$domain" \
+"$bin/d6-launch" "$src/sim/launch/bilateral-dds.yaml" --out "$t/run" --duration $duration --net good --var domain="$domain" \
   --lcm-url "udpm://239.255.76.67:$p?ttl=0" \
   --var can_l="udp:239.255.6.7:$((p + 1))" --var can_f="udp:239.255.6.8:$((p + 2))" \
   --var counts_l=$((p + 3)) --var counts_f=$((p + 4)) --var arm_l=$((p + 5)) --var arm_f=$((p + 6)) \
@@ -61,15 +65,19 @@ fi
 for k in E_sum_min_j E_sum_final_j contact_force_mean_n force_tracking_rmse_n; do
   grep -q "\"$k\"" "$t/run/metrics.json" || no "metrics.json lacks $k"
 done
-"${D6_PYTHON:-python3}" - "$t/run/metrics.json" <<'PY' || fail=1
+"${D6_PYTHON:-python3}" - "$t/run/metrics.json" $timing <<'PY' || fail=1
 import json, sys
 m = json.load(open(sys.argv[1]))
 print({k: m[k] for k in ("E_sum_min_j", "E_sum_final_j", "contact_force_mean_n", "force_tracking_rmse_n", "contact_samples")})
-if not m["E_sum_min_j"] >= -1e-3:
+if sys.argv[2] == "1" and not m["E_sum_min_j"] >= -1e-3:
     print("FAIL: E_sum went negative:", m["E_sum_min_j"]); sys.exit(1)
 PY
 for n in pki server world-L world-F sensor-L sensor-F delta6d-L delta6d-F armd-L armd-F d6-leader d6-follower logger metrics; do
   [ -s "$t/run/logs/$n.log" ] || [ "$n" = sensor-L ] || [ "$n" = sensor-F ] || no "no log of $n"
 done
+if [ $fail -ne 0 ]; then
+  for n in server d6-follower d6-leader; do echo "--- tail of $n.log"; tail -15 "$t/run/logs/$n.log" 2>/dev/null; done
+  cat "$t/sch" 2>/dev/null
+fi
 [ $fail -eq 0 ] && echo "ok: bilateral launch through d6-server"
 exit $fail
