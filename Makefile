@@ -5,7 +5,8 @@
 #   make test       set-up, then the whole suite twice: normal and ASan+UBSan builds
 #   make demo       set-up, build, run the demo (scripts/demo)
 #   make bench      set-up, optimised build, print every figure as `name: value unit`
-#   make fuzz       clang fuzz build in build/fuzz, each target FUZZ_S seconds (default 60)
+#   make fuzz       clang fuzz build in build/fuzz, each target FUZZ_S seconds (default 60),
+#                   or FUZZ_RUNS=N executions each (FUZZ_S is then a cap, default 4 h)
 #   make firmware   cross-compile the sensor firmware into build/firmware
 #   make flash      flash build/firmware to the sensor MCU (see firmware/README.md)
 #   make format     clang-format the C/C++ sources
@@ -62,16 +63,17 @@ bench: setup
 	@bash scripts/bench $(BUILD)/bench
 
 # libFuzzer + ASan + UBSan with clang; prints fuzz_<target>_execs / _crashes.
-FUZZ_S ?= 60
+FUZZ_S ?=
+FUZZ_RUNS ?=
 FUZZ_CC ?= $(shell command -v clang-14 || command -v clang)
 FUZZ_CXX ?= $(shell command -v clang++-14 || command -v clang++)
 fuzz: setup
 	@mkdir -p $(BUILD)/fuzz
-	@echo "== fuzz: clang build in $(BUILD)/fuzz (log: $(BUILD)/fuzz/build.log), $(FUZZ_S) s per target =="
+	@echo "== fuzz: clang build in $(BUILD)/fuzz (log: $(BUILD)/fuzz/build.log), $(if $(FUZZ_RUNS),$(FUZZ_RUNS) executions,$(or $(FUZZ_S),60) s) per target =="
 	@{ CC=$(FUZZ_CC) CXX=$(FUZZ_CXX) cmake -S . -B $(BUILD)/fuzz $(GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DD6_FUZZ=ON -DD6_WERROR=$(WERROR) -DD6_BIN_DIR=$(CURDIR)/$(BUILD)/fuzz/bin \
 	   && cmake --build $(BUILD)/fuzz -j $(JOBS) --target fuzz_all; } > $(BUILD)/fuzz/build.log 2>&1 \
 	  || { cat $(BUILD)/fuzz/build.log; exit 1; }
-	@bash scripts/fuzz $(BUILD)/fuzz $(FUZZ_S)
+	@FUZZ_S=$(FUZZ_S) FUZZ_RUNS=$(FUZZ_RUNS) bash scripts/fuzz $(BUILD)/fuzz
 
 firmware:
 	cmake -S firmware -B $(BUILD)/firmware $(GEN) -DCMAKE_EXPORT_COMPILE_COMMANDS=ON -DCMAKE_TOOLCHAIN_FILE=$(CURDIR)/firmware/cmake/arm-none-eabi.cmake -DCMAKE_BUILD_TYPE=Release -DD6_WERROR=$(WERROR)

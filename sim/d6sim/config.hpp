@@ -31,6 +31,9 @@ class Params {
     bool flag = false;
     std::string str;
     std::vector<double> list;
+    bool operator==(const Value &o) const {
+      return kind == o.kind && num == o.num && flag == o.flag && str == o.str && list == o.list;
+    }
   };
 
   static constexpr size_t kMaxValues = 10000;  ///< numbers + strings + list entries (params.yaml: ~200)
@@ -63,6 +66,8 @@ class Params {
   const std::vector<std::string> &overrides() const { return overrides_; }
   /// JSON object of every parameter (flat dotted names).
   nlohmann::ordered_json to_json() const;
+  /// Same parameters with the same values and the same overrides applied.
+  bool operator==(const Params &o) const { return v_ == o.v_ && overrides_ == o.overrides_; }
 
  private:
   const Value &get(const std::string &name, Kind k) const;

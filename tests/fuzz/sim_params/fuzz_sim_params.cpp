@@ -3,7 +3,8 @@
 /// Byte 0 bit 0 picks the input: a YAML document (Params::load_string), or
 /// `--set` assignments, one per line, applied to the shipped params.yaml.
 /// Invariants: the only error is a ConfigError (never another exception, a
-/// crash or an endless expansion); a failed set changes nothing; what loads
+/// crash or an endless expansion); a failed set changes nothing and a
+/// successful one does the same again on a copy (Params ==); what loads
 /// has at most kMaxValues values, and its JSON (nlohmann) parses back to the
 /// same keys and values; check_bounds accepts or names its reason.
 #include <cmath>
@@ -73,23 +74,29 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     }
     return 0;
   }
+  // p takes every line; ref takes only the ones that succeeded on p, so a
+  // failed set must leave p equal to ref (nothing changed) and a successful
+  // one must do the same to both (set is deterministic).
   Params p = shipped();
+  Params ref = p;
   size_t at = 0;
-  // At most 32 assignments per input: each one is checked against a full copy.
   for (int lines = 0; at <= text.size() && lines < 32; ++lines) {
     const size_t nl = std::min(text.find('\n', at), text.size());
     const std::string line = text.substr(at, nl - at);
     at = nl + 1;
-    const std::string before = p.to_json().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     const size_t n_over = p.overrides().size();
     try {
       p.set(line);
       D6_FUZZ_CHECK(p.overrides().size() == n_over + 1);
+      ref.set(line);  // throws (→ crash) if it fails the second time
     } catch (const ConfigError &) {
       D6_FUZZ_CHECK(p.overrides().size() == n_over);
-      D6_FUZZ_CHECK(p.to_json().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) == before);
     }
+    D6_FUZZ_CHECK(p == ref);
   }
+  // Unchanged, p is the shipped file (its JSON round trip is the replay's and
+  // the YAML branch's): the dump of ~200 keys is most of an input's time.
+  if (p.overrides().empty()) return 0;
   check_json(p);
   bounds(p);
   return 0;
