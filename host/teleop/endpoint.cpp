@@ -123,8 +123,7 @@ int TeleopEndpoint::poll_stream(const Fn &cb) {
       // A sample of another session can't arrive (partition), but the
       // payload must agree with it too.
       const bool right_session = std::strncmp(samples[i].session, opt_.session.c_str(), 32) == 0;
-      Verdict v = gate_.check(m, t);
-      if (v == Verdict::kAccepted && !right_session) v = Verdict::kInvalid;
+      const Verdict v = right_session ? gate_.check(m, t) : gate_.refuse();
       if (v != Verdict::kAccepted) continue;
       ++accepted;
       cb(m, t);

@@ -57,6 +57,13 @@ class StreamGate {
   explicit StreamGate(int64_t timeout_ns = 250000000LL, Limits lim = {}) : timeout_ns_(timeout_ns), lim_(lim) {}
   Verdict check(const d6lcm::teleop_setpoint_t &m, int64_t now_ns);
   Verdict check(const d6lcm::teleop_feedback_t &m, int64_t now_ns);
+  /// A sample refused before the checks above (its payload names another
+  /// session than the receiver's): counted invalid; the gate's state (last
+  /// seq and times) is left as it was, so it cannot hold back the own stream.
+  Verdict refuse() {
+    c_.count(Verdict::kInvalid);
+    return Verdict::kInvalid;
+  }
   const StreamCounters &counters() const { return c_; }
   /// Forget the last seq (a new session or a restarted sender).
   void reset_seq() { last_seq_ = 0; }

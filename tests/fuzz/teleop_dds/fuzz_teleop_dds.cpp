@@ -162,11 +162,13 @@ void run(d6_fuzz_in_t *in, const dds_topic_descriptor_t &desc) {
     D6_FUZZ_CHECK(same(again, s));
     // The endpoint's rule.
     const bool right_session = std::strncmp(s.session, kSession, 32) == 0;
-    const Verdict v = gate.check(m, now);
+    const int64_t seq_before = gate.last_seq();
+    const Verdict v = right_session ? gate.check(m, now) : gate.refuse();
     ++checks;
     D6_FUZZ_CHECK(d6::teleop::verdict_name(v)[0] != '?');
     if (v == Verdict::kAccepted) D6_FUZZ_CHECK(gate.last_seq() == m.seq);
-    if (v != Verdict::kAccepted || !right_session) continue;
+    if (!right_session) D6_FUZZ_CHECK(v == Verdict::kInvalid && gate.last_seq() == seq_before);
+    if (v != Verdict::kAccepted) continue;
     D6_FUZZ_CHECK(delivered_ok(m, lim));
     D6_FUZZ_CHECK(m.seq > 0 && m.seq > last_delivered);
     D6_FUZZ_CHECK(m.source_time_ns >= now - gate.timeout_ns() && m.source_time_ns <= now + gate.timeout_ns());

@@ -140,6 +140,26 @@ void test_age_and_order(void **) {
   assert_int_equal(static_cast<int>(g.check(m, kNow)), static_cast<int>(Verdict::kAccepted));
 }
 
+// A sample of another session (TeleopEndpoint::poll_stream refuses it before
+// the gate): counted invalid, and the gate is as it was: its seq, however
+// high, neither holds back the own stream nor counts as accepted.
+void test_refused_sample_leaves_the_gate(void **) {
+  uint64_t s = 11;
+  const Limits lim;
+  StreamGate g(kTimeout, lim);
+  d6lcm::teleop_setpoint_t m = random_setpoint(&s, 5, lim);
+  assert_int_equal(static_cast<int>(g.check(m, kNow)), static_cast<int>(Verdict::kAccepted));
+  assert_int_equal(static_cast<int>(g.refuse()), static_cast<int>(Verdict::kInvalid));  // "seq 1000" elsewhere
+  assert_int_equal(g.last_seq(), 5);
+  m.seq = 6;
+  assert_int_equal(static_cast<int>(g.check(m, kNow)), static_cast<int>(Verdict::kAccepted));
+  const StreamCounters &c = g.counters();
+  assert_int_equal(c.received, 3);
+  assert_int_equal(c.accepted, 2);
+  assert_int_equal(c.invalid, 1);
+  assert_int_equal(c.accepted + c.dropped(), c.received);
+}
+
 void test_restarted_sender(void **) {
   // Quiet for longer than the timeout, then seq 1 with a newer source time: a
   // restarted sender, accepted; a lower seq within the timeout stays stale.
@@ -225,6 +245,7 @@ int main(void) {
       cmocka_unit_test(test_setpoints_in_range_accepted_bad_dropped),
       cmocka_unit_test(test_feedback_in_range_accepted_bad_dropped),
       cmocka_unit_test(test_age_and_order),
+      cmocka_unit_test(test_refused_sample_leaves_the_gate),
       cmocka_unit_test(test_restarted_sender),
       cmocka_unit_test(test_random_order_never_goes_back),
       cmocka_unit_test(test_convert_round_trip),
