@@ -9,7 +9,7 @@ target_include_directories(d6fix PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(d6fix PUBLIC d6_can_dbc)  # d6fix.h uses the wire scales of can/d6_can.h
 # No floating point may creep into the library: -Wdouble-promotion and
 # -Wfloat-equal catch literals and arithmetic, the FIL build uses soft-float
-# free targets, and tests/unit/d6fix checks the object for float symbols.
+# free targets, and tests/unit/common/d6fix checks the object for float symbols.
 target_compile_options(d6fix PRIVATE -Wconversion -Wno-sign-conversion -Wdouble-promotion -Wfloat-equal)
 
 # Host-only bridge to the double model (uses double; never in firmware).

@@ -39,7 +39,7 @@
 /// | moment         | 50 µN·m      |                                 | ±1.638 N·m       |
 /// Every in-range sample of either spring variant fits with ≥ 1.25× margin
 /// (largest use: |x| 42.8 mm = 65 %, |Mx| 0.878 N·m = 54 % with double springs;
-/// tests/unit/d6fix/test_d6fix_wire_range), so sat_mask flags only samples
+/// tests/unit/common/d6fix/test_d6fix_wire_range), so sat_mask flags only samples
 /// outside the joint range or a tare far from the neutral pose.
 /// Rounding is to nearest (ties toward +∞); a value outside int16 is clamped
 /// to INT16_MIN/INT16_MAX and its bit is set in d6fix_wire_t.sat_mask.

@@ -3,7 +3,7 @@
 
 usage: gen_tables.py [OUT.c]   (stdout without OUT.c)
 Run by the build (common/d6fix/tables.cmake) into the build tree, for the host
-and the cross builds; never committed. tests/unit/d6fix checks every entry
+and the cross builds; never committed. tests/unit/common/d6fix checks every entry
 against libm.
 """
 import math

@@ -25,10 +25,14 @@ if(D6_FUZZ)
 endif()
 
 # d6_add_subdirectories([FOLDER])
-# Subdirectories (of FOLDER, default the current folder) with their own
-# CMakeLists.txt, added in name order, so each component owns its build file
-# and nobody edits a shared list. CONFIGURE_DEPENDS makes an existing build
-# tree notice a newly added folder.
+# The folders below FOLDER (default the current folder) that own a build
+# file, so each component owns its CMakeLists.txt and nobody edits a shared
+# list. One rule for the whole tree: a folder with a CMakeLists.txt is added
+# (and owns everything below it: it calls d6_add_subdirectories() itself if
+# it has such folders, as host/arm does); a folder without one is descended
+# into, so tests/unit/host/arm/fr3 or tests/bench/common/can need no build
+# file in tests/unit/host or tests/bench/common. Added in path order.
+# CONFIGURE_DEPENDS makes an existing build tree notice a new build file.
 function(d6_add_subdirectories)
   set(_base "${CMAKE_CURRENT_SOURCE_DIR}")
   set(_prefix "")
@@ -36,11 +40,26 @@ function(d6_add_subdirectories)
     set(_base "${CMAKE_CURRENT_SOURCE_DIR}/${ARGV0}")
     set(_prefix "${ARGV0}/")
   endif()
-  file(GLOB _children CONFIGURE_DEPENDS RELATIVE "${_base}" "${_base}/*/CMakeLists.txt")
-  list(SORT _children)
-  foreach(_c IN LISTS _children)
-    get_filename_component(_d "${_c}" DIRECTORY)
-    add_subdirectory("${_prefix}${_d}")
+  file(GLOB_RECURSE _files CONFIGURE_DEPENDS RELATIVE "${_base}" "${_base}/*/CMakeLists.txt")
+  set(_dirs "")
+  foreach(_f IN LISTS _files)
+    get_filename_component(_d "${_f}" DIRECTORY)
+    list(APPEND _dirs "${_d}")
+  endforeach()
+  list(SORT _dirs)
+  foreach(_d IN LISTS _dirs)
+    # Below another folder with a build file: that file decides.
+    set(_owned FALSE)
+    foreach(_a IN LISTS _dirs)
+      string(FIND "${_d}" "${_a}/" _at)
+      if(_at EQUAL 0)
+        set(_owned TRUE)
+        break()
+      endif()
+    endforeach()
+    if(NOT _owned)
+      add_subdirectory("${_prefix}${_d}")
+    endif()
   endforeach()
 endfunction()
 

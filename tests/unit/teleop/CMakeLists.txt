@@ -1,7 +1,0 @@
-# Unit tests of d6_teleop (validation, conversions) and d6-server's session
-# rules and session log (d6_server). CMocka from C++.
-if(NOT TARGET d6_server)
-  return()
-endif()
-d6_add_test(NAME test_teleop_validate SOURCES test_teleop_validate.cpp LIBS d6_teleop LABELS teleop TIMEOUT 60)
-d6_add_test(NAME test_server_sessions SOURCES test_server_sessions.cpp LIBS d6_server LABELS teleop TIMEOUT 60)
