@@ -10,7 +10,9 @@ d6_add_script_test(NAME test_layering
   COMMAND ${D6_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${CMAKE_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/scratch ${_toolchain}
   TIMEOUT 180 LABELS layering)
-# Every test's name follows one scheme (tests/README.md).
+# Every test's name follows one scheme, and tests/unit, tests/bench mirror
+# the source folders (tests/README.md).
 d6_add_script_test(NAME test_test_names
   COMMAND ${D6_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.py ${CMAKE_CTEST_COMMAND} ${CMAKE_BINARY_DIR}
+          ${CMAKE_SOURCE_DIR}
   TIMEOUT 60 LABELS layering)
