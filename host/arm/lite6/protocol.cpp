@@ -290,6 +290,7 @@ ReportError decode_report(const uint8_t *buf, size_t len, ReportKind kind, size_
   get_all(buf + 59, &r.torques_nm);
   if (!finite_all(r.pose_mm_rad) || !finite_all(r.joints_rad))
     return fail(ReportError::kNonFinite, "report pose or joint angles not finite");
+  if (!finite_all(r.torques_nm)) return fail(ReportError::kNonFinite, "report joint torques not finite");
   if (kind != ReportKind::kReal) {
     r.brake_bits = buf[87];
     r.enable_bits = buf[88];
@@ -300,6 +301,8 @@ ReportError decode_report(const uint8_t *buf, size_t len, ReportKind kind, size_
     r.collision_sens = buf[131];
     r.teach_sens = buf[132];
     get_all(buf + 133, &r.gravity);
+    if (!finite_all(r.tcp_offset) || !finite_all(r.payload) || !finite_all(r.gravity))
+      return fail(ReportError::kNonFinite, "report TCP offset, payload or gravity not finite");
     if (r.collision_sens > 5 || r.teach_sens > 5)
       return fail(ReportError::kSensitivity, "report sensitivities " + std::to_string(r.collision_sens) + "/" +
                                                  std::to_string(r.teach_sens) + " out of range 0..5");

@@ -5,7 +5,7 @@
 /// the version reply. Byte 0 picks the decoder and the report kind.
 /// Invariants: a split frame re-encodes to exactly the bytes it used, and
 /// frames tile the stream; a decoded report has state <= 9, mode <= 11,
-/// finite pose and joints, sensitivities <= 5, and re-encodes to the same
+/// every float field finite, sensitivities <= 5, and re-encodes to the same
 /// field bytes; a rejected report leaves the caller's Report untouched (no
 /// half-decoded value reaches the driver); the framer stops at the first
 /// malformed packet, every packet it yields has the stream's size, and the
@@ -65,8 +65,10 @@ Report sentinel() {
 
 void check_report(const Report &r, ReportKind kind) {
   D6_FUZZ_CHECK(r.state <= kStateMax && r.mode <= kModeMax);
-  D6_FUZZ_CHECK(finite_all(r.pose_mm_rad) && finite_all(r.joints_rad));
-  if (kind != ReportKind::kReal) D6_FUZZ_CHECK(r.collision_sens <= 5 && r.teach_sens <= 5);
+  D6_FUZZ_CHECK(finite_all(r.pose_mm_rad) && finite_all(r.joints_rad) && finite_all(r.torques_nm));
+  if (kind != ReportKind::kReal)
+    D6_FUZZ_CHECK(r.collision_sens <= 5 && r.teach_sens <= 5 && finite_all(r.tcp_offset) && finite_all(r.payload) &&
+                  finite_all(r.gravity));
 }
 
 void fuzz_frames(const uint8_t *p, size_t n, bool responses) {

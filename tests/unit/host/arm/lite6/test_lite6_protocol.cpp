@@ -245,6 +245,24 @@ static void test_report_malformed(void **) {
           n % 2 ? std::numeric_limits<float>::quiet_NaN() : std::numeric_limits<float>::infinity();
       assert_int_equal(static_cast<int>(decode_one(l6::encode_report(nan, k), k, &err)),
                        static_cast<int>(l6::ReportError::kNonFinite));
+      // ... and in every other float field the report carries
+      {
+        const float bad = n % 2 ? -std::numeric_limits<float>::infinity() : std::numeric_limits<float>::quiet_NaN();
+        l6::Report t = good;
+        t.torques_nm[d6_splitmix64(&seed) % t.torques_nm.size()] = bad;
+        assert_int_equal(static_cast<int>(decode_one(l6::encode_report(t, k), k, &err)),
+                         static_cast<int>(l6::ReportError::kNonFinite));
+        if (k != l6::ReportKind::kReal) {
+          for (int field = 0; field < 3; ++field) {
+            l6::Report e = good;
+            if (field == 0) e.tcp_offset[d6_splitmix64(&seed) % e.tcp_offset.size()] = bad;
+            if (field == 1) e.payload[d6_splitmix64(&seed) % e.payload.size()] = bad;
+            if (field == 2) e.gravity[d6_splitmix64(&seed) % e.gravity.size()] = bad;
+            assert_int_equal(static_cast<int>(decode_one(l6::encode_report(e, k), k, &err)),
+                             static_cast<int>(l6::ReportError::kNonFinite));
+          }
+        }
+      }
       if (k != l6::ReportKind::kReal) {
         l6::Report sens = good;
         sens.teach_sens = 6;
