@@ -11,8 +11,7 @@
 #
 # Needs root and `ip netns`; where namespaces can't be made it exits 77 and
 # says why. It removes the namespaces it made and stops what it started by
-# PID. The lead extends it to the full bilateral stack per side (world,
-# virtual sensor, delta6d, armd, node) by starting those in each side's ns.
+# PID. The whole bilateral stack in the same namespaces is netns_bilateral.sh.
 set -euo pipefail
 bin=$(cd "$1" && pwd)
 work=$2
@@ -21,51 +20,29 @@ src=$(cd "$(dirname "$0")/../../.." && pwd)
 [ "$(id -u)" = 0 ] || { echo "SKIP: network namespaces need root"; exit 77; }
 command -v ip >/dev/null || { echo "SKIP: no ip (iproute2)"; exit 77; }
 command -v openssl >/dev/null || { echo "SKIP: no openssl for scripts/pki"; exit 77; }
-tag=$(( $$ % 100000 ))
+# The namespaces and veths are the launch's own (sim/launch/bilateral-dds-netns.sh
+# up/down): the server's namespace does not forward, and `up` fails if a side
+# reaches the other.
+netns=$src/sim/launch/bilateral-dds-netns.sh
+tag=t$(( $$ % 100000 ))
 ns_s=d6srv-$tag ns_l=d6lead-$tag ns_f=d6fol-$tag
 pids=()
 cleanup() {
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
   for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
-  for n in "$ns_s" "$ns_l" "$ns_f"; do ip netns del "$n" 2>/dev/null || true; done
+  bash "$netns" down "$tag"
 }
 trap cleanup EXIT
 if ! ip netns add "$ns_s" 2>/dev/null; then
   echo "SKIP: cannot create a network namespace here (ip netns add failed)"
   exit 77
 fi
-ip netns add "$ns_l"
-ip netns add "$ns_f"
-ip link add "vl$tag" type veth peer name "vsl$tag"
-ip link add "vf$tag" type veth peer name "vsf$tag"
-ip link set "vl$tag" netns "$ns_l" name d6net
-ip link set "vf$tag" netns "$ns_f" name d6net
-ip link set "vsl$tag" netns "$ns_s" name d6l
-ip link set "vsf$tag" netns "$ns_s" name d6f
-ip -n "$ns_s" addr add 10.231.1.1/30 dev d6l
-ip -n "$ns_s" addr add 10.231.2.1/30 dev d6f
-ip -n "$ns_l" addr add 10.231.1.2/30 dev d6net
-ip -n "$ns_f" addr add 10.231.2.2/30 dev d6net
-for n in "$ns_s" "$ns_l" "$ns_f"; do ip -n "$n" link set lo up; done
-ip -n "$ns_s" link set d6l up
-ip -n "$ns_s" link set d6f up
-ip -n "$ns_l" link set d6net up
-ip -n "$ns_f" link set d6net up
-# Each side's default route is its server address (the server advertises
-# both of its addresses); the server does not forward between the sides.
-ip -n "$ns_l" route add default via 10.231.1.1
-ip -n "$ns_f" route add default via 10.231.2.1
-ip netns exec "$ns_s" sysctl -qw net.ipv4.ip_forward=0
+bash "$netns" up "$tag" >/dev/null || { echo "FAIL: $netns up $tag"; exit 1; }
 
 rm -rf "$work"
 mkdir -p "$work"
 "$src/scripts/pki" --out "$work/pki" --sessions s1 --interface d6net --server-interface d6l,d6f \
   --leader-peer 10.231.1.1 --follower-peer 10.231.2.1 --server-peer none >/dev/null
-# The sides can't reach each other (no forwarding in the server's namespace).
-if ip netns exec "$ns_l" ping -c1 -W1 10.231.2.2 >/dev/null 2>&1; then
-  echo "FAIL: the leader's namespace reaches the follower's"
-  exit 1
-fi
 ip netns exec "$ns_s" "$bin/d6-server" --xml "$work/pki/server/cyclone.xml" --domain 0 --no-realtime \
   --storage "$work/sessions" >"$work/server.log" 2>&1 &
 pids+=($!)
