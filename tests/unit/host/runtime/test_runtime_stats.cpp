@@ -41,19 +41,23 @@ static void test_histogram_percentiles(void **) {
 }
 
 static void test_loop(void **) {
+  const int64_t made = d6::rt::now_ns();
   d6::rt::PeriodicLoop loop(2000000);  // 500 Hz
-  const int64_t t0 = d6::rt::now_ns();
-  int64_t last = 0;
+  int64_t first = 0, last = 0;
   for (int i = 0; i < 50; ++i) {
     const int64_t s = loop.wait_next();
-    // Scheduled times are whole periods apart (more than one when a loaded
-    // machine made the loop miss a tick: skipped, never bunched).
+    // Never early; scheduled times are whole periods apart (more than one when
+    // a loaded machine made the loop miss a tick: skipped, never bunched).
+    assert_true(d6::rt::now_ns() >= s);
+    if (i == 0) first = s;
     if (last) assert_true(s - last >= 2000000 && (s - last) % 2000000 == 0);
     last = s;
   }
-  const int64_t el = d6::rt::now_ns() - t0;
-  // The first tick is one period after the loop was made (before t0).
-  assert_true(el >= 49 * 2000000LL);
+  // The first tick is one period after the loop was made; 50 ticks span at
+  // least 49 periods. (Measured from the schedule, not from a clock read after
+  // the loop was made: a preemption in between shifts that read, not the loop.)
+  assert_true(first >= made + 2000000);
+  assert_true(last - first >= 49 * 2000000LL);
   // A 20 ms stall misses ~10 ticks; they are skipped, not run in a burst.
   usleep(20000);
   const uint64_t before = loop.deadline_misses();
