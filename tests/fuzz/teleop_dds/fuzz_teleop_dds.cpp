@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "fuzz.h"
@@ -37,23 +38,33 @@ constexpr const char *kSession = "s1";
 
 // Cyclone's receive-side check + read. False: Cyclone would drop the payload.
 template <class DdsT>
-bool wire_to_sample(std::vector<uint8_t> bytes, bool bswap, uint32_t xcdr, const dds_topic_descriptor_t &desc,
+bool wire_to_sample(const std::vector<uint8_t> &bytes, bool bswap, uint32_t xcdr, const dds_topic_descriptor_t &desc,
                     DdsT &out) {
   if (bytes.empty() || bytes.size() > UINT32_MAX) return false;
+  // Cyclone normalises in place (a byte-swapped payload is swapped where it
+  // lies): the payload sits in front of guard bytes, as a receive buffer
+  // holds more than one payload, and nothing accepted may touch them.
+  constexpr size_t kGuard = 8;
+  constexpr uint8_t kGuardByte = 0xA5;
+  std::vector<uint8_t> buf(bytes.size() + kGuard, kGuardByte);
+  std::memcpy(buf.data(), bytes.data(), bytes.size());
+  const uint32_t size = static_cast<uint32_t>(bytes.size());
   uint32_t off = 0;
-  if (dds_stream_normalize_data(reinterpret_cast<char *>(bytes.data()), &off, static_cast<uint32_t>(bytes.size()),
-                                bswap, xcdr, desc.m_ops) == nullptr)
+  if (dds_stream_normalize_data(reinterpret_cast<char *>(buf.data()), &off, size, bswap, xcdr, desc.m_ops) ==
+      nullptr)
     return false;
   // Cyclone 0.10.2 accepts an XCDR2 payload that ends 4 bytes into its last
-  // double and reports 80 bytes used of 76 (found by this target; see
-  // README): reading it would read past the payload, so it counts as refused
-  // here. Every other accepted payload is read within its bytes.
-  if (off > bytes.size()) {
-    D6_FUZZ_CHECK(xcdr == CDR_ENC_VERSION_2 && off - bytes.size() < 8);
+  // double and reports up to 4 bytes more used than it was given (found by
+  // this target; see README); byte-swapped, it also swaps those bytes past
+  // the payload. Reading it would read past the payload, so it counts as
+  // refused here. Every other accepted payload lies within its bytes.
+  if (off > size) {
+    D6_FUZZ_CHECK(xcdr == CDR_ENC_VERSION_2 && off - size < kGuard);
     return false;
   }
+  for (size_t i = bytes.size(); i < buf.size(); ++i) D6_FUZZ_CHECK(buf[i] == kGuardByte);
   dds_istream_t is;
-  dds_istream_init(&is, off, bytes.data(), xcdr);
+  dds_istream_init(&is, off, buf.data(), xcdr);
   std::memset(&out, 0, sizeof out);
   dds_stream_read(&is, reinterpret_cast<char *>(&out), desc.m_ops);
   dds_istream_fini(&is);
@@ -134,7 +145,7 @@ void run(d6_fuzz_in_t *in, const dds_topic_descriptor_t &desc) {
   const d6::teleop::Limits lim;
   int64_t now = 1000000000000LL;
   uint64_t checks = 0;
-  int64_t last_delivered = 0;
+  int64_t last_delivered = 0, last_delivered_src = INT64_MIN, last_delivered_at = INT64_MIN / 2;
   while (in->n > 0) {
     const uint8_t flags = d6_fuzz_u8(in);
     now += static_cast<int64_t>(d6_fuzz_u8(in)) * 1000000LL;  // 0..255 ms
@@ -170,9 +181,15 @@ void run(d6_fuzz_in_t *in, const dds_topic_descriptor_t &desc) {
     if (!right_session) D6_FUZZ_CHECK(v == Verdict::kInvalid && gate.last_seq() == seq_before);
     if (v != Verdict::kAccepted) continue;
     D6_FUZZ_CHECK(delivered_ok(m, lim));
-    D6_FUZZ_CHECK(m.seq > 0 && m.seq > last_delivered);
+    // Later than the last delivered, unless the sender restarted: the stream
+    // was quiet for longer than the timeout and the source time is newer
+    // (samples of another session in between do not count as the stream).
+    const bool restarted = now - last_delivered_at > gate.timeout_ns() && m.source_time_ns > last_delivered_src;
+    D6_FUZZ_CHECK(m.seq > 0 && (m.seq > last_delivered || restarted));
     D6_FUZZ_CHECK(m.source_time_ns >= now - gate.timeout_ns() && m.source_time_ns <= now + gate.timeout_ns());
     last_delivered = m.seq;
+    last_delivered_src = m.source_time_ns;
+    last_delivered_at = now;
   }
   const d6::teleop::StreamCounters &c = gate.counters();
   D6_FUZZ_CHECK(c.received == checks && c.accepted + c.dropped() == c.received);
@@ -239,5 +256,29 @@ extern "C" void d6_fuzz_seeds(d6_fuzz_seeds_t *sd) {
     }
     built.insert(built.end(), {4, 20, 0, 2, 9, 0, 0x80, 0, 0, 0, 0, 0, 0, 0x80});  // seq 9, source INT64_MIN
     d6_fuzz_emit(sd, built.data(), built.size());
+  }
+  for (int stream = 0; stream < 2; ++stream) {
+    // A restarted sender: seq 10, then 200 ms of another session's seq 50
+    // (refused), then seq 3 with a newer source time after 300 ms in all: accepted.
+    std::vector<uint8_t> restart{static_cast<uint8_t>(stream)};
+    int64_t t = now;
+    for (const auto &[step_ms, seq, session] :
+         {std::make_tuple(20, 10, kSession), std::make_tuple(200, 50, "s2"), std::make_tuple(100, 3, kSession)}) {
+      t += step_ms * 1000000LL;
+      std::vector<uint8_t> cdr;
+      if (stream == 0) {
+        d6lcm::teleop_setpoint_t m{};
+        m.seq = seq;
+        m.source_time_ns = t - 5000000LL;
+        cdr = sample_to_wire(d6::teleop::to_dds(m, session), CDR_ENC_VERSION_1, d6dds_TeleopSetpoint_desc);
+      } else {
+        d6lcm::teleop_feedback_t m{};
+        m.seq = seq;
+        m.source_time_ns = t - 5000000LL;
+        cdr = sample_to_wire(d6::teleop::to_dds(m, session), CDR_ENC_VERSION_1, d6dds_TeleopFeedback_desc);
+      }
+      put_raw(restart, 0, static_cast<uint8_t>(step_ms), cdr);
+    }
+    d6_fuzz_emit(sd, restart.data(), restart.size());
   }
 }
