@@ -6,11 +6,11 @@
 # -> the robot's FCI at ${arm_host} (TCP 1337 + the 1 kHz UDP exchange; the
 # Hand on TCP 1338). FCI must be activated in the robot's Desk first. One LCM
 # bus on this host without channel prefix; the teleop leg to the leader's PC
-# over ${teleop_url} (the same URL as the leader's launch file). lcm-logger
+# over ${teleop_url} (the same URL as the leader's launch file). d6-log record
 # records this host's bus to OUT/follower.lcmlog; --stats reports go to
 # OUT/stats/. The same processes as systemd units: host/systemd.
 vars:
-  lcm_url: "udpm://239.255.76.67:7668?ttl=0"
+  lcm_url: "udpm://239.255.76.67:7680?ttl=0"
   teleop_url: "udpm://239.255.76.67:7690?ttl=1"
   can: "socketcan:can0"
   arm_host: "172.16.0.2"
@@ -18,7 +18,7 @@ vars:
 processes:
   - name: logger
     role: recorder
-    argv: [lcm-logger, "--lcm-url=${lcm_url}", --quiet, --force, "${out}/follower.lcmlog"]
+    argv: ["${bin}/d6-log", record, --lcm-url, "${lcm_url}", "${out}/follower.lcmlog"]
   - name: delta6d
     after: logger
     delay_s: 0.3

@@ -7,7 +7,7 @@
 # 30003). One LCM bus on this host without channel prefix (nothing leaves the
 # host: ttl=0); the teleop leg to the follower's PC goes over ${teleop_url},
 # which must reach that PC (a udpm URL with ttl=1 on the robots' network, as
-# the follower's launch file). lcm-logger records this host's bus to
+# the follower's launch file). d6-log record records this host's bus to
 # OUT/leader.lcmlog; --stats reports go to OUT/stats/. The same processes as
 # systemd units: host/systemd.
 vars:
@@ -19,7 +19,7 @@ vars:
 processes:
   - name: logger
     role: recorder
-    argv: [lcm-logger, "--lcm-url=${lcm_url}", --quiet, --force, "${out}/leader.lcmlog"]
+    argv: ["${bin}/d6-log", record, --lcm-url, "${lcm_url}", "${out}/leader.lcmlog"]
   - name: delta6d
     after: logger
     delay_s: 0.3

@@ -4,6 +4,11 @@ reports (`--stats DIR/stats/NAME.json`, host/runtime/report.hpp).
 
   runtime_figures.py RUN_DIR            prints `runtime_<name>: value unit` lines
   runtime_figures.py RUN_DIR --json     prints them as one JSON object
+  runtime_figures.py RUN_DIR --baseline BASE_DIR
+                                        also each process's CPU in BASE_DIR (the
+                                        same run on one LCM port, lanes=off) as
+                                        runtime_cpu_pct_<p>_one_port and the ratio
+                                        runtime_cpu_lanes_over_one_port_<p>
 
 Figures (medians and p99 over the whole run, every process of the run up):
 sensor sample -> node latency (delta6d's receive stamp to the node's receive),
@@ -73,7 +78,23 @@ def main():
     if not fig:
         print(f"runtime_figures: no run reports in {sys.argv[1]}/stats", file=sys.stderr)
         return 1
-    if "--json" in sys.argv[2:]:
+    args = sys.argv[2:]
+    if "--baseline" in args:
+        i = args.index("--baseline")
+        if i + 1 >= len(args):
+            print("runtime_figures: --baseline needs a run directory", file=sys.stderr)
+            return 2
+        base = {n: v for n, v, _ in figures(args[i + 1]) if n.startswith("runtime_cpu_pct_")}
+        if not base:
+            print(f"runtime_figures: no run reports in {args[i + 1]}/stats", file=sys.stderr)
+            return 1
+        mine = {n: v for n, v, _ in fig}
+        for n, v in sorted(base.items()):
+            fig.append((f"{n}_one_port", v, "%"))
+            if n in mine and v > 0:
+                p = n[len("runtime_cpu_pct_"):]
+                fig.append((f"runtime_cpu_lanes_over_one_port_{p}", round(mine[n] / v, 2), "x"))
+    if "--json" in args:
         print(json.dumps({n: v for n, v, _ in fig}, indent=2))
     else:
         for n, v, u in fig:

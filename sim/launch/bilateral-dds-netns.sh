@@ -1,10 +1,9 @@
 #!/usr/bin/env bash
 # The three hosts of sim/launch/bilateral-dds-netns.yaml as network
-# namespaces (root only), and the merge of the two sides' logs:
+# namespaces (root only):
 #
 #   bilateral-dds-netns.sh up TAG     make d6srv-TAG, d6lead-TAG, d6fol-TAG
 #   bilateral-dds-netns.sh down TAG   remove them (and their veth pairs)
-#   bilateral-dds-netns.sh merge OUT.lcmlog IN.lcmlog...   one log, records by time
 #
 #   d6lead-TAG  d6net 10.231.1.2/30 ── d6l 10.231.1.1/30  d6srv-TAG
 #   d6fol-TAG   d6net 10.231.2.2/30 ── d6f 10.231.2.1/30  (d6-server on both)
@@ -50,28 +49,6 @@ case "$cmd" in
       exit 1
     fi
     echo "netns: $ns_s $ns_l $ns_f up"
-    ;;
-  merge)
-    shift
-    exec python3 - "$@" <<'PY'
-import struct, sys
-out, ins = sys.argv[1], sys.argv[2:]
-recs = []
-for path in ins:
-    data = open(path, "rb").read()
-    i = 0
-    while i + 28 <= len(data):
-        sync, _num, ts, clen, dlen = struct.unpack(">IqqII", data[i:i + 28])
-        if sync != 0xEDA1DA01 or i + 28 + clen + dlen > len(data):
-            break  # a cut record: keep what is before it
-        recs.append((ts, data[i + 28:i + 28 + clen], data[i + 28 + clen:i + 28 + clen + dlen]))
-        i += 28 + clen + dlen
-recs.sort(key=lambda r: r[0])
-with open(out, "wb") as f:
-    for n, (ts, ch, body) in enumerate(recs):
-        f.write(struct.pack(">IqqII", 0xEDA1DA01, n, ts, len(ch), len(body)) + ch + body)
-print(f"merged {len(recs)} records of {len(ins)} logs into {out}")
-PY
     ;;
   *) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 2 ;;
 esac

@@ -5,7 +5,7 @@
 # veth pairs (bilateral-dds-netns.sh up; the server's namespace does not
 # forward: each side reaches only the server) and the PKI whose Cyclone XML
 # points each side at its server address. Each side's world, delta6-virtual,
-# delta6d, armd, node and lcm-logger run in its namespace, on its own lo (LCM
+# delta6d, armd, node and recorder (d6-log record) run in its namespace, on its own lo (LCM
 # and the udp: CAN bus never leave it); d6-server runs in the third and
 # emulates the network (--net). After a clean stop the two sides' logs are
 # merged into DIR/run.lcmlog (by time: the namespaces share the clock), then
@@ -40,11 +40,11 @@ processes:
   - name: logger-L
     role: recorder
     rt_priority: 20
-    argv: [ip, netns, exec, "d6lead-${tag}", lcm-logger, "--lcm-url=${logger_url}", --quiet, --force, "${out}/leader.lcmlog"]
+    argv: [ip, netns, exec, "d6lead-${tag}", "${bin}/d6-log", record, --lcm-url, "${logger_url}", "${out}/leader.lcmlog"]
   - name: logger-F
     role: recorder
     rt_priority: 20
-    argv: [ip, netns, exec, "d6fol-${tag}", lcm-logger, "--lcm-url=${logger_url}", --quiet, --force, "${out}/follower.lcmlog"]
+    argv: [ip, netns, exec, "d6fol-${tag}", "${bin}/d6-log", record, --lcm-url, "${logger_url}", "${out}/follower.lcmlog"]
 
   - name: world-L
     after: logger-L
@@ -105,7 +105,7 @@ processes:
 
 post:
   - name: merge
-    argv: [bash, "${netns}", merge, "${out}/run.lcmlog", "${out}/leader.lcmlog", "${out}/follower.lcmlog"]
+    argv: ["${bin}/d6-log", merge, --out, "${out}/run.lcmlog", "${out}/leader.lcmlog", "${out}/follower.lcmlog"]
   - name: metrics
     argv: ["${bin}/d6-log", metrics, "${out}/run.lcmlog", --out, "${out}/metrics.json", --params, "${params}",
            --leader-prefix, L., --follower-prefix, F.]

@@ -2,7 +2,7 @@
 # d6-server (d6-launch):
 #   d6-launch sim/launch/bilateral-dds.yaml --net NET --duration S --out DIR
 # The same processes and outputs as bilateral.yaml (both sides on one LCM URL
-# with the prefixes L. and F., one lcm-logger -> DIR/run.lcmlog, d6-log
+# with the prefixes L. and F., one recorder (d6-log record, every LCM lane) -> DIR/run.lcmlog, d6-log
 # metrics -> DIR/metrics.json), but the teleop leg goes over DDS through
 # d6-server (DDS Security on), which emulates the network (--net is the
 # server's; the nodes' own network model stays local). The pre: step makes
@@ -39,7 +39,7 @@ processes:
   - name: logger
     role: recorder
     rt_priority: 20
-    argv: [lcm-logger, "--lcm-url=${logger_url}", --quiet, --force, "${out}/run.lcmlog"]
+    argv: ["${bin}/d6-log", record, --lcm-url, "${logger_url}", "${out}/run.lcmlog"]
 
   - name: world-L
     after: logger

@@ -2,7 +2,7 @@
 #   d6-launch sim/launch/bilateral.yaml --net NET --duration S --out DIR
 # Per side: d6sim world -> delta6-virtual (firmware loop) -> udp: CAN bus ->
 # delta6d -> LCM -> node -> LCM -> armd --driver sim -> world. Both sides share
-# one LCM URL with the channel prefixes L. and F. so that one lcm-logger
+# one LCM URL with the channel prefixes L. and F. so that one recorder (d6-log record, every LCM lane)
 # records everything (DIR/run.lcmlog); the teleop leg (TELEOP_SETPOINT /
 # TELEOP_FEEDBACK, no prefix) goes through the nodes' network model (--net).
 # Each side has its own CAN bus (group/port) and its own UDP ports; override
@@ -38,7 +38,7 @@ processes:
   - name: logger
     role: recorder
     rt_priority: 20
-    argv: [lcm-logger, "--lcm-url=${logger_url}", --quiet, --force, "${out}/run.lcmlog"]
+    argv: ["${bin}/d6-log", record, --lcm-url, "${logger_url}", "${out}/run.lcmlog"]
 
   - name: world-L
     after: logger

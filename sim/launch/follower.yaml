@@ -7,7 +7,7 @@
 # sim/launch/leader.yaml beside it for a bilateral run in two launches;
 # sim/launch/bilateral.yaml does both in one (one bus, prefixes L./F.).
 vars:
-  lcm_url: "udpm://239.255.76.67:7668?ttl=0"   # this side's bus (--lcm-url overrides)
+  lcm_url: "udpm://239.255.76.67:7680?ttl=0"   # this side's bus (--lcm-url overrides)
   teleop_url: "udpm://239.255.76.67:7690?ttl=0"  # shared with the leader side
   params: "${launch_dir}/../config/params.yaml"
   can: "udp:239.255.6.6:7614"
@@ -18,7 +18,7 @@ processes:
   - name: logger
     rt_priority: 20          # the recorder above everything SCHED_OTHER (no drops when loaded)
     role: recorder
-    argv: [lcm-logger, "--lcm-url=${lcm_url}", --quiet, --force, "${out}/follower.lcmlog"]
+    argv: ["${bin}/d6-log", record, --lcm-url, "${lcm_url}", "${out}/follower.lcmlog"]
   - name: world
     after: logger
     delay_s: 0.3

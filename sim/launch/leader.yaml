@@ -18,7 +18,7 @@ processes:
   - name: logger
     rt_priority: 20          # the recorder above everything SCHED_OTHER (no drops when loaded)
     role: recorder
-    argv: [lcm-logger, "--lcm-url=${lcm_url}", --quiet, --force, "${out}/leader.lcmlog"]
+    argv: ["${bin}/d6-log", record, --lcm-url, "${lcm_url}", "${out}/leader.lcmlog"]
   - name: world
     after: logger
     delay_s: 0.3

@@ -247,8 +247,12 @@ d6lcm::gripper_command_t to_lcm(const nodes::GripperCommandOut &c, int64_t t_ns)
 
 void run_loop(const std::vector<rt::Bus *> &buses, int stop_fd, rt::PeriodicLoop &loop, int64_t tele_period_ns,
               const LoopHooks &h) {
+  // The loop wakes for its own deadlines only (the tick, the teleop period,
+  // the network model's next delivery) and then drains the buses: a 1 kHz
+  // sample stream does not wake it a thousand times a second, and every
+  // message keeps its arrival time (the kernel's stamp, rt::RxMeta). The
+  // tick always runs on everything that arrived before it.
   std::vector<pollfd> fds;
-  for (rt::Bus *b : buses) fds.push_back(pollfd{b->fd(), POLLIN, 0});
   fds.push_back(pollfd{stop_fd, POLLIN, 0});
   int64_t next_tele = loop.next_ns();
   while (!rt::stop_requested()) {
@@ -260,9 +264,8 @@ void run_loop(const std::vector<rt::Bus *> &buses, int stop_fd, rt::PeriodicLoop
     for (auto &f : fds) f.revents = 0;
     const int r = ppoll(fds.data(), fds.size(), &ts, nullptr);
     if (r < 0 && errno != EINTR) throw std::runtime_error(std::string("ppoll: ") + std::strerror(errno));
-    for (size_t i = 0; r > 0 && i < buses.size(); ++i)
-      if (fds[i].revents & POLLIN)
-        if (buses[i]->handle(0) < 0) throw std::runtime_error("LCM handle failed on " + buses[i]->url());
+    for (rt::Bus *b : buses)
+      if (b->handle(0) < 0) throw std::runtime_error("LCM handle failed on " + b->url());
     now = rt::now_ns();
     if (now >= loop.next_ns()) {
       loop.tick(now);

@@ -42,29 +42,43 @@ bool wire_to_sample(const std::vector<uint8_t> &bytes, bool bswap, uint32_t xcdr
                     DdsT &out) {
   if (bytes.empty() || bytes.size() > UINT32_MAX) return false;
   // Cyclone normalises in place (a byte-swapped payload is swapped where it
-  // lies): the payload sits in front of guard bytes, as a receive buffer
-  // holds more than one payload, and nothing accepted may touch them.
-  constexpr size_t kGuard = 8;
+  // lies). The payload sits between guard bytes, checked whether Cyclone
+  // accepts it or not. Cyclone 0.10.x (Debian's 0.10.2 here; fixed upstream
+  // in 11.0, eclipse-cyclonedds PR #1559) checks an XCDR2 8-byte value
+  // against its 4-byte alignment instead of its size: a payload cut inside a
+  // double passes the check with 4 bytes left (an array of n doubles with 4n
+  // left), and is swapped past its end, up to 4 bytes per double of the
+  // array (found by this target: 24 for our double[6]; README). So nothing
+  // before the payload may change, nothing after it in XCDR1, and nothing
+  // beyond that bound in XCDR2; the harness's guard is larger than the bound
+  // so the overrun stays inside this buffer (without it, the swap reached the
+  // next heap chunk: ASan's allocator CHECK-failed on a byte-reversed chunk
+  // header, as libddsc is not instrumented).
+  constexpr size_t kGuard = 64;
+  constexpr size_t kXcdr2Overrun = 4 * 6;
   constexpr uint8_t kGuardByte = 0xA5;
-  std::vector<uint8_t> buf(bytes.size() + kGuard, kGuardByte);
-  std::memcpy(buf.data(), bytes.data(), bytes.size());
+  std::vector<uint8_t> buf(kGuard + bytes.size() + kGuard, kGuardByte);
+  uint8_t *const payload = buf.data() + kGuard;
+  std::memcpy(payload, bytes.data(), bytes.size());
   const uint32_t size = static_cast<uint32_t>(bytes.size());
   uint32_t off = 0;
-  if (dds_stream_normalize_data(reinterpret_cast<char *>(buf.data()), &off, size, bswap, xcdr, desc.m_ops) ==
-      nullptr)
-    return false;
-  // Cyclone 0.10.2 accepts an XCDR2 payload that ends 4 bytes into its last
-  // double and reports up to 4 bytes more used than it was given (found by
-  // this target; see README); byte-swapped, it also swaps those bytes past
-  // the payload. Reading it would read past the payload, so it counts as
-  // refused here. Every other accepted payload lies within its bytes.
+  const bool ok =
+      dds_stream_normalize_data(reinterpret_cast<char *>(payload), &off, size, bswap, xcdr, desc.m_ops) != nullptr;
+  for (size_t i = 0; i < kGuard; ++i) D6_FUZZ_CHECK(buf[i] == kGuardByte);
+  const size_t allowed = (xcdr == CDR_ENC_VERSION_2 && bswap) ? kXcdr2Overrun : 0;
+  for (size_t i = kGuard + bytes.size() + allowed; i < buf.size(); ++i) D6_FUZZ_CHECK(buf[i] == kGuardByte);
+  if (!ok) return false;
+  // The same defect on an accepted payload: one that ends 4 bytes into its
+  // last double is accepted, reporting up to 4 bytes more used than it was
+  // given. Reading it would read past the payload, so it counts as refused
+  // here. Every other accepted payload lies within its bytes.
   if (off > size) {
-    D6_FUZZ_CHECK(xcdr == CDR_ENC_VERSION_2 && off - size < kGuard);
+    D6_FUZZ_CHECK(xcdr == CDR_ENC_VERSION_2 && off - size <= 4);
     return false;
   }
-  for (size_t i = bytes.size(); i < buf.size(); ++i) D6_FUZZ_CHECK(buf[i] == kGuardByte);
+  for (size_t i = kGuard + bytes.size(); i < buf.size(); ++i) D6_FUZZ_CHECK(buf[i] == kGuardByte);
   dds_istream_t is;
-  dds_istream_init(&is, off, buf.data(), xcdr);
+  dds_istream_init(&is, off, payload, xcdr);
   std::memset(&out, 0, sizeof out);
   dds_stream_read(&is, reinterpret_cast<char *>(&out), desc.m_ops);
   dds_istream_fini(&is);

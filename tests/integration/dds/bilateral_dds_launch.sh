@@ -24,15 +24,14 @@ timing=1 duration=8
 for b in d6sim delta6-virtual delta6d armd d6-leader d6-follower d6-log d6-server; do
   [ -x "$bin/$b" ] || { echo "skipped: $bin/$b is not built"; exit 77; }
 done
-command -v lcm-logger >/dev/null || { echo "skipped: lcm-logger not installed"; exit 77; }
 command -v openssl >/dev/null || { echo "skipped: openssl (scripts/pki) not installed"; exit 77; }
 ip route get 239.255.76.67 2>/dev/null | grep -q 'dev lo' || { echo "skipped: no multicast route on lo (scripts/setup adds it)"; exit 77; }
 t=$(mktemp -d); trap 'rm -rf "$t"' EXIT
-p=$(( 30000 + ($$ % 3000) * 10 ))
+p=$(( 30000 + ($$ % 1500) * 20 ))
 "$bin/d6-launch" "$src/sim/launch/bilateral-dds.yaml" --out "$t/run" --duration $duration --net good --var domain="$domain" \
   --lcm-url "udpm://239.255.76.67:$p?ttl=0" \
-  --var can_l="udp:239.255.6.7:$((p + 1))" --var can_f="udp:239.255.6.8:$((p + 2))" \
-  --var counts_l=$((p + 3)) --var counts_f=$((p + 4)) --var arm_l=$((p + 5)) --var arm_f=$((p + 6)) \
+  --var can_l="udp:239.255.6.7:$((p + 11))" --var can_f="udp:239.255.6.8:$((p + 12))" \
+  --var counts_l=$((p + 13)) --var counts_f=$((p + 14)) --var arm_l=$((p + 15)) --var arm_f=$((p + 16)) \
   --var params="$src/sim/config/params.yaml" >"$t/out" 2>"$t/err"
 rc=$?
 fail=0

@@ -20,7 +20,6 @@ fi
 [ "$(id -u)" = 0 ] || { echo "SKIP: network namespaces need root"; exit 77; }
 command -v ip >/dev/null || { echo "SKIP: no ip (iproute2)"; exit 77; }
 command -v openssl >/dev/null || { echo "SKIP: no openssl for scripts/pki"; exit 77; }
-command -v lcm-logger >/dev/null || { echo "SKIP: lcm-logger not installed"; exit 77; }
 for b in d6sim delta6-virtual delta6d armd d6-leader d6-follower d6-server d6-log d6-launch; do
   [ -x "$bin/$b" ] || { echo "SKIP: $bin/$b is not built"; exit 77; }
 done

@@ -7,7 +7,7 @@ Runs the processes of sim/launch/bilateral-dds.yaml (as `d6-launch --dry-run`
 expands them, with this test's own LCM URL, CAN buses, UDP ports and DDS
 domain; the pre: step makes the PKI) one by one, so that the server can be
 killed by PID: worlds, virtual sensors, delta6d, armd --driver sim, d6-leader
-and d6-follower with --teleop dds, d6-server, lcm-logger. Checks:
+and d6-follower with --teleop dds, d6-server, the recorder (d6-log record). Checks:
   - the session pairs and both nodes' teleop streams turn fresh (setpoints
     and feedback cross the secured server);
   - kill -9 of the server: within the watchdog timeout (plus a margin for a
@@ -134,7 +134,7 @@ def main():
         print(__doc__.split("\n\n")[1], file=sys.stderr)
         return 2
     bin_dir, src, work, domain = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2]), sys.argv[3], int(sys.argv[4])
-    for tool in ("openssl", "lcm-logger"):
+    for tool in ("openssl",):
         if shutil.which(tool) is None:
             print(f"SKIP: needs {tool}")
             return 77
@@ -149,13 +149,13 @@ def main():
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     out = os.path.join(work, "run")
-    p = 30000 + (os.getpid() % 3000) * 10
+    p = 30000 + (os.getpid() % 1500) * 20
     dry = subprocess.run(
         [f"{bin_dir}/d6-launch", f"{src}/sim/launch/bilateral-dds.yaml", "--dry-run", "--out", out, "--net", "local",
          "--lcm-url", f"udpm://239.255.76.67:{p}?ttl=0", "--var", f"domain={domain}",
-         "--var", f"can_l=udp:239.255.6.7:{p + 1}", "--var", f"can_f=udp:239.255.6.8:{p + 2}",
-         "--var", f"counts_l={p + 3}", "--var", f"counts_f={p + 4}", "--var", f"arm_l={p + 5}",
-         "--var", f"arm_f={p + 6}"], capture_output=True, text=True, timeout=30, check=True).stdout
+         "--var", f"can_l=udp:239.255.6.7:{p + 11}", "--var", f"can_f=udp:239.255.6.8:{p + 12}",
+         "--var", f"counts_l={p + 13}", "--var", f"counts_f={p + 14}", "--var", f"arm_l={p + 15}",
+         "--var", f"arm_f={p + 16}"], capture_output=True, text=True, timeout=30, check=True).stdout
     pre, procs = [], []
     for line in dry.splitlines():
         head, _, rest = line.partition(": ")

@@ -13,24 +13,23 @@ bin=$(readlink -f "$1") src=$(readlink -f "$2")
 for b in d6sim delta6-virtual delta6d armd d6-leader d6-follower d6-log lite6-emu d6-launch; do
   [ -x "$bin/$b" ] || { echo "skipped: $bin/$b is not built"; exit 77; }
 done
-command -v lcm-logger >/dev/null || { echo "skipped: lcm-logger not installed"; exit 77; }
 ip route get 239.255.76.67 2>/dev/null | grep -q 'dev lo' || { echo "skipped: no multicast route on lo (scripts/setup adds it)"; exit 77; }
 t=$(mktemp -d); trap 'rm -rf "$t"' EXIT
 fail=0
 no() { echo "FAIL: $*"; fail=1; }
-p=$(( 33000 + ($$ % 3000) * 10 ))
+p=$(( 33000 + ($$ % 1500) * 20 ))
 vars=(--lcm-url "udpm://239.255.76.68:$p?ttl=0"
-  --var can_l="udp:239.255.6.9:$((p + 1))" --var can_f="udp:239.255.6.10:$((p + 2))"
-  --var counts_l=$((p + 3)) --var counts_f=$((p + 4)) --var arm_l=$((p + 5)) --var arm_f=$((p + 6))
-  --var lite6_cmd=$((p + 7)) --var lite6_report=$((p + 8)) --var params="$src/sim/config/params.yaml")
+  --var can_l="udp:239.255.6.9:$((p + 11))" --var can_f="udp:239.255.6.10:$((p + 12))"
+  --var counts_l=$((p + 13)) --var counts_f=$((p + 14)) --var arm_l=$((p + 15)) --var arm_f=$((p + 16))
+  --var lite6_cmd=$((p + 17)) --var lite6_report=$((p + 18)) --var params="$src/sim/config/params.yaml")
 
 # The two modes expand to different leader arms; the real-host files expand.
 "$bin/d6-launch" "$src/sim/launch/bilateral.yaml" --dry-run "${vars[@]}" >"$t/dry-sim" || no "dry-run (sim) failed"
 "$bin/d6-launch" "$src/sim/launch/bilateral.yaml" --dry-run --arms emulated "${vars[@]}" >"$t/dry-emu" || no "dry-run (emulated) failed"
 grep -q '^armd-L:.* --driver sim ' "$t/dry-sim" || no "sim mode: armd-L is not the sim driver"
 grep -q '^lite6-emu-L:' "$t/dry-sim" && no "sim mode runs lite6-emu"
-grep -q "^armd-L:.* --driver lite6 --host 127.0.0.1 .*cmd_port=$((p + 7))" "$t/dry-emu" || no "emulated mode: armd-L is not the lite6 driver"
-grep -q "^lite6-emu-L:.* --world-arm $((p + 5)) " "$t/dry-emu" || no "emulated mode: no lite6-emu on world-L's arm"
+grep -q "^armd-L:.* --driver lite6 --host 127.0.0.1 .*cmd_port=$((p + 17))" "$t/dry-emu" || no "emulated mode: armd-L is not the lite6 driver"
+grep -q "^lite6-emu-L:.* --world-arm $((p + 15)) " "$t/dry-emu" || no "emulated mode: no lite6-emu on world-L's arm"
 grep -q '^armd-F:.* --driver sim ' "$t/dry-emu" || no "emulated mode: the follower changed"
 "$bin/d6-launch" "$src/host/launch/lite6-leader.yaml" --dry-run >"$t/dry-l6" || no "host/launch/lite6-leader.yaml does not expand"
 grep -q '^armd:.* --driver lite6 --host 192.168.1.185 ' "$t/dry-l6" || no "lite6-leader: armd line: $(grep ^armd: "$t/dry-l6")"

@@ -6,17 +6,25 @@
 // - a log cut at random offsets (fixed seed) reads up to the cut: never more
 //   events than the whole log, flagged truncated inside an event, no crash;
 // - the binary: `channels` (counts, rates, types), `csv` (header from the
-//   generated columns, one row per message), `metrics --out`, errors.
+//   generated columns, one row per message), `metrics --out`, errors;
+// - `merge`: the run split in two logs merges into one with every event, in
+//   time order, each input's order kept, with the same metrics as the run
+//   written whole; a truncated input merges up to its cut;
+// - `record` on a private bus: every message of every LCM lane, in order,
+//   also those queued at SIGINT; lanes=off; errors.
 #include <lcm/eventlog.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <memory>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -27,6 +35,7 @@
 #include "d6lcm/node_health_t.hpp"
 #include "d6lcm/sim_truth_t.hpp"
 #include "log_reader.hpp"
+#include "runtime/bus.hpp"
 // CMocka last: its fail() macro clashes with the standard library headers.
 #include "cmocka.hpp"
 
@@ -88,8 +97,8 @@ d6lcm::delta6_sample_t sample(int64_t k, double fz, bool valid) {
 /// follower's sensor reads −3 N and the leader's +3 N (perfect tracking).
 /// With junk=true every channel also carries garbage, another type, and an
 /// invalid sample with a wild wrench.
-int64_t write_run(const std::string &path, bool junk) {
-  Writer w(path);
+template <class W>
+int64_t write_events(W &w, bool junk) {
   const int64_t k0 = 500, kend = 3500;
   for (int64_t k = 0; k <= kend; ++k) {
     const int64_t t_us = 1000000 + k * 1000;
@@ -117,6 +126,12 @@ int64_t write_run(const std::string &path, bool junk) {
   }
   return w.events();
 }
+
+int64_t write_run(const std::string &path, bool junk) {
+  Writer w(path);
+  return write_events(w, junk);
+}
+
 
 d6sim::Params params() {
   const char *src = std::getenv("D6_SOURCE_DIR");
@@ -245,6 +260,125 @@ void test_binary(void **) {
   assert_int_equal(rc, 2);
 }
 
+void test_merge(void **) {
+  const char *bd = std::getenv("D6_BIN_DIR");
+  const std::string bin = std::string(bd ? bd : "build/bin") + "/d6-log";
+  // The run split in two logs by channel (as two hosts record it).
+  const std::string whole = g_dir + "/whole.lcmlog", a = g_dir + "/a.lcmlog", b = g_dir + "/b.lcmlog";
+  const int64_t n = write_run(whole, true);
+  {
+    Writer wa(a), wb(b);
+    d6log::LogReader r(whole);
+    d6log::Event e;
+    while (r.next(e)) (e.channel.rfind("L.", 0) == 0 ? wa : wb).raw(e.channel, e.data, e.timestamp_us);
+  }
+  const std::string out = g_dir + "/merged.lcmlog";
+  int rc = 0;
+  run(bin + " merge --out " + out + " " + a + " " + b + " >/dev/null", rc);
+  assert_int_equal(rc, 0);
+  d6log::LogReader r(out);
+  d6log::Event e;
+  int64_t count = 0, last_t = INT64_MIN, prev_seq = -1, samples = 0;
+  while (r.next(e)) {
+    assert_true(e.timestamp_us >= last_t);  // in time order
+    last_t = e.timestamp_us;
+    ++count;
+    d6lcm::delta6_sample_t s;
+    if (e.channel == "F.DELTA6_SAMPLE" && d6log::decode_as(e.data, s)) {  // each input's order kept
+      assert_true(s.sensor_seq > prev_seq);
+      prev_seq = s.sensor_seq;
+      ++samples;
+    }
+  }
+  assert_false(r.truncated());
+  assert_int_equal(count, n);
+  assert_int_equal(samples, 3501);
+  check_known(d6log::bilateral_metrics_from_log(out, params(), d6log::BilateralLogOptions{}));
+  // An input cut inside an event: merged up to the cut, said on stderr.
+  const long size = [&] {
+    std::ifstream f(b, std::ios::binary | std::ios::ate);
+    return static_cast<long>(f.tellg());
+  }();
+  assert_int_equal(truncate(b.c_str(), size - 7), 0);
+  const std::string msg = run(bin + " merge --out " + out + " " + a + " " + b + " 2>&1", rc);
+  assert_int_equal(rc, 0);
+  assert_non_null(std::strstr(msg.c_str(), "truncated"));
+  d6log::LogReader r3(out);
+  count = 0;
+  while (r3.next(e)) ++count;
+  assert_int_equal(count, n - 1);
+  // A missing input is a usage error; nothing is written.
+  std::remove(out.c_str());
+  run(bin + " merge --out " + out + " " + g_dir + "/missing.lcmlog 2>/dev/null", rc);
+  assert_int_equal(rc, 2);
+  assert_int_equal(access(out.c_str(), F_OK), -1);
+}
+
+// d6-log record on a private bus: messages on lane 0 and on the lanes of the
+// high-rate channels (both sides) all reach the one log, each channel in
+// order, and what was queued when SIGINT came too; with lanes=off the same
+// on one port; an unwritable log is exit 1.
+void record_case(const std::string &url) {
+  const char *bd = std::getenv("D6_BIN_DIR");
+  const std::string bin = std::string(bd ? bd : "build/bin") + "/d6-log";
+  const std::string out = g_dir + "/rec.lcmlog";
+  std::remove(out.c_str());
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(bin.c_str(), bin.c_str(), "record", "--lcm-url", url.c_str(), out.c_str(), static_cast<char *>(nullptr));
+    _exit(127);
+  }
+  assert_true(pid > 0);
+  // Until the recorder has opened its log and its lanes (its self-test), then 1 s more.
+  for (int i = 0; i < 100 && access(out.c_str(), F_OK) != 0; ++i) usleep(20000);
+  usleep(1000000);
+  d6::rt::Bus bus(url);
+  const std::vector<std::string> chans = {"L.DELTA6_SAMPLE", "F.DELTA6_SAMPLE", "L.ARM_STATE", "F.ARM_COMMAND", "L.SIM_TRUTH",
+                                          "HEALTH"};
+  constexpr int kPer = 200;
+  for (int k = 0; k < kPer; ++k)
+    for (const auto &c : chans) {
+      d6lcm::delta6_sample_t s{};
+      s.sensor_seq = k;
+      assert_int_equal(bus.publish(c, s), 0);
+      if (k % 10 == 0) usleep(2000);  // paced: one port (lanes=off) has one socket buffer
+    }
+  kill(pid, SIGINT);
+  int st = 0;
+  assert_int_equal(waitpid(pid, &st, 0), pid);
+  assert_true(WIFEXITED(st));
+  assert_int_equal(WEXITSTATUS(st), 0);
+  std::map<std::string, int64_t> next;
+  d6log::LogReader r(out);
+  d6log::Event e;
+  while (r.next(e)) {
+    d6lcm::delta6_sample_t s;
+    if (!d6log::decode_as(e.data, s)) continue;  // LCM's self-test
+    assert_int_equal(s.sensor_seq, next[e.channel]);  // every message, in order
+    ++next[e.channel];
+  }
+  for (const auto &c : chans) assert_int_equal(next[c], kPer);
+}
+
+void test_record(void **) {
+  const std::string url = "udpm://239.255.76.67:" + std::to_string(42000 + getpid() % 500 * 20) + "?ttl=0";
+  try {
+    d6::rt::Bus probe(url);
+  } catch (const d6::rt::BusError &e) {
+    printf("skipped record: %s\n", e.what());
+    return;
+  }
+  record_case(url);
+  record_case(url + "&lanes=off");
+  const char *bd = std::getenv("D6_BIN_DIR");
+  const std::string bin = std::string(bd ? bd : "build/bin") + "/d6-log";
+  int rc = 0;
+  run(bin + " record --lcm-url \"" + url + "\" " + g_dir + "/no/such/dir/x.lcmlog 2>/dev/null", rc);
+  assert_int_equal(rc, 1);
+  run(bin + " record --lcm-url \"" + url + "&lanes=maybe\" " + g_dir + "/x.lcmlog 2>/dev/null", rc);
+  assert_int_equal(rc, 2);
+}
+
 }  // namespace
 
 int main() {
@@ -256,6 +390,8 @@ int main() {
       cmocka_unit_test(test_metrics_junk),
       cmocka_unit_test(test_truncated),
       cmocka_unit_test(test_binary),
+      cmocka_unit_test(test_merge),
+      cmocka_unit_test(test_record),
   };
   const int rc = cmocka_run_group_tests(tests, nullptr, nullptr);
   std::system(("rm -rf " + g_dir).c_str());

@@ -196,7 +196,7 @@ void pump(d6::rt::Bus &bus, int ms) {
   while (d6::rt::now_ns() < until) bus.handle(10);
 }
 
-std::string url() { return "udpm://239.255.76.67:" + std::to_string(g_port_base + 9) + "?ttl=0"; }
+std::string url() { return "udpm://239.255.76.67:" + std::to_string(g_port_base + 10) + "?ttl=0"; }
 
 void test_leader(void **) {
   const int arm_port = g_port_base, counts_port = g_port_base + 1;
@@ -346,7 +346,7 @@ void test_follower(void **) {
 }  // namespace
 
 int main() {
-  g_port_base = 21000 + static_cast<int>(getpid() % 4000) * 10;
+  g_port_base = 21000 + static_cast<int>(getpid() % 2000) * 20;
   try {
     d6::rt::Bus probe(url());
   } catch (const std::exception &e) {
