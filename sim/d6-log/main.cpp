@@ -49,8 +49,8 @@ namespace {
 // the log. Exit 1 when the log cannot be written.
 //
 // The recorder's write side: the LCM handler (main thread) only queues a
-// copy of each message; a writer thread writes them and flushes + syncs the
-// file every flush_ms, so a slow disk never holds up receiving (as
+// copy of each message; a writer thread, every flush_ms, writes them in time
+// order and flushes + syncs the file, so a slow disk never holds up receiving (as
 // lcm-logger's write thread). At most max_queued_bytes wait; beyond that a
 // message is dropped and counted (the exit status says so).
 class Recording {
@@ -93,22 +93,41 @@ class Recording {
       queued_ += sz;
       q_.push_back(std::move(e));
     }
-    cv_.notify_one();
   }
+  // The lanes are received by threads of their own, so messages come out of
+  // LCM nearly but not exactly in time order; the log is in time order (as
+  // lcm-logplayer and d6-log expect): what waits is sorted by timestamp and
+  // written once it is kHoldbackUs older than the newest message.
+  static constexpr int64_t kHoldbackUs = 50000;
   void write_loop() {
     auto next_sync = std::chrono::steady_clock::now() + std::chrono::milliseconds(flush_ms_);
     std::deque<Event> batch;
+    std::vector<Event> pending;
+    int64_t newest = INT64_MIN, written_up_to = INT64_MIN;
     for (;;) {
       bool done = false;
       {
         std::unique_lock<std::mutex> g(m_);
-        cv_.wait_until(g, next_sync, [&] { return done_ || !q_.empty(); });
+        cv_.wait_until(g, next_sync, [&] { return done_; });  // every flush_ms (or at the end)
         batch.swap(q_);
         queued_ = 0;
         done = done_;
       }
       for (Event &e : batch) {
+        newest = std::max(newest, e.timestamp_us);
+        pending.push_back(std::move(e));
+      }
+      batch.clear();
+      std::stable_sort(pending.begin(), pending.end(),
+                       [](const Event &a, const Event &b) { return a.timestamp_us < b.timestamp_us; });
+      size_t n_out = 0;
+      while (n_out < pending.size() && (done || pending[n_out].timestamp_us <= newest - kHoldbackUs)) ++n_out;
+      for (size_t i = 0; i < n_out; ++i) {
+        Event &e = pending[i];
         if (failed_) break;
+        // Later than the holdback (a thread stalled longer): kept, at the time already written.
+        if (e.timestamp_us < written_up_to) e.timestamp_us = written_up_to;
+        written_up_to = e.timestamp_us;
         lcm_eventlog_event_t ev{};
         ev.eventnum = events_;
         ev.timestamp = e.timestamp_us;
@@ -123,7 +142,7 @@ class Recording {
         ++events_;
         bytes_ += static_cast<int64_t>(e.data.size());
       }
-      batch.clear();
+      pending.erase(pending.begin(), pending.begin() + static_cast<long>(n_out));
       const auto now = std::chrono::steady_clock::now();
       if (done || now >= next_sync) {
         if (!failed_ && (std::fflush(log_->f) != 0 || fdatasync(fileno(log_->f)) != 0)) failed_ = true;

@@ -8,8 +8,11 @@
 //   reply id=N ok=0|1 error_code=N t=S
 //   summary samples=N valid=N after_reply=N tared_after_reply=N seq_backwards=N
 //           longest_gap_s=S gap_at_s=S samples_after_gap=N states=N,N,...
-// after_reply: samples that arrived after the first ok reply (all of them come
-// from frames after the sensor's ACK, so all should be flagged tared).
+// after_reply: samples that delta6d received after it published the first ok
+// reply (their t_ns later than the reply's: all of them come from frames after
+// the sensor's ACK, so all should be flagged tared). By time, not by arrival
+// order: the samples and the reply travel on different LCM lanes (ports), so
+// one published before the reply may arrive after it.
 // Times are seconds since the probe started (CLOCK_MONOTONIC). The caller
 // checks the figures (what it does to the bus meanwhile is its business).
 // Exit 0 when it ran, 1 on bad options or a bus that does not open.
@@ -79,6 +82,7 @@ int main(int argc, char **argv) {
   uint64_t after_gap = 0;
   int64_t last_seq = 0, last_t = 0, gap_ns = 0, gap_at = 0;
   bool replied = false;
+  int64_t reply_t_ns = 0;  // delta6d's publish time of the first ok reply
   std::vector<int> states;
   using d6::rt::RxMeta;
   bus->subscribe<d6lcm::delta6_sample_t>(
@@ -92,8 +96,9 @@ int main(int argc, char **argv) {
         ++after_gap;
         ++samples;
         if (m.valid) ++valid;
-        if (replied) ++after_reply;
-        if (replied && (m.status & kStatusTared)) ++tared_after;
+        const bool after = replied && m.t_ns > reply_t_ns;
+        if (after) ++after_reply;
+        if (after && (m.status & kStatusTared)) ++tared_after;
         last_seq = m.sensor_seq;
         last_t = meta.arrival_ns;
       });
@@ -102,7 +107,10 @@ int main(int argc, char **argv) {
         std::printf("reply id=%lld ok=%d error_code=%d t=%.3f%s%s\n", static_cast<ll>(m.request_id),
                     m.ok ? 1 : 0, m.error_code, rel(meta.arrival_ns),
                     m.message.empty() ? "" : " message=", m.message.c_str());
-        if (m.request_id >= 1 && m.ok) replied = true;
+        if (m.request_id >= 1 && m.ok && !replied) {
+          replied = true;
+          reply_t_ns = m.t_ns;
+        }
       });
   bus->subscribe<d6lcm::node_health_t>(
       prefix + "HEALTH", [&](const d6lcm::node_health_t &m, const RxMeta &meta) {

@@ -351,7 +351,10 @@ void record_case(const std::string &url) {
   std::map<std::string, int64_t> next;
   d6log::LogReader r(out);
   d6log::Event e;
+  int64_t last_t = INT64_MIN;
   while (r.next(e)) {
+    assert_true(e.timestamp_us >= last_t);  // the lanes' messages in time order
+    last_t = e.timestamp_us;
     d6lcm::delta6_sample_t s;
     if (!d6log::decode_as(e.data, s)) continue;  // LCM's self-test
     assert_int_equal(s.sensor_seq, next[e.channel]);  // every message, in order
