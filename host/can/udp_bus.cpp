@@ -77,6 +77,17 @@ UdpBusPort::Address UdpBusPort::parse_address(const std::string &text) {
   return a;
 }
 
+struct UdpBusPort::RxBatch {
+  static constexpr unsigned kSlots = 16;
+  uint8_t buf[kSlots][256];
+  detail::RxControl ctrl[kSlots];
+  iovec iov[kSlots];
+  mmsghdr msgs[kSlots];
+  unsigned n = 0, next = 0;  // read, returned
+  int64_t mono_after = 0;    // monotonic_ns() after the recvmmsg
+  bool drained = false;      // the last read emptied the socket: wait before reading again
+};
+
 UdpBusPort::UdpBusPort(const Address &addr) : addr_(addr), sender_id_(random_sender_id()) {
   fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd_ < 0) throw PortError(errno_text("udp bus: socket", errno), errno);
@@ -237,26 +248,50 @@ void UdpBusPort::track_sender(uint32_t sender, uint32_t seq) {
   rx_seq_.emplace(sender, SenderState{seq + 1, rx_clock_});
 }
 
+
 IoResult UdpBusPort::receive(TimedFrame &out, int timeout_ms) {
   const int64_t deadline = timeout_ms < 0 ? -1 : monotonic_ns() + timeout_ms * 1000000LL;
-  uint8_t buf[256];
+  if (!rx_) rx_ = std::make_unique<RxBatch>();
+  RxBatch &b = *rx_;
   for (;;) {
     if (closed_.load()) return IoResult::Closed;
-    iovec iov{buf, sizeof buf};
-    detail::RxControl ctrl;
-    msghdr msg{};
-    msg.msg_iov = &iov;
-    msg.msg_iovlen = 1;
-    msg.msg_control = ctrl.buf;
-    msg.msg_controllen = sizeof ctrl.buf;
-    const ssize_t n = ::recvmsg(fd_, &msg, MSG_TRUNC);
-    if (n >= 0) {
-      const detail::RxMeta meta = detail::rx_meta(msg, monotonic_ns());
+    if (b.next >= b.n) {
+      if (b.drained) {  // nothing was left: wait first (saves a read that would find nothing)
+        b.drained = false;
+        const IoResult w = detail::wait_readable(EAGAIN, "udp bus: recvmmsg", fd_, wake_fd_, deadline, last_error_);
+        if (w != IoResult::Ok) return w;
+        continue;
+      }
+      // Everything waiting (up to kSlots datagrams) in one call.
+      for (unsigned i = 0; i < RxBatch::kSlots; ++i) {
+        b.iov[i] = iovec{b.buf[i], sizeof b.buf[i]};
+        std::memset(&b.msgs[i], 0, sizeof b.msgs[i]);
+        b.msgs[i].msg_hdr.msg_iov = &b.iov[i];
+        b.msgs[i].msg_hdr.msg_iovlen = 1;
+        b.msgs[i].msg_hdr.msg_control = b.ctrl[i].buf;
+        b.msgs[i].msg_hdr.msg_controllen = sizeof b.ctrl[i].buf;
+      }
+      const int got = ::recvmmsg(fd_, b.msgs, RxBatch::kSlots, MSG_TRUNC, nullptr);
+      if (got <= 0) {
+        const int err = got == 0 ? EAGAIN : errno;
+        const IoResult w = detail::wait_readable(err, "udp bus: recvmmsg", fd_, wake_fd_, deadline, last_error_);
+        if (w != IoResult::Ok) return w;
+        continue;
+      }
+      b.n = static_cast<unsigned>(got);
+      b.next = 0;
+      b.drained = b.n < RxBatch::kSlots;
+      b.mono_after = monotonic_ns();
+    }
+    {
+      const unsigned i = b.next++;
+      const size_t n = b.msgs[i].msg_len;
+      const uint8_t *buf = b.buf[i];
+      const detail::RxMeta meta = detail::rx_meta(b.msgs[i].msg_hdr, b.mono_after);
       if (meta.have_drops) stats_.rx_overflow = meta.drops;
       d6_can_frame_t f;
       uint32_t sender = 0, seq = 0;
-      if (static_cast<size_t>(n) > sizeof buf ||
-          !decode(buf, static_cast<size_t>(n), f, sender, seq)) {
+      if (n > sizeof b.buf[i] || (b.msgs[i].msg_hdr.msg_flags & MSG_TRUNC) || !decode(buf, n, f, sender, seq)) {
         ++stats_.rx_malformed;
         continue;
       }
@@ -275,9 +310,6 @@ IoResult UdpBusPort::receive(TimedFrame &out, int timeout_ms) {
       ++stats_.rx_frames;
       return IoResult::Ok;
     }
-    const IoResult w =
-        detail::wait_readable(errno, "udp bus: recvmsg", fd_, wake_fd_, deadline, last_error_);
-    if (w != IoResult::Ok) return w;
   }
 }
 

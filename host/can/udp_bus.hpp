@@ -21,6 +21,7 @@
 /// counted in PortStats::rx_malformed.
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -86,6 +87,11 @@ class UdpBusPort final : public Port {
   PortStats stats_;
   std::string last_error_;
   std::vector<uint8_t> dest_;  // sockaddr_in of the group
+  /// Datagrams read by one recvmmsg() and not yet returned: the sensor's
+  /// frames of one sample come together, and one system call for all of
+  /// them instead of one each is most of what a 1 kHz reader spends.
+  struct RxBatch;
+  std::unique_ptr<RxBatch> rx_;
 };
 
 }  // namespace d6::can

@@ -77,9 +77,26 @@ if moved < 0.005: bad.append(f"the follower moved only {moved * 1e3:.2f} mm")
 for s in "LF":
     # From the first POSITION state on: before it armd may report its link to a
     # world that is still starting (MODE_FAULT "no reply yet"), as on a loaded machine.
-    ms = [int(r["mode"]) for r in rows(f"{w}/arm-{s}.csv")]
-    modes = set(ms[ms.index(1):]) if 1 in ms else set(ms)
-    if 3 in modes or 4 in modes: bad.append(f"{s} arm in e-stop/fault mode after it started following")
+    # A link timeout that armd reports and recovers from within 0.5 s is its
+    # guard doing its job when this VM stalls (seen once: both worlds silent
+    # for 40 ms at the same instant, in a parallel ctest); it is printed. An
+    # e-stop, another fault, or one that lasts is a failure.
+    st = [(float(r["log_time_us"]) * 1e-6, int(r["mode"]), r["fault_text"]) for r in rows(f"{w}/arm-{s}.csv")]
+    first = next((i for i, x in enumerate(st) if x[1] == 1), None)
+    st = st[first:] if first is not None else st
+    i = 0
+    while i < len(st):
+        t, mode, text = st[i]
+        if mode == 3:
+            bad.append(f"{s} arm in e-stop mode after it started following"); break
+        if mode == 4:
+            back = next((u for u, m, _ in st[i:] if m == 1), None)
+            if "no reply from the sim world" not in text or back is None or back - t > 0.5:
+                bad.append(f"{s} arm in fault mode after it started following ({text})"); break
+            print(f"note: {s} arm link fault for {1e3 * (back - t):.0f} ms, recovered ({text})")
+            while i < len(st) and st[i][1] != 1: i += 1
+            continue
+        i += 1
     states = [int(r["state"]) for r in rows(f"{w}/health-{s}.csv")]
     if any(st == 3 for st in states): bad.append(f"{s} node reported FAULT")
 for b in bad: print("FAIL:", b)

@@ -1,6 +1,7 @@
 // UDP loopback bus: fan-out between three nodes (each receives the others'
 // frames, never its own), malformed datagrams dropped and counted, URI
-// parsing, filters, close() waking a blocked receive, invalid frames refused.
+// parsing, filters, close() waking a blocked receive, invalid frames refused,
+// a burst longer than one batched read returned whole and in order.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <setjmp.h>
@@ -87,6 +88,31 @@ static void test_fan_out_three_nodes(void **) {
     assert_int_equal(st.rx_gaps, 0);
     assert_int_equal(st.tx_frames, kFrames + (i == 2 ? 1 : 0));
   }
+}
+
+// A burst larger than one batched read (the port takes up to 16 datagrams per
+// recvmmsg): every frame once, in order, each with its own arrival stamp.
+static void test_burst_in_order(void **) {
+  const std::string uri = d6test::private_bus(7);
+  auto rx = d6::can::open_port(uri);
+  auto tx = d6::can::open_port(uri);
+  constexpr uint32_t kN = 50;
+  for (uint32_t k = 0; k < kN; ++k) assert_int_equal(tx->send(frame_of(0x100 + (k % 4), 3, k)), IoResult::Ok);
+  int64_t last_t = 0;
+  for (uint32_t k = 0; k < kN; ++k) {
+    TimedFrame tf;
+    assert_int_equal(rx->receive(tf, 500), IoResult::Ok);
+    uint32_t got = 0;
+    std::memcpy(&got, &tf.frame.data[1], sizeof got);
+    assert_int_equal(got, k);
+    assert_int_equal(tf.frame.id, 0x100 + (k % 4));
+    assert_true(tf.t_ns >= last_t);
+    last_t = tf.t_ns;
+  }
+  TimedFrame tf;
+  assert_int_equal(rx->receive(tf, 50), IoResult::Timeout);
+  assert_int_equal(rx->stats().rx_frames, kN);
+  assert_int_equal(rx->stats().rx_malformed, 0);
 }
 
 static void test_malformed_datagrams(void **) {
@@ -312,7 +338,7 @@ static void test_sender_table_bounded(void **) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_rx_overflow_counted), cmocka_unit_test(test_sender_table_bounded),
+      cmocka_unit_test(test_rx_overflow_counted), cmocka_unit_test(test_sender_table_bounded), cmocka_unit_test(test_burst_in_order),
       cmocka_unit_test(test_fan_out_three_nodes),
       cmocka_unit_test(test_malformed_datagrams),
       cmocka_unit_test(test_sender_gaps_filters_invalid),
