@@ -114,19 +114,25 @@ bool enable_rx_meta(int fd) {
          setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof one) == 0;
 }
 
-RxMeta rx_meta(msghdr &msg, int64_t mono_now) {
+int64_t realtime_ns() {
+  timespec now{};
+  clock_gettime(CLOCK_REALTIME, &now);
+  return static_cast<int64_t>(now.tv_sec) * 1000000000LL + now.tv_nsec;
+}
+
+RxMeta rx_meta(msghdr &msg, int64_t mono_now) { return rx_meta(msg, mono_now, realtime_ns()); }
+
+RxMeta rx_meta(msghdr &msg, int64_t mono_now, int64_t real_now) {
   RxMeta m;
   m.t_ns = mono_now;
   for (cmsghdr *c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
     if (c->cmsg_level != SOL_SOCKET) continue;
     if (c->cmsg_type == SCM_TIMESTAMPNS && c->cmsg_len >= CMSG_LEN(sizeof(timespec))) {
-      timespec ts{}, now{};
+      timespec ts{};
       std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
-      clock_gettime(CLOCK_REALTIME, &now);
       // The kernel stamps with CLOCK_REALTIME: take the age and subtract it
       // from the monotonic now (a realtime step is at most one wrong age).
-      const int64_t age = (static_cast<int64_t>(now.tv_sec) - ts.tv_sec) * 1000000000LL +
-                          (now.tv_nsec - ts.tv_nsec);
+      const int64_t age = real_now - (static_cast<int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec);
       if (age >= 0 && age < 100000000000LL) m.t_ns = mono_now - age;
     } else if (c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(uint32_t))) {
       std::memcpy(&m.drops, CMSG_DATA(c), sizeof m.drops);

@@ -54,5 +54,12 @@ struct RxMeta {
 };
 /// Reads the metadata of `msg` (after recvmsg); mono_now = monotonic_ns() taken after it.
 RxMeta rx_meta(msghdr &msg, int64_t mono_now);
+/// The same with the CLOCK_REALTIME read (ns) that goes with mono_now, for
+/// several messages of one recvmmsg(): each keeps its own age against the
+/// same pair of clock reads, so their order is kept however long the caller
+/// takes between them.
+RxMeta rx_meta(msghdr &msg, int64_t mono_now, int64_t real_now);
+/// CLOCK_REALTIME in ns.
+int64_t realtime_ns();
 
 }  // namespace d6::can::detail

@@ -85,6 +85,7 @@ struct UdpBusPort::RxBatch {
   mmsghdr msgs[kSlots];
   unsigned n = 0, next = 0;  // read, returned
   int64_t mono_after = 0;    // monotonic_ns() after the recvmmsg
+  int64_t real_after = 0;    // and CLOCK_REALTIME with it (the stamps' clock)
   bool drained = false;      // the last read emptied the socket: wait before reading again
 };
 
@@ -282,12 +283,13 @@ IoResult UdpBusPort::receive(TimedFrame &out, int timeout_ms) {
       b.next = 0;
       b.drained = b.n < RxBatch::kSlots;
       b.mono_after = monotonic_ns();
+      b.real_after = detail::realtime_ns();
     }
     {
       const unsigned i = b.next++;
       const size_t n = b.msgs[i].msg_len;
       const uint8_t *buf = b.buf[i];
-      const detail::RxMeta meta = detail::rx_meta(b.msgs[i].msg_hdr, b.mono_after);
+      const detail::RxMeta meta = detail::rx_meta(b.msgs[i].msg_hdr, b.mono_after, b.real_after);
       if (meta.have_drops) stats_.rx_overflow = meta.drops;
       d6_can_frame_t f;
       uint32_t sender = 0, seq = 0;
