@@ -87,6 +87,15 @@ struct UdpBusPort::RxBatch {
   int64_t mono_after = 0;    // monotonic_ns() after the recvmmsg
   int64_t real_after = 0;    // and CLOCK_REALTIME with it (the stamps' clock)
   bool drained = false;      // the last read emptied the socket: wait before reading again
+  RxBatch() {
+    for (unsigned i = 0; i < kSlots; ++i) {
+      iov[i] = iovec{buf[i], sizeof buf[i]};
+      std::memset(&msgs[i], 0, sizeof msgs[i]);
+      msgs[i].msg_hdr.msg_iov = &iov[i];
+      msgs[i].msg_hdr.msg_iovlen = 1;
+      msgs[i].msg_hdr.msg_control = ctrl[i].buf;
+    }
+  }
 };
 
 UdpBusPort::UdpBusPort(const Address &addr) : addr_(addr), sender_id_(random_sender_id()) {
@@ -249,7 +258,6 @@ void UdpBusPort::track_sender(uint32_t sender, uint32_t seq) {
   rx_seq_.emplace(sender, SenderState{seq + 1, rx_clock_});
 }
 
-
 IoResult UdpBusPort::receive(TimedFrame &out, int timeout_ms) {
   const int64_t deadline = timeout_ms < 0 ? -1 : monotonic_ns() + timeout_ms * 1000000LL;
   if (!rx_) rx_ = std::make_unique<RxBatch>();
@@ -263,15 +271,9 @@ IoResult UdpBusPort::receive(TimedFrame &out, int timeout_ms) {
         if (w != IoResult::Ok) return w;
         continue;
       }
-      // Everything waiting (up to kSlots datagrams) in one call.
-      for (unsigned i = 0; i < RxBatch::kSlots; ++i) {
-        b.iov[i] = iovec{b.buf[i], sizeof b.buf[i]};
-        std::memset(&b.msgs[i], 0, sizeof b.msgs[i]);
-        b.msgs[i].msg_hdr.msg_iov = &b.iov[i];
-        b.msgs[i].msg_hdr.msg_iovlen = 1;
-        b.msgs[i].msg_hdr.msg_control = b.ctrl[i].buf;
-        b.msgs[i].msg_hdr.msg_controllen = sizeof b.ctrl[i].buf;
-      }
+      // Everything waiting (up to kSlots datagrams) in one call; the kernel
+      // shrinks each control length to what it wrote, so it is reset.
+      for (unsigned i = 0; i < RxBatch::kSlots; ++i) b.msgs[i].msg_hdr.msg_controllen = sizeof b.ctrl[i].buf;
       const int got = ::recvmmsg(fd_, b.msgs, RxBatch::kSlots, MSG_TRUNC, nullptr);
       if (got <= 0) {
         const int err = got == 0 ? EAGAIN : errno;

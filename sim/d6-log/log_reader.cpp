@@ -1,5 +1,7 @@
 #include "log_reader.hpp"
 
+#include <climits>
+
 #include <sys/stat.h>
 
 #include <cerrno>
@@ -32,6 +34,18 @@ bool LogReader::next(Event &e) {
   good_end_ += 4 + 8 + 8 + 4 + 4 + ev->channellen + ev->datalen;
   lcm_eventlog_free_event(ev);
   return true;
+}
+
+bool write_event(lcm_eventlog_t *log, int64_t eventnum, const Event &e) {
+  if (e.channel.size() > INT32_MAX || e.data.size() > INT32_MAX) return false;
+  lcm_eventlog_event_t ev{};
+  ev.eventnum = eventnum;
+  ev.timestamp = e.timestamp_us;
+  ev.channellen = static_cast<int32_t>(e.channel.size());
+  ev.datalen = static_cast<int32_t>(e.data.size());
+  ev.channel = const_cast<char *>(e.channel.data());
+  ev.data = const_cast<uint8_t *>(e.data.data());
+  return lcm_eventlog_write_event(log, &ev) == 0;
 }
 
 bool LogReader::truncated() const { return good_end_ < size_; }

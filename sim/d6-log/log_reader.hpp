@@ -42,6 +42,11 @@ class LogReader {
   int64_t good_end_ = 0;  ///< file offset after the last whole event
 };
 
+/// Appends e to a log opened for writing (lcm_eventlog_create "w") as event
+/// number eventnum. False when it cannot be written (or is too long for the
+/// format's 32-bit lengths).
+bool write_event(lcm_eventlog_t *log, int64_t eventnum, const Event &e);
+
 /// The 8-byte LCM fingerprint that starts every encoded message (0 if shorter).
 int64_t fingerprint(const std::vector<uint8_t> &data);
 /// The d6lcm type with that fingerprint ("" if none).

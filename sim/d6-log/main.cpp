@@ -128,14 +128,7 @@ class Recording {
         // Later than the holdback (a thread stalled longer): kept, at the time already written.
         if (e.timestamp_us < written_up_to) e.timestamp_us = written_up_to;
         written_up_to = e.timestamp_us;
-        lcm_eventlog_event_t ev{};
-        ev.eventnum = events_;
-        ev.timestamp = e.timestamp_us;
-        ev.channellen = static_cast<int32_t>(e.channel.size());
-        ev.datalen = static_cast<int32_t>(e.data.size());
-        ev.channel = e.channel.data();
-        ev.data = e.data.data();
-        if (lcm_eventlog_write_event(log_, &ev) != 0) {
+        if (!write_event(log_, events_, e)) {
           failed_ = true;
           break;
         }
@@ -255,16 +248,8 @@ int cmd_merge(const std::vector<std::string> &ins, const std::string &out) {
   if (!w) throw LogError("cannot write " + tmp + ": " + std::strerror(errno));
   bool ok = true;
   int64_t n = 0;
-  for (auto &e : all) {
-    if (e.channel.size() > INT32_MAX || e.data.size() > INT32_MAX) continue;
-    lcm_eventlog_event_t ev{};
-    ev.eventnum = n++;
-    ev.timestamp = e.timestamp_us;
-    ev.channellen = static_cast<int32_t>(e.channel.size());
-    ev.datalen = static_cast<int32_t>(e.data.size());
-    ev.channel = e.channel.data();
-    ev.data = e.data.data();
-    if (lcm_eventlog_write_event(w, &ev) != 0) {
+  for (const auto &e : all) {  // what LogReader read fits the format's lengths
+    if (!write_event(w, n++, e)) {
       ok = false;
       break;
     }

@@ -31,8 +31,11 @@ inline std::string bin(const std::string &name) {
 /// A private LCM URL and udp: CAN bus (salt: several per test).
 inline std::string lcm_url(int salt = 0) {
   const int pid = static_cast<int>(getpid());
+  // A block of 20 ports, aligned as the launch tests' blocks are, so that
+  // this bus's lanes (its port + 0..8, host/runtime/bus.hpp) never overlap
+  // another test's ports only in part.
   return "udpm://239.255.76." + std::to_string(100 + (pid + salt) % 150) + ":" +
-         std::to_string(30000 + (pid * 7 + salt) % 20000) + "?ttl=0";
+         std::to_string(30000 + (pid * 7 + salt) % 1500 * 20) + "?ttl=0";
 }
 inline std::string can_bus(int salt = 0) {
   const int pid = static_cast<int>(getpid());
